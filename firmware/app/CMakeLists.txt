@@ -1,0 +1,2 @@
+add_executable(walkreach-controller main.cpp)
+target_link_libraries(walkreach-controller PRIVATE wr_control wr_tables wr_hal_mock walkreach_firmware_flags)

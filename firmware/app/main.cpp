@@ -1,0 +1,132 @@
+// walkreach-controller: the firmware's Linux app. Runs the 5 ms tick loop of the controller
+// against a HAL backend chosen at start-up and prints tick timing when it ends.
+//
+//   walkreach-controller [--hal mock] [--seconds S] [--lockstep]
+//
+// Thin by design (STYLE.md "Thin app around pure libraries"): argument parsing, backend
+// selection, the loop, timing. Everything else is in the firmware libraries.
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+
+#include "firmware/common/latency_histogram.hpp"
+#include "firmware/control/controller.hpp"
+#include "firmware/control/hrp2_postures.hpp"
+#include "hal/hal.hpp"
+#include "hal/mock/mock_hal.hpp"
+
+namespace {
+
+using walkreach::LatencyHistogram;
+using namespace walkreach;
+
+double monotonic_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+}
+
+struct Options {
+  const char* hal = "mock";
+  double seconds = 3.0;
+  bool lockstep = false;
+};
+
+int usage() {
+  std::fprintf(stderr, "usage: walkreach-controller [--hal mock] [--seconds S] [--lockstep]\n");
+  return 2;
+}
+
+LatencyHistogram g_compute;  // static: 160 KiB each, not on the stack
+LatencyHistogram g_period;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options options;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--hal") == 0 && i + 1 < argc) {
+      options.hal = argv[++i];
+    } else if (std::strcmp(argv[i], "--seconds") == 0 && i + 1 < argc) {
+      char* end = nullptr;
+      options.seconds = std::strtod(argv[++i], &end);
+      if (end == nullptr || *end != '\0' || !(options.seconds > 0.0) || options.seconds > 86400.0) return usage();
+    } else if (std::strcmp(argv[i], "--lockstep") == 0) {
+      options.lockstep = true;
+    } else {
+      return usage();
+    }
+  }
+  if (std::strcmp(options.hal, "mock") != 0) {
+    std::fprintf(stderr, "walkreach-controller: unknown HAL backend '%s' (available: mock)\n", options.hal);
+    return 2;
+  }
+
+  static hal::MockConfig mock_config;  // static: fixed storage, no heap
+  mock_config.joint_count = control::kHrp2JointCount;
+  mock_config.real_time = !options.lockstep;
+  for (int i = 0; i < control::kHrp2JointCount; ++i) mock_config.velocity_limit[i] = 3.0;
+  static hal::MockHal mock(mock_config);
+  hal::HardwareInterface& backend = mock;
+
+  static control::ControllerConfig config;
+  config.joint_count = backend.joint_count();
+  for (int i = 0; i < config.joint_count; ++i) config.velocity_limit[i] = 1.0;  // [rad/s] conservative
+  static control::Controller controller;
+  if (controller.configure(config) != Status::ok) return 1;
+
+  hal::HalStatus hs = backend.configure();
+  if (hs != hal::HalStatus::ok) {
+    std::fprintf(stderr, "walkreach-controller: configure failed: %s\n", hal::name(hs));
+    return 1;
+  }
+  static hal::SensorFrame sensors;
+  static hal::JointCommand command;
+  std::uint64_t now_us = 0;
+  backend.wait_next_tick(now_us);
+  backend.read(now_us, capacity::kControlPeriodUs, sensors);
+  if (backend.activate() != hal::HalStatus::ok || controller.start(sensors) != Status::ok) {
+    std::fprintf(stderr, "walkreach-controller: could not activate\n");
+    return 1;
+  }
+  // Scripted posture change: from the drives' start posture to half-sitting.
+  controller.request_posture(control::kHrp2HalfSitting, 2.0);
+
+  const auto ticks = static_cast<std::uint32_t>(options.seconds * 1e6 / capacity::kControlPeriodUs);
+  std::printf("walkreach-controller: backend %s, %s, %u ticks of %u us\n", backend.backend_name(),
+              options.lockstep ? "lockstep" : "real time", ticks, capacity::kControlPeriodUs);
+  double last_wake = monotonic_us();
+  std::uint32_t hal_errors = 0;
+  for (std::uint32_t k = 0; k < ticks; ++k) {
+    const std::uint64_t previous_us = now_us;
+    hs = backend.wait_next_tick(now_us);
+    const double wake = monotonic_us();
+    if (k > 0) g_period.add(wake - last_wake);
+    last_wake = wake;
+    const auto dt_us = static_cast<std::uint32_t>(now_us - previous_us);
+    if (backend.read(now_us, dt_us, sensors) != hal::HalStatus::ok) ++hal_errors;
+    hal::Goal goal;
+    while (backend.poll_goal(goal)) controller.submit_goal(goal);
+    controller.tick(sensors, now_us, dt_us, command);
+    if (backend.write(now_us, dt_us, command) != hal::HalStatus::ok) ++hal_errors;
+    g_compute.add(monotonic_us() - wake);
+  }
+  backend.deactivate();
+
+  const control::ControllerTelemetry& t = controller.telemetry();
+  std::printf("state %s after %u ticks, HAL errors %u, late ticks %u\n", control::name(t.state), t.tick, hal_errors,
+              mock.late_ticks());
+  std::printf("tick compute [us]: median %.0f  p99 %.0f  max %.1f  mean %.2f\n", g_compute.percentile(0.5),
+              g_compute.percentile(0.99), g_compute.max(), g_compute.mean());
+  if (!options.lockstep)
+    std::printf("tick period  [us]: median %.0f  p99 %.0f  max %.1f  (target %u)\n", g_period.percentile(0.5),
+                g_period.percentile(0.99), g_period.max(), capacity::kControlPeriodUs);
+  double worst = 0.0;
+  for (int i = 0; i < config.joint_count; ++i) {
+    const double e = sensors.q[i] - control::kHrp2HalfSitting[i];
+    if (e * e > worst) worst = e * e;
+  }
+  std::printf("largest joint error to half-sitting: %.4f rad\n", worst > 0 ? __builtin_sqrt(worst) : 0.0);
+  return hal_errors == 0 ? 0 : 1;
+}

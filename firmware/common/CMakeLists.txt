@@ -1,0 +1,1 @@
+walkreach_firmware_library(wr_common checksum.cpp)

@@ -1,0 +1,38 @@
+// Fixed capacities of the walkreach firmware: every buffer in firmware/ is sized from
+// these constants, and every table is validated against them before use (DESIGN.md
+// "Fixed allocation, enforced"). Changing one changes the static RAM of the controller;
+// tests/unit/static_ram_test.cpp reports the total.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace walkreach::capacity {
+
+// ---- timing ---------------------------------------------------------------------------
+inline constexpr std::uint32_t kControlPeriodUs = 5000;  // [us] 5 ms control tick (Sec. 3.4)
+
+// ---- robot model (firmware/model) -----------------------------------------------------
+inline constexpr int kMaxJoints = 32;   // actuated joints (HRP-2 has 30)
+inline constexpr int kMaxBodies = 40;   // rigid bodies incl. the floating base
+inline constexpr int kMaxFrames = 48;   // operational frames (soles, sensors, hands, ...)
+
+// ---- walking pattern generator (firmware/wpg) -----------------------------------------
+inline constexpr int kMpcHorizon = 16;       // N samples of T = 0.1 s (Herdt et al. 2010)
+inline constexpr int kMpcPreviewSteps = 2;   // footsteps placed by the QP
+inline constexpr int kQpMaxVariables = 64;   // dense QP solver, any problem
+inline constexpr int kQpMaxConstraints = 160;
+inline constexpr int kPreviewControlSamples = 320;  // 1.6 s at 5 ms (Kajita preview)
+
+// ---- learned primitives (firmware/primitives) -----------------------------------------
+inline constexpr int kMaxSources = 12;          // anechoic sources incl. the non-periodic s_0
+inline constexpr int kMaxSupportVectors = 256;  // per source SVR
+inline constexpr int kMaxTrainingExamples = 64; // LWLR memory
+inline constexpr int kMaxTaskParameters = 8;
+inline constexpr int kMaxPlannedSteps = 16;
+
+// ---- tables (firmware/tables) ---------------------------------------------------------
+inline constexpr std::size_t kMaxTableBytes = 256 * 1024;  // DESIGN.md budget
+inline constexpr int kMaxTableSections = 64;
+
+}  // namespace walkreach::capacity

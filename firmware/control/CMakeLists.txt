@@ -1,0 +1,2 @@
+walkreach_firmware_library(wr_control controller.cpp goal_check.cpp posture_interpolator.cpp)
+target_link_libraries(wr_control PUBLIC wr_common)

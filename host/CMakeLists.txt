@@ -1,0 +1,13 @@
+# Host tools: one CLI, `walkreach`. Each host folder adds its sources (and commands) to
+# the walkreach executable or builds a library the CLI links.
+add_library(wr_host_common STATIC common/table_file.cpp)
+target_link_libraries(wr_host_common PUBLIC wr_tables walkreach_host_flags)
+
+add_executable(walkreach cli/main.cpp cli/table_check.cpp)
+target_link_libraries(walkreach PRIVATE wr_host_common walkreach_host_flags)
+
+foreach(tool model wpg demos primitives can sim eval)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tool}/CMakeLists.txt)
+    add_subdirectory(${tool})
+  endif()
+endforeach()

@@ -1,0 +1,1 @@
+# ODE simulation of HRP-2 (issue on the simulator).

@@ -1,0 +1,37 @@
+# Tests. Labels: unit, sim, vcan, fuzz, bench (DESIGN.md, README "Tests").
+if(WALKREACH_BAREMETAL)
+  add_subdirectory(baremetal)
+  return()
+endif()
+
+if(WALKREACH_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
+# GoogleTest: Debian's package; cross builds compile it from its sources in /usr/src.
+if(CMAKE_CROSSCOMPILING)
+  set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+  set(BUILD_GMOCK OFF CACHE BOOL "" FORCE)
+  add_subdirectory(/usr/src/googletest ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
+  add_library(walkreach_gtest_main INTERFACE)
+  target_link_libraries(walkreach_gtest_main INTERFACE gtest_main)
+else()
+  find_package(GTest REQUIRED)
+  add_library(walkreach_gtest_main INTERFACE)
+  target_link_libraries(walkreach_gtest_main INTERFACE GTest::gtest_main)
+endif()
+if(WALKREACH_BENCHMARKS AND NOT CMAKE_CROSSCOMPILING)
+  find_package(benchmark REQUIRED)
+else()
+  set(WALKREACH_BENCHMARKS OFF)
+endif()
+
+add_subdirectory(unit)
+add_subdirectory(vcan)
+# One folder per stage, mirroring firmware/ and host/: added when present.
+foreach(stage model wpg sim primitives can filter ik control)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
+    add_subdirectory(${stage})
+  endif()
+endforeach()

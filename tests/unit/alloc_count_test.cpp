@@ -1,0 +1,97 @@
+// Zero heap allocations in the control path (DESIGN.md "Fixed allocation, enforced"):
+// 10,000 controller ticks against the mock HAL, with goal submissions (accepted and
+// rejected), posture changes, a controlled stop and table parses (a table swap) inside
+// the counted window.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <vector>
+
+#include "firmware/control/controller.hpp"
+#include "firmware/control/hrp2_postures.hpp"
+#include "firmware/tables/table.hpp"
+#include "hal/mock/mock_hal.hpp"
+#include "tests/unit/alloc_heap_counter.hpp"
+
+namespace walkreach {
+namespace {
+
+TEST(AllocationCount, counter_sees_allocations) {
+  // Explicit calls (not new-expressions, which the compiler may elide).
+  testing::HeapCounter::begin();
+  void* a = ::operator new(64);
+  void* volatile b = std::malloc(32);
+  const std::uint64_t seen = testing::HeapCounter::end();
+  ::operator delete(a);
+  std::free(b);
+  EXPECT_EQ(seen, 2u);
+}
+
+TEST(AllocationCount, zero_allocations_over_10000_controller_ticks) {
+  // Everything is set up before the window; the window holds only the control path.
+  static hal::MockConfig mock_config;
+  mock_config.joint_count = control::kHrp2JointCount;
+  static hal::MockHal hal(mock_config);
+  static control::ControllerConfig config;
+  config.joint_count = control::kHrp2JointCount;
+  for (int i = 0; i < config.joint_count; ++i) {
+    config.velocity_limit[i] = 2.0;
+    config.position_min[i] = -3.0;
+    config.position_max[i] = 3.0;
+  }
+  static control::Controller controller;
+  ASSERT_EQ(controller.configure(config), Status::ok);
+  ASSERT_EQ(hal.configure(), hal::HalStatus::ok);
+
+  std::vector<std::uint8_t> table(4096);
+  {
+    tables::TableWriter w(table.data(), table.size());
+    ASSERT_EQ(w.add_f64(1, control::kHrp2HalfSitting, control::kHrp2JointCount), tables::TableStatus::ok);
+    std::size_t n = 0;
+    ASSERT_EQ(w.finish(tables::TableKind::primitives, 1, 42, "alloc test", n), tables::TableStatus::ok);
+    table.resize(n);
+  }
+  static tables::TableView views[2];  // A/B
+
+  static hal::SensorFrame sensors;
+  static hal::JointCommand command;
+  std::uint64_t now = 0;
+  std::uint64_t ticks_run = 0;
+  double zero[control::kHrp2JointCount] = {};
+
+  testing::HeapCounter::begin();
+  hal.wait_next_tick(now);
+  hal.read(now, 5000, sensors);
+  hal.activate();
+  controller.start(sensors);
+  for (int k = 0; k < 10000; ++k) {
+    const std::uint64_t previous = now;
+    hal.wait_next_tick(now);
+    const auto dt = static_cast<std::uint32_t>(now - previous);
+    hal.read(now, dt, sensors);
+    if (k % 500 == 0) {
+      hal.push_goal({2.0 + 0.0001 * k, 0.0, 0.2, static_cast<std::uint16_t>(k)});
+      hal.push_goal({std::numeric_limits<double>::quiet_NaN(), 0.0, 0.2, 1});
+    }
+    hal::Goal goal;
+    while (hal.poll_goal(goal)) controller.submit_goal(goal);
+    if (k % 1000 == 0) controller.request_posture((k / 1000) % 2 ? zero : control::kHrp2HalfSitting, 1.0);
+    if (k % 250 == 0) views[(k / 250) % 2].parse(table.data(), table.size());
+    if (k == 9900) controller.stop();
+    controller.tick(sensors, now, dt, command);
+    hal.write(now, dt, command);
+    ++ticks_run;
+  }
+  const std::uint64_t allocations = testing::HeapCounter::end();
+  std::printf("heap allocations over %llu controller ticks: %llu\n", static_cast<unsigned long long>(ticks_run),
+              static_cast<unsigned long long>(allocations));
+  EXPECT_EQ(ticks_run, 10000u);
+  EXPECT_EQ(controller.telemetry().tick, 10000u);
+  EXPECT_EQ(controller.telemetry().rejected_goals, 20u);
+  EXPECT_EQ(allocations, 0u);
+}
+
+}  // namespace
+}  // namespace walkreach

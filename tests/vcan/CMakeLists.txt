@@ -1,0 +1,1 @@
+# SocketCAN tests run inside User-Mode Linux (toolchain/uml-vcan.sh), label vcan.
