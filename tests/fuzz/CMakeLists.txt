@@ -19,8 +19,7 @@ function(walkreach_fuzz_target name source)
   file(MAKE_DIRECTORY ${corpus})
 endfunction()
 
-# Every firmware library under fuzzing is instrumented for coverage.
-add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
+# The fuzz preset instruments every library for coverage (-fsanitize=fuzzer-no-link).
 
 walkreach_fuzz_target(fuzz_table_container fuzz_table_container.cpp LIBS wr_tables)
 

@@ -1,0 +1,29 @@
+// Firmware-core image for the bare-metal link check. Every firmware core library is linked
+// whole (--whole-archive, no section garbage collection), so every function in them must
+// resolve against a runtime without a heap. main() also runs one control tick so the
+// image is a real program, not just an archive.
+#include "firmware/common/checksum.hpp"
+#include "firmware/control/controller.hpp"
+#include "firmware/control/hrp2_postures.hpp"
+#include "firmware/tables/table.hpp"
+
+namespace {
+walkreach::control::Controller g_controller;
+walkreach::control::ControllerConfig g_config;
+walkreach::hal::SensorFrame g_sensors;
+walkreach::hal::JointCommand g_command;
+walkreach::tables::TableView g_table;
+}  // namespace
+
+int main() {
+  using namespace walkreach;
+  g_config.joint_count = control::kHrp2JointCount;
+  g_controller.configure(g_config);
+  g_sensors.joint_count = control::kHrp2JointCount;
+  for (int i = 0; i < control::kHrp2JointCount; ++i) g_sensors.q[i] = control::kHrp2HalfSitting[i];
+  g_controller.start(g_sensors);
+  g_controller.tick(g_sensors, 5000, 5000, g_command);
+  static const std::uint8_t empty[8] = {};
+  g_table.parse(empty, sizeof empty);
+  return static_cast<int>(crc32(empty, sizeof empty) & 1u);
+}
