@@ -22,8 +22,9 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 if(WALKREACH_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # vptr checks need RTTI, which firmware code is built without.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
 endif()
 
 include(cmake/walkreach.cmake)

@@ -1,7 +1,7 @@
 // Fixed capacities of the walkreach firmware: every buffer in firmware/ is sized from
 // these constants, and every table is validated against them before use (DESIGN.md
 // "Fixed allocation, enforced"). Changing one changes the static RAM of the controller;
-// tests/unit/static_ram_test.cpp reports the total.
+// the baremetal-check build prints the firmware core's static RAM (arm-none-eabi-size).
 #pragma once
 
 #include <cstddef>
@@ -34,5 +34,11 @@ inline constexpr int kMaxPlannedSteps = 16;
 // ---- tables (firmware/tables) ---------------------------------------------------------
 inline constexpr std::size_t kMaxTableBytes = 256 * 1024;  // DESIGN.md budget
 inline constexpr int kMaxTableSections = 64;
+
+// ---- CAN (firmware/canopen, hal/socketcan; docs/can.md) -------------------------------
+inline constexpr int kMaxCanBuses = 4;          // drive buses: 30 drives at 200 Hz, <= 60 % load each
+inline constexpr int kMaxDrivesPerBus = 16;
+inline constexpr std::size_t kSignatureBytes = 64;  // Ed25519 signature appended to a flashed table
+inline constexpr std::size_t kMaxFlashImageBytes = kMaxTableBytes + kSignatureBytes;
 
 }  // namespace walkreach::capacity
