@@ -1,0 +1,37 @@
+// COB-IDs: the CiA 301 predefined connection set for the drives, and the controller
+// node's own frames (docs/can.md, docs/walkreach.dbc). One place for every identifier.
+#pragma once
+
+#include <cstdint>
+
+namespace walkreach::canopen {
+
+// ---- predefined connection set (CiA 301 7.3.5), function code + node id ----------------
+inline constexpr std::uint32_t kNmtId = 0x000;
+inline constexpr std::uint32_t kSyncId = 0x080;
+inline constexpr std::uint32_t kEmcyBase = 0x080;       // + node id, 1..127
+inline constexpr std::uint32_t kTpdo1Base = 0x180;
+inline constexpr std::uint32_t kTpdo2Base = 0x280;
+inline constexpr std::uint32_t kTpdo3Base = 0x380;
+inline constexpr std::uint32_t kTpdo4Base = 0x480;
+inline constexpr std::uint32_t kRpdo1Base = 0x200;
+inline constexpr std::uint32_t kRpdo2Base = 0x300;
+inline constexpr std::uint32_t kSdoTxBase = 0x580;      // server -> client
+inline constexpr std::uint32_t kSdoRxBase = 0x600;      // client -> server
+inline constexpr std::uint32_t kHeartbeatBase = 0x700;
+
+inline constexpr std::uint8_t kMaxNodeId = 127;
+
+// ---- the controller node, on the node bus ----------------------------------------------
+inline constexpr std::uint8_t kControllerNodeId = 0x10;
+inline constexpr std::uint32_t kGoalId = kRpdo1Base + kControllerNodeId;       // 0x210 host -> controller
+inline constexpr std::uint32_t kCommandId = kRpdo2Base + kControllerNodeId;    // 0x310 host -> controller
+inline constexpr std::uint32_t kStatusId = kTpdo1Base + kControllerNodeId;     // 0x190
+inline constexpr std::uint32_t kRejectId = kTpdo2Base + kControllerNodeId;     // 0x290
+inline constexpr std::uint32_t kTelemetryId = kTpdo3Base + kControllerNodeId;  // 0x390
+inline constexpr std::uint32_t kFlashId = kTpdo4Base + kControllerNodeId;      // 0x490
+inline constexpr std::uint32_t kControllerSdoRx = kSdoRxBase + kControllerNodeId;  // 0x610
+inline constexpr std::uint32_t kControllerSdoTx = kSdoTxBase + kControllerNodeId;  // 0x590
+inline constexpr std::uint32_t kControllerHeartbeat = kHeartbeatBase + kControllerNodeId;  // 0x710
+
+}  // namespace walkreach::canopen
