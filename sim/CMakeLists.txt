@@ -1,1 +1,11 @@
-# ODE simulation of HRP-2 (issue on the simulator).
+# ODE simulation of HRP-2 (issue on the simulator): URDF -> ODE model, servos, sensors,
+# drawer scene, fall detection (docs/sim.md). Library wr_sim; the HAL adapter is hal/sim.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(WR_ODE REQUIRED IMPORTED_TARGET ode)
+pkg_check_modules(WR_URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+
+add_library(wr_sim STATIC robot_description.cpp simulation.cpp hrp2.cpp multibody_zmp.cpp)
+target_link_libraries(wr_sim PUBLIC walkreach_host_flags Eigen3::Eigen PkgConfig::WR_ODE
+                      PRIVATE PkgConfig::WR_URDFDOM)
+# ODE headers default to dDOUBLE (ode/precision.h); simulation.cpp asserts dReal is double.
+target_compile_definitions(wr_sim PRIVATE WALKREACH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

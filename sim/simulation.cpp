@@ -1,0 +1,773 @@
+#include "sim/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <stdexcept>
+
+#include <Eigen/Eigenvalues>
+#include <ode/ode.h>
+
+static_assert(sizeof(dReal) == sizeof(double), "walkreach needs double-precision ODE (libode-dev)");
+
+namespace walkreach::sim {
+
+const char* name(Stepper s) {
+  switch (s) {
+    case Stepper::world_step: return "world_step";
+    case Stepper::quick_step: return "quick_step";
+  }
+  return "unknown";
+}
+
+namespace {
+
+constexpr int kMaxContactFeedback = 512;   // contact joints with force feedback per step
+constexpr double kCoulombVelocityBand = 0.02;  // [rad/s] below: Coulomb friction as implicit viscous (stiction)
+
+enum class GeomKind : std::uint8_t { ground, robot, cabinet, drawer, object };
+
+struct GeomInfo {
+  GeomKind kind = GeomKind::robot;
+  int body = -1;  // robot body index for robot geoms
+};
+
+struct ContactRecord {
+  int robot_body = -1;       // robot body touched (-1: none)
+  bool robot_is_first = true;
+  bool ground = false;       // the other side is the ground plane
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+};
+
+Eigen::Vector3d v3(const dReal* p) { return Eigen::Vector3d(p[0], p[1], p[2]); }
+
+Eigen::Matrix3d rotation_of(dBodyID b) {
+  const dReal* r = dBodyGetRotation(b);  // row-major 3x4
+  Eigen::Matrix3d m;
+  m << r[0], r[1], r[2], r[4], r[5], r[6], r[8], r[9], r[10];
+  return m;
+}
+
+void to_ode(const Eigen::Matrix3d& m, dMatrix3 r) {
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) r[i * 4 + j] = m(i, j);
+    r[i * 4 + 3] = 0.0;
+  }
+}
+
+bool starts_with_any(const std::string& s, const std::vector<std::string>& prefixes, int& which) {
+  for (std::size_t i = 0; i < prefixes.size(); ++i)
+    if (!prefixes[i].empty() && s.rfind(prefixes[i], 0) == 0) {
+      which = static_cast<int>(i);
+      return true;
+    }
+  return false;
+}
+
+void init_ode_once() {
+  static std::once_flag once;
+  std::call_once(once, [] { dInitODE2(0); });
+  dAllocateODEDataForThread(dAllocateMaskAll);
+}
+
+}  // namespace
+
+struct Simulation::Impl {
+  dWorldID world = nullptr;
+  dSpaceID space = nullptr;
+  dJointGroupID contact_group = nullptr;
+  std::vector<dBodyID> bodies;             // robot bodies
+  std::vector<dJointID> joints;            // robot joints (robot_.joints order)
+  std::vector<dJointFeedback> joint_fb;
+  std::vector<double> q0;                  // joint position at creation (ODE angle 0), robot_.joints order
+  std::vector<GeomInfo> geom_info;         // owned; geoms point into it (reserved, never reallocates)
+  std::vector<dGeomID> geoms;
+  std::vector<char> self_allowed;          // bodies x bodies
+  std::vector<dJointFeedback> contact_fb;
+  std::vector<ContactRecord> contact_rec;
+  int contact_count = 0;
+  std::uint64_t contact_feedback_overflow = 0;
+  std::vector<double> friction_torque;     // explicit Coulomb torque applied this step, joint order
+  ContactParams contact;
+  double soft_erp = 0.2, soft_cfm = 1e-5;  // from contact stiffness and damping at physics_dt
+  double scene_mu = 0.8;
+  bool recording_overlaps = false;         // initial-posture pass: record overlapping pairs
+  std::vector<std::pair<int, int>> overlaps;
+
+  // feet, sensors
+  std::array<int, 2> foot_body = {-1, -1};
+  std::array<Eigen::Isometry3d, 2> sole_in_body, ft_in_body;
+  std::array<int, 2> ft_body = {-1, -1};
+  std::array<int, 2> ft_joint = {-1, -1};  // robot_.joints index of the joint above the F/T body
+  int imu_body = -1;
+  Eigen::Isometry3d imu_in_body = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d imu_prev_velocity = Eigen::Vector3d::Zero();
+  std::array<int, 2> hand_body = {-1, -1};
+  std::array<Eigen::Isometry3d, 2> hand_in_body;
+  std::array<int, 2> gripper = {-1, -1};  // joint order index
+  std::array<dJointID, 2> grasp_joint = {nullptr, nullptr};
+
+  // scene
+  bool has_scene = false;
+  dBodyID drawer = nullptr, object = nullptr;
+  dJointID slide = nullptr;
+  Eigen::Vector3d handle_in_drawer = Eigen::Vector3d::Zero();  // relative to the drawer body position
+  Scene scene;
+
+  dGeomID add_geom(dGeomID g, GeomKind kind, int body) {
+    geom_info.push_back(GeomInfo{kind, body});
+    dGeomSetData(g, &geom_info.back());
+    geoms.push_back(g);
+    return g;
+  }
+
+  void collide(dGeomID o1, dGeomID o2);
+};
+
+namespace {
+
+void near_callback(void* data, dGeomID o1, dGeomID o2) { static_cast<Simulation::Impl*>(data)->collide(o1, o2); }
+
+}  // namespace
+
+void Simulation::Impl::collide(dGeomID o1, dGeomID o2) {
+  const auto* i1 = static_cast<const GeomInfo*>(dGeomGetData(o1));
+  const auto* i2 = static_cast<const GeomInfo*>(dGeomGetData(o2));
+  dBodyID b1 = dGeomGetBody(o1), b2 = dGeomGetBody(o2);
+  if (!b1 && !b2) return;  // static vs static
+  if (b1 && b1 == b2) return;
+  const bool r1 = i1->kind == GeomKind::robot, r2 = i2->kind == GeomKind::robot;
+  if (r1 && r2) {
+    const std::size_t n = bodies.size();
+    if (!self_allowed[static_cast<std::size_t>(i1->body) * n + static_cast<std::size_t>(i2->body)]) return;
+  }
+  // the drawer runs in the cabinet on its slide; neither touches the ground
+  auto pair_is = [&](GeomKind a, GeomKind b) {
+    return (i1->kind == a && i2->kind == b) || (i1->kind == b && i2->kind == a);
+  };
+  if (pair_is(GeomKind::drawer, GeomKind::cabinet) || pair_is(GeomKind::drawer, GeomKind::ground)) return;
+  if (b1 && b2 && dAreConnectedExcluding(b1, b2, dJointTypeContact)) return;  // jointed neighbours, grasps
+
+  dContactGeom cg[8];
+  const int max_points = std::min(8, std::max(1, contact.max_points_per_pair));
+  const int n = dCollide(o1, o2, max_points, cg, sizeof(dContactGeom));
+  if (n <= 0) return;
+  if (recording_overlaps) {
+    if (r1 && r2) overlaps.emplace_back(i1->body, i2->body);
+    return;
+  }
+  const bool ground = i1->kind == GeomKind::ground || i2->kind == GeomKind::ground;
+  const bool robot_ground = ground && (r1 || r2);
+  const double mu = robot_ground ? contact.mu : scene_mu;
+  for (int k = 0; k < n; ++k) {
+    dContact c{};
+    c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+    c.surface.mu = mu;
+    c.surface.soft_erp = soft_erp;
+    c.surface.soft_cfm = soft_cfm;
+    c.geom = cg[k];
+    dJointID j = dJointCreateContact(world, contact_group, &c);
+    dJointAttach(j, b1, b2);
+    if (contact_count < kMaxContactFeedback) {
+      dJointSetFeedback(j, &contact_fb[static_cast<std::size_t>(contact_count)]);
+      ContactRecord& rec = contact_rec[static_cast<std::size_t>(contact_count)];
+      rec.ground = ground;
+      rec.robot_body = r1 ? i1->body : (r2 ? i2->body : -1);
+      rec.robot_is_first = r1;
+      rec.point = v3(cg[k].pos);
+      ++contact_count;
+    } else {
+      ++contact_feedback_overflow;
+    }
+  }
+}
+
+namespace {
+
+// Solid box with the same mass and inertia as the body: the collision shape of a link the
+// URDF gives no <collision> for. Box of edges (a, b, c): I_xx = m (b^2 + c^2) / 12, ...
+bool equivalent_box(const Body& body, Shape& out) {
+  if (body.approximated_mass || !(body.mass > 0.0)) return false;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(body.inertia);
+  const Eigen::Vector3d I = eig.eigenvalues();
+  const double m = body.mass;
+  Eigen::Vector3d size;
+  for (int k = 0; k < 3; ++k) {
+    const double sq = 6.0 * (I.sum() - 2.0 * I[k]) / m;
+    size[k] = std::sqrt(std::max(sq, 1e-4));  // at least 1 cm
+  }
+  out.kind = Shape::Kind::box;
+  out.size = size;
+  out.pose = Eigen::Isometry3d::Identity();
+  Eigen::Matrix3d axes = eig.eigenvectors();
+  if (axes.determinant() < 0) axes.col(2) = -axes.col(2);
+  out.pose.linear() = axes;
+  out.pose.translation() = body.com;
+  return true;
+}
+
+}  // namespace
+
+Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::make_unique<Impl>()) {
+  if (!(config_.physics_dt > 0.0) || config_.physics_dt > 0.01)
+    throw std::runtime_error("physics_dt must be in (0, 0.01] s");
+  robot_ = load_urdf_file(config_.urdf_path);
+  Impl& m = *impl_;
+  init_ode_once();
+  dRandSetSeed(0);  // QuickStep reorders constraints with ODE's generator: fixed seed, deterministic
+
+  // ---- joint order ----------------------------------------------------------------------
+  if (config_.joint_names.empty())
+    for (const Joint& j : robot_.joints) config_.joint_names.push_back(j.name);
+  const std::size_t nj = config_.joint_names.size();
+  for (const std::string& jn : config_.joint_names) {
+    const int idx = robot_.find_joint(jn);
+    if (idx < 0) throw std::runtime_error("joint '" + jn + "' is not a movable joint of the URDF");
+    joint_map_.push_back(idx);
+  }
+  if (!config_.servos.empty() && config_.servos.size() != nj)
+    throw std::runtime_error("servo parameter count differs from the joint count");
+  if (!config_.initial_q.empty() && config_.initial_q.size() != nj)
+    throw std::runtime_error("initial posture size differs from the joint count");
+  servo_ = config_.servos.empty() ? std::vector<ServoParams>(nj) : config_.servos;
+  for (std::size_t i = 0; i < nj; ++i) {
+    const Joint& j = robot_.joints[static_cast<std::size_t>(joint_map_[i])];
+    if (!(servo_[i].torque_limit > 0.0)) servo_[i].torque_limit = j.effort > 0.0 ? j.effort : 1e9;
+    if (!(servo_[i].viscous > 0.0)) servo_[i].viscous = j.damping;
+    if (!(servo_[i].coulomb > 0.0)) servo_[i].coulomb = j.friction;
+  }
+
+  // joint positions at creation (all movable joints; undriven ones at 0)
+  m.q0.assign(robot_.joints.size(), 0.0);
+  for (std::size_t i = 0; i < nj; ++i)
+    if (!config_.initial_q.empty()) m.q0[static_cast<std::size_t>(joint_map_[i])] = config_.initial_q[i];
+
+  // ---- frames -------------------------------------------------------------------------------
+  auto frame = [&](const std::string& fname, const char* what) -> const Frame& {
+    const Frame* f = robot_.find_frame(fname);
+    if (!f) throw std::runtime_error(std::string(what) + " frame '" + fname + "' is not a link of the URDF");
+    return *f;
+  };
+  for (int k = 0; k < 2; ++k) {
+    const Frame& sole = frame(config_.sole_frames[k], "sole");
+    m.foot_body[k] = sole.body;
+    m.sole_in_body[k] = sole.pose;
+    const Frame& ft = frame(config_.ft_frames[k], "force sensor");
+    m.ft_body[k] = ft.body;
+    m.ft_in_body[k] = ft.pose;
+    m.ft_joint[k] = robot_.bodies[static_cast<std::size_t>(ft.body)].joint;
+    if (m.ft_joint[k] < 0) throw std::runtime_error("force sensor frame on the root body: no joint to measure");
+    const Frame& hand = frame(config_.hand_frames[k], "hand");
+    m.hand_body[k] = hand.body;
+    m.hand_in_body[k] = hand.pose;
+    if (!config_.gripper_joints[k].empty()) {
+      auto it = std::find(config_.joint_names.begin(), config_.joint_names.end(), config_.gripper_joints[k]);
+      if (it == config_.joint_names.end()) throw std::runtime_error("gripper joint '" + config_.gripper_joints[k] + "' not driven");
+      m.gripper[k] = static_cast<int>(it - config_.joint_names.begin());
+    }
+  }
+  const Frame& imu = frame(config_.imu_frame, "IMU");
+  m.imu_body = imu.body;
+  m.imu_in_body = imu.pose;
+
+  // ---- placement: forward kinematics, soles on z = 0 ------------------------------------------
+  Eigen::Isometry3d root = Eigen::Isometry3d::Identity();
+  root.linear() = Eigen::AngleAxisd(config_.initial_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  forward_kinematics(robot_, root, m.q0.data(), body_poses_);
+  double lowest = 1e9;
+  for (int k = 0; k < 2; ++k)
+    lowest = std::min(lowest, (body_poses_[static_cast<std::size_t>(m.foot_body[k])] * m.sole_in_body[k]).translation().z());
+  root.translation().z() = -lowest;
+  forward_kinematics(robot_, root, m.q0.data(), body_poses_);
+
+  // ---- ODE world ---------------------------------------------------------------------------
+  m.world = dWorldCreate();
+  dWorldSetGravity(m.world, 0, 0, -config_.gravity);
+  dWorldSetERP(m.world, config_.joint_erp);
+  dWorldSetCFM(m.world, config_.joint_cfm);
+  dWorldSetQuickStepNumIterations(m.world, config_.quick_iterations);
+  dWorldSetQuickStepW(m.world, config_.quick_sor);
+  dWorldSetAutoDisableFlag(m.world, 0);
+  dWorldSetContactSurfaceLayer(m.world, 0.0);
+  dWorldSetContactMaxCorrectingVel(m.world, dInfinity);
+  m.space = dSimpleSpaceCreate(nullptr);  // insertion-ordered pair tests: deterministic contact order
+  m.contact_group = dJointGroupCreate(0);
+  m.contact = config_.contact;
+  m.scene_mu = config_.scene.mu;
+  {
+    const double h = config_.physics_dt, k = config_.contact.stiffness, c = config_.contact.damping;
+    m.soft_erp = h * k / (h * k + c);
+    m.soft_cfm = 1.0 / (h * k + c);
+  }
+  m.geom_info.reserve(256);
+  m.contact_fb.resize(kMaxContactFeedback);
+  m.contact_rec.resize(kMaxContactFeedback);
+  m.add_geom(dCreatePlane(m.space, 0, 0, 1, 0), GeomKind::ground, -1);
+
+  const std::size_t nb = robot_.bodies.size();
+  m.bodies.resize(nb);
+  for (std::size_t i = 0; i < nb; ++i) {
+    const Body& b = robot_.bodies[i];
+    dBodyID body = dBodyCreate(m.world);
+    dMass mass;
+    dMassSetZero(&mass);
+    dMassSetParameters(&mass, b.mass, 0, 0, 0, b.inertia(0, 0), b.inertia(1, 1), b.inertia(2, 2), b.inertia(0, 1),
+                       b.inertia(0, 2), b.inertia(1, 2));
+    dBodySetMass(body, &mass);
+    const Eigen::Isometry3d& link = body_poses_[i];
+    const Eigen::Vector3d c = link * b.com;  // ODE body position = CoM
+    dBodySetPosition(body, c.x(), c.y(), c.z());
+    dMatrix3 r;
+    to_ode(link.linear(), r);
+    dBodySetRotation(body, r);
+    m.bodies[i] = body;
+    mass_ += b.mass;
+
+    // collision shapes: the sole box for the feet, URDF shapes or the equivalent box otherwise
+    std::vector<Shape> shapes;
+    const int foot = (static_cast<int>(i) == m.foot_body[0]) ? 0 : (static_cast<int>(i) == m.foot_body[1]) ? 1 : -1;
+    if (foot >= 0) {
+      Shape s;
+      s.kind = Shape::Kind::box;
+      s.size = Eigen::Vector3d(config_.sole_length, config_.sole_width, config_.sole_thickness);
+      s.pose = m.sole_in_body[static_cast<std::size_t>(foot)] *
+               Eigen::Translation3d(0, 0, 0.5 * config_.sole_thickness);
+      shapes.push_back(s);
+    } else if (!b.shapes.empty()) {
+      shapes = b.shapes;
+    } else {
+      Shape s;
+      if (equivalent_box(b, s)) shapes.push_back(s);
+    }
+    for (const Shape& s : shapes) {
+      dGeomID g = nullptr;
+      switch (s.kind) {
+        case Shape::Kind::box: g = dCreateBox(m.space, s.size.x(), s.size.y(), s.size.z()); break;
+        case Shape::Kind::sphere: g = dCreateSphere(m.space, s.size.x()); break;
+        case Shape::Kind::cylinder: g = dCreateCylinder(m.space, s.size.x(), s.size.y()); break;
+      }
+      m.add_geom(g, GeomKind::robot, static_cast<int>(i));
+      dGeomSetBody(g, body);
+      const Eigen::Vector3d off = s.pose.translation() - b.com;
+      dGeomSetOffsetPosition(g, off.x(), off.y(), off.z());
+      dMatrix3 gr;
+      to_ode(s.pose.linear(), gr);
+      dGeomSetOffsetRotation(g, gr);
+    }
+  }
+
+  // ---- joints ------------------------------------------------------------------------------
+  m.joints.resize(robot_.joints.size());
+  m.joint_fb.resize(robot_.joints.size());
+  for (std::size_t ji = 0; ji < robot_.joints.size(); ++ji) {
+    const Joint& j = robot_.joints[ji];
+    const Eigen::Isometry3d jf = body_poses_[static_cast<std::size_t>(j.parent_body)] * j.origin;
+    const Eigen::Vector3d anchor = jf.translation();
+    const Eigen::Vector3d axis = jf.linear() * j.axis;
+    dBodyID child = m.bodies[static_cast<std::size_t>(j.child_body)];
+    dBodyID parent = m.bodies[static_cast<std::size_t>(j.parent_body)];
+    dJointID joint;
+    const double q0 = m.q0[ji];
+    if (j.kind == Joint::Kind::prismatic) {
+      joint = dJointCreateSlider(m.world, nullptr);
+      dJointAttach(joint, child, parent);
+      dJointSetSliderAxis(joint, axis.x(), axis.y(), axis.z());
+      if (j.upper > j.lower) {
+        dJointSetSliderParam(joint, dParamLoStop, j.lower - q0);
+        dJointSetSliderParam(joint, dParamHiStop, j.upper - q0);
+      }
+    } else {
+      joint = dJointCreateHinge(m.world, nullptr);
+      dJointAttach(joint, child, parent);  // body1 = child: the hinge angle is the child's rotation
+      dJointSetHingeAnchor(joint, anchor.x(), anchor.y(), anchor.z());
+      dJointSetHingeAxis(joint, axis.x(), axis.y(), axis.z());
+      if (j.kind == Joint::Kind::revolute && j.upper > j.lower) {
+        // ODE stops are relative to the creation posture and must lie in [-pi, pi]
+        const double lo = std::max(j.lower - q0, -M_PI), hi = std::min(j.upper - q0, M_PI);
+        if (lo < hi) {
+          dJointSetHingeParam(joint, dParamLoStop, lo);
+          dJointSetHingeParam(joint, dParamHiStop, hi);
+        }
+      }
+    }
+    dJointSetFeedback(joint, &m.joint_fb[ji]);
+    m.joints[ji] = joint;
+  }
+
+  // ---- self-collision pairs ----------------------------------------------------------------
+  m.self_allowed.assign(nb * nb, 0);
+  auto group = [&](const std::string& n, int& limb) -> int {  // 1 arm, 2 trunk, 3 leg, 0 other
+    if (starts_with_any(n, config_.arm_prefixes, limb)) return 1;
+    if (starts_with_any(n, config_.trunk_prefixes, limb)) return 2;
+    if (starts_with_any(n, config_.leg_prefixes, limb)) return 3;
+    limb = -1;
+    return 0;
+  };
+  for (std::size_t a = 0; a < nb; ++a)
+    for (std::size_t b = 0; b < nb; ++b) {
+      if (a == b) continue;
+      int la = -1, lb = -1;
+      const int ga = group(robot_.bodies[a].name, la), gb = group(robot_.bodies[b].name, lb);
+      bool allowed = false;
+      if ((ga == 1 && (gb == 2 || gb == 3)) || (gb == 1 && (ga == 2 || ga == 3))) allowed = true;  // arm vs trunk / legs
+      if (ga == 1 && gb == 1 && la != lb) allowed = true;  // right arm vs left arm
+      if (ga == 3 && gb == 3 && la != lb) allowed = true;  // right leg vs left leg (feet included)
+      m.self_allowed[a * nb + b] = allowed ? 1 : 0;
+    }
+  m.recording_overlaps = true;
+  dSpaceCollide(m.space, impl_.get(), &near_callback);
+  m.recording_overlaps = false;
+  for (const auto& [a, b] : m.overlaps) {
+    if (!m.self_allowed[static_cast<std::size_t>(a) * nb + static_cast<std::size_t>(b)]) continue;
+    m.self_allowed[static_cast<std::size_t>(a) * nb + static_cast<std::size_t>(b)] = 0;
+    m.self_allowed[static_cast<std::size_t>(b) * nb + static_cast<std::size_t>(a)] = 0;
+    excluded_pairs_.emplace_back(robot_.bodies[static_cast<std::size_t>(a)].name, robot_.bodies[static_cast<std::size_t>(b)].name);
+  }
+
+  // ---- scene -------------------------------------------------------------------------------
+  if (config_.scene.enabled) {
+    const SceneConfig& sc = config_.scene;
+    m.has_scene = true;
+    m.scene.config = sc;
+    const double d = sc.drawer_distance, yc = sc.lateral_offset, zt = sc.drawer_top_height, H = sc.drawer_height;
+    const double W = sc.drawer_width, D = sc.drawer_depth, wall = 0.015;
+    auto static_box = [&](double x0, double x1, double y0, double y1, double z0, double z1) {
+      dGeomID g = dCreateBox(m.space, x1 - x0, y1 - y0, z1 - z0);
+      dGeomSetPosition(g, 0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.5 * (z0 + z1));
+      m.add_geom(g, GeomKind::cabinet, -1);
+    };
+    const double cw = W / 2 + 0.03;  // cabinet half width
+    static_box(d, d + D + 0.04, yc - cw, yc + cw, zt + 0.01, zt + 0.05);             // top
+    static_box(d, d + D + 0.04, yc - cw, yc - W / 2 - 0.005, 0.0, zt + 0.01);        // right side
+    static_box(d, d + D + 0.04, yc + W / 2 + 0.005, yc + cw, 0.0, zt + 0.01);        // left side
+    static_box(d + D + 0.01, d + D + 0.04, yc - cw, yc + cw, 0.0, zt + 0.01);        // back
+    static_box(d, d + D + 0.01, yc - W / 2 - 0.005, yc + W / 2 + 0.005, 0.0, zt - H - 0.005);  // base
+
+    // drawer: one body, its position at the centre of its envelope
+    const Eigen::Vector3d centre(d + 0.5 * (D - 0.02), yc, zt - 0.5 * H);
+    m.drawer = dBodyCreate(m.world);
+    dMass dm;
+    dMassSetBoxTotal(&dm, sc.drawer_mass, D + 0.02, W, H);
+    dBodySetMass(m.drawer, &dm);
+    dBodySetPosition(m.drawer, centre.x(), centre.y(), centre.z());
+    auto drawer_box = [&](double x0, double x1, double y0, double y1, double z0, double z1) {
+      dGeomID g = dCreateBox(m.space, x1 - x0, y1 - y0, z1 - z0);
+      m.add_geom(g, GeomKind::drawer, -1);
+      dGeomSetBody(g, m.drawer);
+      dGeomSetOffsetWorldPosition(g, 0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.5 * (z0 + z1));
+    };
+    drawer_box(d - 0.02, d, yc - W / 2, yc + W / 2, zt - H, zt);                      // front panel
+    drawer_box(d, d + D, yc - W / 2, yc + W / 2, zt - H, zt - H + wall);              // bottom
+    drawer_box(d, d + D, yc - W / 2, yc - W / 2 + wall, zt - H, zt - 0.03);           // right wall
+    drawer_box(d, d + D, yc + W / 2 - wall, yc + W / 2, zt - H, zt - 0.03);           // left wall
+    drawer_box(d + D - wall, d + D, yc - W / 2, yc + W / 2, zt - H, zt - 0.03);       // back wall
+    const Eigen::Vector3d handle(d - 0.06, yc, zt - sc.handle_height_below_top);
+    drawer_box(handle.x() - 0.015, handle.x() + 0.015, yc - 0.06, yc + 0.06, handle.z() - 0.0125, handle.z() + 0.0125);
+    drawer_box(d - 0.045, d - 0.02, yc - 0.06, yc - 0.045, handle.z() - 0.0125, handle.z() + 0.0125);  // handle posts
+    drawer_box(d - 0.045, d - 0.02, yc + 0.045, yc + 0.06, handle.z() - 0.0125, handle.z() + 0.0125);
+    m.handle_in_drawer = handle - centre;
+    m.slide = dJointCreateSlider(m.world, nullptr);
+    dJointAttach(m.slide, m.drawer, nullptr);
+    dJointSetSliderAxis(m.slide, 1, 0, 0);  // position = drawer x displacement; opening is negative
+    dJointSetSliderParam(m.slide, dParamLoStop, -sc.drawer_travel);
+    dJointSetSliderParam(m.slide, dParamHiStop, 0.0);
+    dJointSetSliderParam(m.slide, dParamVel, 0.0);
+    dJointSetSliderParam(m.slide, dParamFMax, sc.drawer_friction);  // Coulomb friction of the slide
+
+    // object resting on the drawer bottom
+    const double s = sc.object_size;
+    const double depth = std::clamp(sc.object_depth, 0.5 * s + wall, D - 0.5 * s - wall);
+    m.object = dBodyCreate(m.world);
+    dMass om;
+    dMassSetBoxTotal(&om, sc.object_mass, s, s, s);
+    dBodySetMass(m.object, &om);
+    dBodySetPosition(m.object, d + depth, yc, zt - H + wall + 0.5 * s + 1e-4);
+    dGeomID og = dCreateBox(m.space, s, s, s);
+    m.add_geom(og, GeomKind::object, -1);
+    dGeomSetBody(og, m.object);
+  }
+
+  // ---- buffers and initial state -------------------------------------------------------------
+  sensors_.q.assign(nj, 0.0);
+  sensors_.dq.assign(nj, 0.0);
+  sensors_.tau.assign(nj, 0.0);
+  sensors_.q_ref.assign(nj, 0.0);
+  m.friction_torque.assign(nj, 0.0);
+  q_start_.resize(nj);
+  q_goal_.resize(nj);
+  for (std::size_t i = 0; i < nj; ++i) q_start_[i] = q_goal_[i] = m.q0[static_cast<std::size_t>(joint_map_[i])];
+  read_sensors();
+  {
+    const Eigen::Isometry3d imu_pose = body_poses_[static_cast<std::size_t>(m.imu_body)] * m.imu_in_body;
+    const Eigen::Vector3d p = imu_pose.translation();
+    dVector3 v;
+    dBodyGetPointVel(m.bodies[static_cast<std::size_t>(m.imu_body)], p.x(), p.y(), p.z(), v);
+    m.imu_prev_velocity = v3(v);
+  }
+}
+
+Simulation::~Simulation() {
+  if (!impl_ || !impl_->world) return;
+  dJointGroupDestroy(impl_->contact_group);
+  dSpaceDestroy(impl_->space);  // destroys the geoms it holds
+  dWorldDestroy(impl_->world);  // destroys bodies and joints
+}
+
+const Scene& Simulation::scene() const { return impl_->scene; }
+
+Eigen::Isometry3d Simulation::frame_pose(const std::string& frame) const {
+  const Frame* f = robot_.find_frame(frame);
+  if (!f) throw std::runtime_error("unknown frame '" + frame + "'");
+  return body_poses_[static_cast<std::size_t>(f->body)] * f->pose;
+}
+
+void Simulation::set_targets(const double* q_ref, double ramp_s) {
+  const std::size_t nj = joint_map_.size();
+  for (std::size_t i = 0; i < nj; ++i) {
+    // start the new ramp where the servo target is now
+    q_start_[i] = sensors_.q_ref[i];
+    q_goal_[i] = enabled_ ? q_ref[i] : q_start_[i];
+  }
+  ramp_start_ = sensors_.time;
+  ramp_duration_ = std::max(ramp_s, 0.0);
+}
+
+void Simulation::set_enabled(bool enabled) {
+  if (enabled == enabled_) return;
+  enabled_ = enabled;
+  if (!enabled_) {
+    for (std::size_t i = 0; i < joint_map_.size(); ++i) q_start_[i] = q_goal_[i] = sensors_.q[i];
+    ramp_duration_ = 0.0;
+  }
+}
+
+void Simulation::push(const Eigen::Vector3d& force, double duration_s) {
+  push_force_ = force;
+  push_until_ = sensors_.time + duration_s;
+}
+
+void Simulation::update_servos() {
+  Impl& m = *impl_;
+  const double h = config_.physics_dt;
+  const double t_next = sensors_.time + h;
+  const double s = ramp_duration_ > 0.0 ? std::clamp((t_next - ramp_start_) / ramp_duration_, 0.0, 1.0) : 1.0;
+  const bool ramping = ramp_duration_ > 0.0 && (t_next - ramp_start_) < ramp_duration_;
+  for (std::size_t i = 0; i < joint_map_.size(); ++i) {
+    const ServoParams& p = servo_[i];
+    const std::size_t ji = static_cast<std::size_t>(joint_map_[i]);
+    const double q_ref = q_start_[i] + s * (q_goal_[i] - q_start_[i]);       // target at t + h
+    const double dq_ref = ramping ? (q_goal_[i] - q_start_[i]) / ramp_duration_ : 0.0;
+    const double q = sensors_.q[i], dq = sensors_.dq[i];
+    // Implicit PD (Tan, Liu, Turk, "Stable proportional-derivative controllers", IEEE CGA 2011)
+    // with reflected rotor inertia J_a, through ODE's motor row: J v+ = v_motor - CFM * tau,
+    // i.e. tau = D (v_motor - dq+), D = 1 / CFM:
+    //   tau = kp (q_ref - q - h dq+) + kd (dq_ref - dq+) - b dq+ - J_a (dq+ - dq) / h
+    double D = h * p.kp + p.kd + p.viscous + p.rotor_inertia / h;
+    double friction = 0.0;
+    if (p.coulomb > 0.0) {
+      if (std::fabs(dq) < kCoulombVelocityBand) D += p.coulomb / kCoulombVelocityBand;  // stiction band, implicit
+      else friction = dq > 0 ? -p.coulomb : p.coulomb;                                  // sliding, explicit
+    }
+    const double v_motor = (p.kp * (q_ref - q) + p.kd * dq_ref + p.rotor_inertia / h * dq) / D;
+    dJointID j = m.joints[ji];
+    if (dJointGetType(j) == dJointTypeSlider) {
+      dJointSetSliderParam(j, dParamVel, v_motor);
+      dJointSetSliderParam(j, dParamFMax, p.torque_limit);
+      dJointSetSliderParam(j, dParamCFM, 1.0 / D);
+      if (friction != 0.0) dJointAddSliderForce(j, friction);
+    } else {
+      dJointSetHingeParam(j, dParamVel, v_motor);
+      dJointSetHingeParam(j, dParamFMax, p.torque_limit);
+      dJointSetHingeParam(j, dParamCFM, 1.0 / D);
+      if (friction != 0.0) dJointAddHingeTorque(j, friction);
+    }
+    m.friction_torque[i] = friction;
+  }
+}
+
+void Simulation::update_grasps() {
+  Impl& m = *impl_;
+  if (!m.has_scene) return;
+  for (int k = 0; k < 2; ++k) {
+    if (m.gripper[k] < 0) continue;
+    const bool closed = q_goal_[static_cast<std::size_t>(m.gripper[k])] < config_.gripper_closed_below;
+    if (closed && !m.grasp_joint[k]) {
+      const Eigen::Vector3d hand =
+          (body_poses_[static_cast<std::size_t>(m.hand_body[k])] * m.hand_in_body[k]).translation();
+      dBodyID target = nullptr;
+      if ((hand - m.scene.handle_position).norm() < config_.grasp_radius) target = m.drawer;
+      else if ((hand - m.scene.object_position).norm() < config_.grasp_radius) target = m.object;
+      if (target) {
+        m.grasp_joint[k] = dJointCreateFixed(m.world, nullptr);
+        dJointAttach(m.grasp_joint[k], m.bodies[static_cast<std::size_t>(m.hand_body[k])], target);
+        dJointSetFixed(m.grasp_joint[k]);
+      }
+    } else if (!closed && m.grasp_joint[k]) {
+      dJointDestroy(m.grasp_joint[k]);
+      m.grasp_joint[k] = nullptr;
+    }
+    sensors_.grasping[k] = m.grasp_joint[k] != nullptr;
+  }
+}
+
+bool Simulation::step() {
+  if (stopped_) return false;
+  Impl& m = *impl_;
+  update_grasps();
+  update_servos();
+  if (sensors_.time < push_until_) {
+    dBodyAddForce(m.bodies[0], push_force_.x(), push_force_.y(), push_force_.z());
+  }
+  m.contact_count = 0;
+  dSpaceCollide(m.space, impl_.get(), &near_callback);
+  if (config_.stepper == Stepper::world_step)
+    dWorldStep(m.world, config_.physics_dt);
+  else
+    dWorldQuickStep(m.world, config_.physics_dt);
+  ++steps_;
+  sensors_.time = static_cast<double>(steps_) * config_.physics_dt;
+  read_sensors();
+  dJointGroupEmpty(m.contact_group);
+  if (sensors_.fell && config_.stop_on_fall) stopped_ = true;
+  return true;
+}
+
+void Simulation::read_sensors() {
+  Impl& m = *impl_;
+  const std::size_t nb = robot_.bodies.size();
+  // link frames from the ODE bodies (ODE position = CoM)
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < nb; ++i) {
+    Eigen::Isometry3d link = Eigen::Isometry3d::Identity();
+    link.linear() = rotation_of(m.bodies[i]);
+    const Eigen::Vector3d c = v3(dBodyGetPosition(m.bodies[i]));
+    link.translation() = c - link.linear() * robot_.bodies[i].com;
+    body_poses_[i] = link;
+    com += robot_.bodies[i].mass * c;
+  }
+  sensors_.com = com / mass_;
+  sensors_.root_pose = body_poses_[0];
+
+  // joints
+  const double t_now = sensors_.time;
+  const double s = ramp_duration_ > 0.0 ? std::clamp((t_now - ramp_start_) / ramp_duration_, 0.0, 1.0) : 1.0;
+  for (std::size_t i = 0; i < joint_map_.size(); ++i) {
+    const std::size_t ji = static_cast<std::size_t>(joint_map_[i]);
+    dJointID j = m.joints[ji];
+    const Joint& rj = robot_.joints[ji];
+    sensors_.q_ref[i] = q_start_[i] + s * (q_goal_[i] - q_start_[i]);
+    if (dJointGetType(j) == dJointTypeSlider) {
+      sensors_.q[i] = m.q0[ji] + dJointGetSliderPosition(j);
+      sensors_.dq[i] = dJointGetSliderPositionRate(j);
+      const Eigen::Vector3d axis = (body_poses_[static_cast<std::size_t>(rj.parent_body)] * rj.origin).linear() * rj.axis;
+      sensors_.tau[i] = v3(m.joint_fb[ji].f1).dot(axis);
+    } else {
+      sensors_.q[i] = m.q0[ji] + dJointGetHingeAngle(j);
+      sensors_.dq[i] = dJointGetHingeAngleRate(j);
+      // servo torque on the child about the hinge axis, from the joint feedback: moment of
+      // the constraint wrench about the anchor, projected on the axis (= the motor row force)
+      dVector3 anchor, axis;
+      dJointGetHingeAnchor(j, anchor);
+      dJointGetHingeAxis(j, axis);
+      const Eigen::Vector3d c1 = v3(dBodyGetPosition(m.bodies[static_cast<std::size_t>(rj.child_body)]));
+      const Eigen::Vector3d f1 = v3(m.joint_fb[ji].f1), t1 = v3(m.joint_fb[ji].t1);
+      const Eigen::Vector3d moment = t1 - (v3(anchor) - c1).cross(f1);
+      sensors_.tau[i] = moment.dot(v3(axis));
+    }
+  }
+
+  // ground contacts: per-foot wrench about the sole frame origin, whole-robot centre of pressure
+  for (int k = 0; k < 2; ++k) {
+    sensors_.contact[k] = Wrench6{};
+    sensors_.sole_position[k] = (body_poses_[static_cast<std::size_t>(m.foot_body[k])] * m.sole_in_body[k]).translation();
+    sensors_.foot_contact[k] = false;
+  }
+  double fz_sum = 0.0, px = 0.0, py = 0.0;
+  for (int c = 0; c < m.contact_count; ++c) {
+    const ContactRecord& rec = m.contact_rec[static_cast<std::size_t>(c)];
+    if (!rec.ground || rec.robot_body < 0) continue;
+    const dJointFeedback& fb = m.contact_fb[static_cast<std::size_t>(c)];
+    const Eigen::Vector3d f = rec.robot_is_first ? v3(fb.f1) : v3(fb.f2);
+    fz_sum += f.z();
+    px += rec.point.x() * f.z();
+    py += rec.point.y() * f.z();
+    for (int k = 0; k < 2; ++k)
+      if (rec.robot_body == m.foot_body[k]) {
+        sensors_.contact[k].force += f;
+        sensors_.contact[k].torque += (rec.point - sensors_.sole_position[k]).cross(f);
+        sensors_.foot_contact[k] = true;
+      }
+  }
+  sensors_.vertical_force = fz_sum;
+  if (fz_sum > 1e-6) sensors_.cop_contact = Eigen::Vector2d(px / fz_sum, py / fz_sum);
+
+  // ankle F/T sensors from the ankle joint feedback: wrench of the foot on the shank (body2)
+  double zmp_fz = 0.0, zmp_x = 0.0, zmp_y = 0.0;
+  for (int k = 0; k < 2; ++k) {
+    const std::size_t ji = static_cast<std::size_t>(m.ft_joint[k]);
+    const Joint& rj = robot_.joints[ji];
+    const dJointFeedback& fb = m.joint_fb[ji];
+    const Eigen::Isometry3d sensor = body_poses_[static_cast<std::size_t>(m.ft_body[k])] * m.ft_in_body[k];
+    const Eigen::Vector3d ps = sensor.translation();
+    const Eigen::Vector3d c2 = v3(dBodyGetPosition(m.bodies[static_cast<std::size_t>(rj.parent_body)]));
+    const Eigen::Vector3d f = v3(fb.f2);
+    Eigen::Vector3d n = v3(fb.t2) - (ps - c2).cross(f);
+    // explicit Coulomb torque of that joint's servo acts on the shank too (dJointAddHingeTorque: -tau axis on body2)
+    for (std::size_t i = 0; i < joint_map_.size(); ++i)
+      if (static_cast<std::size_t>(joint_map_[i]) == ji && m.friction_torque[i] != 0.0) {
+        dVector3 axis;
+        dJointGetHingeAxis(m.joints[ji], axis);
+        n -= m.friction_torque[i] * v3(axis);
+      }
+    sensors_.ft[k].force = sensor.linear().transpose() * f;
+    sensors_.ft[k].torque = sensor.linear().transpose() * n;
+
+    // Measured ZMP (Kajita et al., "Introduction to humanoid robotics", Sec. 3.3, eqs. 3.26-3.30):
+    // the ground reaction on the foot from the sensor wrench, the weight of the foot below the
+    // sensor compensated statically; then the centre of pressure on z = 0, feet combined.
+    const Body& foot = robot_.bodies[static_cast<std::size_t>(m.ft_body[k])];
+    const Eigen::Vector3d weight(0, 0, -config_.gravity * foot.mass);
+    const Eigen::Vector3d foot_com = body_poses_[static_cast<std::size_t>(m.ft_body[k])] * foot.com;
+    const Eigen::Vector3d grf = f - weight;
+    const Eigen::Vector3d grm = n - (foot_com - ps).cross(weight);  // about ps
+    if (grf.z() > 1.0) {  // [N] contact threshold
+      const double x = ps.x() - (grm.y() + ps.z() * grf.x()) / grf.z();
+      const double y = ps.y() + (grm.x() - ps.z() * grf.y()) / grf.z();
+      zmp_x += x * grf.z();
+      zmp_y += y * grf.z();
+      zmp_fz += grf.z();
+    }
+  }
+  if (zmp_fz > 1.0) sensors_.zmp_measured = Eigen::Vector2d(zmp_x / zmp_fz, zmp_y / zmp_fz);
+
+  // IMU: orientation, angular velocity and specific force in the IMU frame
+  {
+    dBodyID b = m.bodies[static_cast<std::size_t>(m.imu_body)];
+    const Eigen::Isometry3d imu = body_poses_[static_cast<std::size_t>(m.imu_body)] * m.imu_in_body;
+    const Eigen::Vector3d p = imu.translation();
+    dVector3 v;
+    dBodyGetPointVel(b, p.x(), p.y(), p.z(), v);
+    const Eigen::Vector3d vel = v3(v);
+    const Eigen::Vector3d acc = steps_ > 0 ? ((vel - m.imu_prev_velocity) / config_.physics_dt).eval() : Eigen::Vector3d::Zero().eval();
+    m.imu_prev_velocity = vel;
+    sensors_.imu_orientation = Eigen::Quaterniond(imu.linear());
+    sensors_.imu_angular_velocity = imu.linear().transpose() * v3(dBodyGetAngularVel(b));
+    sensors_.imu_linear_acceleration = imu.linear().transpose() * (acc + Eigen::Vector3d(0, 0, config_.gravity));
+  }
+
+  // scene state
+  if (m.has_scene) {
+    m.scene.drawer_opening = -dJointGetSliderPosition(m.slide);
+    const Eigen::Vector3d dp = v3(dBodyGetPosition(m.drawer));
+    m.scene.handle_position = dp + rotation_of(m.drawer) * m.handle_in_drawer;
+    m.scene.object_position = v3(dBodyGetPosition(m.object));
+  }
+
+  // fall detection
+  sensors_.waist_height = body_poses_[0].translation().z();
+  sensors_.trunk_tilt = std::acos(std::clamp(body_poses_[0].linear()(2, 2), -1.0, 1.0));
+  if (sensors_.waist_height < config_.fall.min_waist_height || sensors_.trunk_tilt > config_.fall.max_trunk_tilt)
+    sensors_.fell = true;
+}
+
+}  // namespace walkreach::sim
