@@ -1,0 +1,2 @@
+# Dense QP solver: KKT conditions checked by independent code.
+walkreach_test(dense_qp_test unit SOURCES dense_qp_test.cpp LIBS wr_qp)
