@@ -1,2 +1,3 @@
-add_executable(walkreach-controller main.cpp)
-target_link_libraries(walkreach-controller PRIVATE wr_control wr_tables wr_hal_mock walkreach_firmware_flags)
+add_executable(walkreach-controller main.cpp can_runtime.cpp)
+target_link_libraries(walkreach-controller PRIVATE wr_control wr_tables wr_canopen wr_hal_mock wr_hal_socketcan
+                      walkreach_firmware_flags)

@@ -2,6 +2,9 @@
 // against a HAL backend chosen at start-up and prints tick timing when it ends.
 //
 //   walkreach-controller [--hal mock] [--seconds S] [--lockstep]
+//   walkreach-controller --hal socketcan [--buses IF0,IF1,IF2,IF3] [--node-bus IF]
+//                        [--state-dir DIR] [--public-key HEX|FILE] [--model-hash HEX] [--seconds S]
+//                        [--rt-priority P]
 //
 // Thin by design (STYLE.md "Thin app around pure libraries"): argument parsing, backend
 // selection, the loop, timing. Everything else is in the firmware libraries.
@@ -10,6 +13,7 @@
 #include <cstring>
 #include <ctime>
 
+#include "firmware/app/can_runtime.hpp"
 #include "firmware/common/latency_histogram.hpp"
 #include "firmware/control/controller.hpp"
 #include "firmware/control/hrp2_postures.hpp"
@@ -34,7 +38,11 @@ struct Options {
 };
 
 int usage() {
-  std::fprintf(stderr, "usage: walkreach-controller [--hal mock] [--seconds S] [--lockstep]\n");
+  std::fprintf(stderr,
+               "usage: walkreach-controller [--hal mock] [--seconds S] [--lockstep]\n"
+               "       walkreach-controller --hal socketcan [--buses IF0,IF1,IF2,IF3] [--node-bus IF]\n"
+               "                            [--state-dir DIR] [--public-key HEX|FILE] [--model-hash HEX] [--seconds S]\n"
+               "                            [--rt-priority P]\n");
   return 2;
 }
 
@@ -45,21 +53,42 @@ LatencyHistogram g_period;
 
 int main(int argc, char** argv) {
   Options options;
+  app::CanRuntimeOptions can;
+  bool seconds_given = false;
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--hal") == 0 && i + 1 < argc) {
+    if (std::strcmp(argv[i], "--buses") == 0 && i + 1 < argc) {
+      can.buses = argv[++i];
+    } else if (std::strcmp(argv[i], "--rt-priority") == 0 && i + 1 < argc) {
+      can.rt_priority = std::atoi(argv[++i]);
+    } else if (std::strcmp(argv[i], "--node-bus") == 0 && i + 1 < argc) {
+      can.node_bus = argv[++i];
+    } else if (std::strcmp(argv[i], "--state-dir") == 0 && i + 1 < argc) {
+      can.state_dir = argv[++i];
+    } else if (std::strcmp(argv[i], "--public-key") == 0 && i + 1 < argc) {
+      can.public_key = argv[++i];
+    } else if (std::strcmp(argv[i], "--model-hash") == 0 && i + 1 < argc) {
+      char* end = nullptr;
+      can.model_hash = std::strtoull(argv[++i], &end, 16);
+      if (end == nullptr || *end != '\0') return usage();
+    } else if (std::strcmp(argv[i], "--hal") == 0 && i + 1 < argc) {
       options.hal = argv[++i];
     } else if (std::strcmp(argv[i], "--seconds") == 0 && i + 1 < argc) {
       char* end = nullptr;
       options.seconds = std::strtod(argv[++i], &end);
       if (end == nullptr || *end != '\0' || !(options.seconds > 0.0) || options.seconds > 86400.0) return usage();
+      seconds_given = true;
     } else if (std::strcmp(argv[i], "--lockstep") == 0) {
       options.lockstep = true;
     } else {
       return usage();
     }
   }
+  if (std::strcmp(options.hal, "socketcan") == 0) {
+    can.seconds = seconds_given ? options.seconds : 0.0;  // socketcan: runs until SIGTERM by default
+    return app::run_can(can);
+  }
   if (std::strcmp(options.hal, "mock") != 0) {
-    std::fprintf(stderr, "walkreach-controller: unknown HAL backend '%s' (available: mock)\n", options.hal);
+    std::fprintf(stderr, "walkreach-controller: unknown HAL backend '%s' (available: mock, socketcan)\n", options.hal);
     return 2;
   }
 

@@ -8,7 +8,14 @@
 
 #include <cstdint>
 
+#include "firmware/canopen/can_frame.hpp"
+
 namespace walkreach::canopen {
+
+// Exact length on the wire of one classic base-format data frame, stuff bits counted on
+// the real bit stream (SOF .. CRC-15), plus CRC delimiter, ACK, EOF and the 3-bit
+// interframe space. Used to turn frames counted on vcan into a measured bus load.
+std::uint32_t exact_frame_bits(const CanFrame& frame);
 
 constexpr std::uint32_t worst_case_frame_bits(std::uint32_t data_bytes) {
   return 8u * data_bytes + 47u + (34u + 8u * data_bytes - 1u) / 4u;

@@ -1,0 +1,238 @@
+#include "firmware/app/can_runtime.hpp"
+
+#include <sched.h>
+#include <signal.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "firmware/app/postures.hpp"
+#include "firmware/canopen/bus_load.hpp"
+#include "firmware/canopen/cob_id.hpp"
+#include "firmware/canopen/controller_node.hpp"
+#include "firmware/common/latency_histogram.hpp"
+#include "firmware/control/controller.hpp"
+#include "firmware/control/hrp2_postures.hpp"
+#include "hal/socketcan/can_socket.hpp"
+#include "hal/socketcan/socketcan_hal.hpp"
+
+namespace walkreach::app {
+namespace {
+
+using canopen::CanFrame;
+
+volatile sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+double monotonic_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+}
+
+static_assert(static_cast<int>(canopen::RejectReason::stale_sequence) ==
+                  static_cast<int>(control::GoalVerdict::stale_sequence),
+              "REJECT reasons 0..15 are the GoalVerdict values");
+
+LatencyHistogram g_period;   // [us] wake-to-wake
+LatencyHistogram g_compute;  // [us] wake to end of tick work
+LatencyHistogram g_wake;     // [us] wake latency after the deadline is not visible here; period suffices
+
+hal::SocketCanConfig g_config;
+char g_bus_list[256];
+
+int split(char* list, const char** names, int max) {
+  int n = 0;
+  for (char* tok = std::strtok(list, ","); tok != nullptr && n < max; tok = std::strtok(nullptr, ",")) names[n++] = tok;
+  return n;
+}
+
+}  // namespace
+
+int run_can(const CanRuntimeOptions& options) {
+  std::snprintf(g_bus_list, sizeof g_bus_list, "%s", options.buses);
+  hal::hrp2_default_bus_map(g_config);
+  g_config.bus_count = split(g_bus_list, g_config.bus_names, hal::kMaxCanBuses);
+  if (g_config.bus_count < 1) {
+    std::fprintf(stderr, "walkreach-controller: --buses needs at least one interface\n");
+    return 2;
+  }
+  for (int j = 0; j < g_config.joint_count; ++j) g_config.joint_bus[j] %= static_cast<std::uint8_t>(g_config.bus_count);
+  static hal::SocketCanHal backend(g_config);
+
+  static hal::CanSocket node_bus;
+  if (!node_bus.open(options.node_bus)) {
+    std::fprintf(stderr, "walkreach-controller: cannot open node bus %s\n", options.node_bus);
+    return 1;
+  }
+
+  static control::ControllerConfig config;
+  config.joint_count = backend.joint_count();
+  for (int i = 0; i < config.joint_count; ++i) config.velocity_limit[i] = 1.0;  // [rad/s] conservative
+  static control::Controller controller;
+  if (controller.configure(config) != Status::ok) return 1;
+
+  signal(SIGINT, on_signal);
+  signal(SIGTERM, on_signal);
+  if (options.rt_priority > 0) {
+    // Real-time tick loop: fixed priority, memory locked (no page faults in the loop).
+    sched_param p{};
+    p.sched_priority = options.rt_priority;
+    if (sched_setscheduler(0, SCHED_FIFO, &p) != 0 || mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+      std::fprintf(stderr, "walkreach-controller: warning: no real-time priority (needs root or CAP_SYS_NICE)\n");
+  }
+
+  hal::HalStatus hs = backend.configure();
+  if (hs != hal::HalStatus::ok) {
+    std::fprintf(stderr, "walkreach-controller: configure failed: %s: %s\n", hal::name(hs), backend.last_error());
+    return 1;
+  }
+  static hal::SensorFrame sensors;
+  static hal::JointCommand command;
+  std::uint64_t now_us = 0;
+  backend.wait_next_tick(now_us);
+  backend.read(now_us, capacity::kControlPeriodUs, sensors);
+  hs = backend.activate();
+  if (hs != hal::HalStatus::ok || controller.start(sensors) != Status::ok) {
+    std::fprintf(stderr, "walkreach-controller: could not activate: %s: %s\n", hal::name(hs), backend.last_error());
+    return 1;
+  }
+  std::printf("walkreach-controller: backend socketcan, %d drives on %d buses (%s), node bus %s\n",
+              backend.joint_count(), g_config.bus_count, options.buses, options.node_bus);
+  std::fflush(stdout);
+
+  static canopen::ControllerNode node;
+  node.configure(canopen::ControllerNodeConfig{}, now_us);
+  canopen::RobotFault fault = canopen::RobotFault::none;
+  std::uint8_t fault_node = 0;
+  canopen::FlashReport flash{};
+  std::uint64_t node_tx_dropped = 0;
+
+  const std::uint64_t ticks =
+      options.seconds > 0.0 ? static_cast<std::uint64_t>(options.seconds * 1e6 / capacity::kControlPeriodUs) : ~0ull;
+  double last_wake = monotonic_us();
+  const double started = last_wake;
+  std::uint32_t hal_errors = 0;
+  std::uint32_t last_period_us = 0;
+  std::uint64_t k = 0;
+  for (; k < ticks && !g_stop; ++k) {
+    const std::uint64_t previous_us = now_us;
+    backend.wait_next_tick(now_us);
+    const double wake = monotonic_us();
+    if (k > 0) {
+      g_period.add(wake - last_wake);
+      last_period_us = static_cast<std::uint32_t>(wake - last_wake);
+    }
+    last_wake = wake;
+    const auto dt_us = static_cast<std::uint32_t>(now_us - previous_us);
+    hs = backend.read(now_us, dt_us, sensors);
+    if (hs == hal::HalStatus::device_fault && fault == canopen::RobotFault::none) {
+      fault = backend.fault();
+      fault_node = backend.fault_node();
+      controller.stop();  // controlled stop of the whole robot: every joint holds
+      node.status_event();
+      std::printf("controlled stop at tick %llu: %s, node %u\n", static_cast<unsigned long long>(k),
+                  canopen::name(fault), fault_node);
+      std::fflush(stdout);
+    } else if (hs != hal::HalStatus::ok && hs != hal::HalStatus::device_fault) {
+      ++hal_errors;
+    }
+
+    // The node bus: bounded work per tick; a flood waits in the socket queue.
+    CanFrame frame;
+    for (int n = 0; n < 64 && node_bus.receive(frame); ++n) {
+      const canopen::NodeAction action = node.on_frame(frame, now_us);
+      using Kind = canopen::NodeAction::Kind;
+      if (action.kind == Kind::goal) {
+        const control::GoalVerdict verdict = controller.submit_goal(action.goal);
+        node.report_verdict(static_cast<canopen::RejectReason>(verdict), frame, action.goal.sequence);
+        if (verdict == control::GoalVerdict::accepted)
+          std::printf("goal %u accepted: distance %.3f m, lateral %.3f m, depth %.3f m\n", action.goal.sequence,
+                      action.goal.drawer_distance_m, action.goal.lateral_offset_m, action.goal.object_depth_m);
+      } else if (action.kind == Kind::command) {
+        canopen::RejectReason verdict = canopen::RejectReason::accepted;
+        if (action.command == canopen::NodeCommand::posture) {
+          if (action.argument >= canopen::kPostureCount) {
+            verdict = canopen::RejectReason::bad_argument;
+          } else {
+            double q[control::kHrp2JointCount];
+            posture_targets(static_cast<canopen::PostureId>(action.argument), q);
+            if (controller.request_posture(q, 2.0) != Status::ok) verdict = canopen::RejectReason::not_ready;
+            else
+              std::printf("posture %s started\n", canopen::name(static_cast<canopen::PostureId>(action.argument)));
+          }
+        } else if (action.command == canopen::NodeCommand::stop) {
+          controller.stop();
+          if (fault == canopen::RobotFault::none) fault = canopen::RobotFault::stop_commanded;
+        } else if (action.command == canopen::NodeCommand::resume) {
+          if (backend.clear_fault() == hal::HalStatus::ok && controller.start(sensors) == Status::ok) {
+            fault = canopen::RobotFault::none;
+            fault_node = 0;
+          } else {
+            verdict = canopen::RejectReason::not_ready;
+          }
+        }
+        node.report_verdict(verdict, frame, 0xFFFF);
+      }
+    }
+
+    controller.tick(sensors, now_us, dt_us, command);
+    if (backend.write(now_us, dt_us, command) != hal::HalStatus::ok) ++hal_errors;
+
+    const control::ControllerTelemetry& t = controller.telemetry();
+    canopen::NodeStatus status;
+    status.state = static_cast<std::uint8_t>(t.state);
+    status.fault = fault;
+    status.fault_node = fault_node;
+    status.goal_sequence = t.goal.sequence;
+    status.flags = static_cast<std::uint8_t>((t.has_goal ? canopen::kFlagHasGoal : 0) |
+                                             (t.state == control::ControllerState::moving ? canopen::kFlagPostureMoving : 0));
+    canopen::NodeTelemetry telemetry;
+    telemetry.tick_period_us = static_cast<std::uint16_t>(last_period_us > 65535 ? 65535 : last_period_us);
+    telemetry.late_ticks = static_cast<std::uint16_t>(backend.late_ticks() > 65535 ? 65535 : backend.late_ticks());
+    CanFrame out[6];
+    const int n_out = node.process(now_us, status, telemetry, flash, out, 6);
+    for (int i = 0; i < n_out; ++i)
+      if (!node_bus.send(out[i])) ++node_tx_dropped;
+    g_compute.add(monotonic_us() - wake);
+  }
+  const double elapsed_s = (monotonic_us() - started) * 1e-6;
+  backend.deactivate();
+
+  const control::ControllerTelemetry& t = controller.telemetry();
+  std::printf("state %s after %u ticks, HAL errors %u, late ticks (>1 ms) %u, missed deadlines %u\n",
+              control::name(t.state), t.tick, hal_errors, backend.late_ticks(), backend.missed_deadlines());
+  std::printf("tick compute [us]: median %.0f  p99 %.0f  max %.1f\n", g_compute.percentile(0.5),
+              g_compute.percentile(0.99), g_compute.max());
+  std::printf("tick period  [us]: median %.0f  p99 %.0f  p999 %.0f  max %.1f  over 6 ms %llu of %llu  (target %u)\n",
+              g_period.percentile(0.5), g_period.percentile(0.99), g_period.percentile(0.999), g_period.max(),
+              static_cast<unsigned long long>(g_period.count_above(6000.0)),
+              static_cast<unsigned long long>(g_period.count()), capacity::kControlPeriodUs);
+  std::printf("node bus: %u frames received, %u rejected, %u goals accepted, %llu tx dropped\n",
+              node.frames_received(), node.rejects(), node.goals_accepted(),
+              static_cast<unsigned long long>(node_tx_dropped + node_bus.tx_dropped()));
+  backend.shutdown();
+  for (int b = 0; b < g_config.bus_count; ++b) {
+    const hal::BusCounters c = backend.bus_counters(b);
+    int drives = 0;
+    for (int j = 0; j < g_config.joint_count; ++j) drives += g_config.joint_bus[j] == b;
+    canopen::BusTraffic traffic;
+    traffic.drives = static_cast<std::uint32_t>(drives);
+    std::printf("bus %s: %d drives, tx %llu rx %llu frames, tx dropped %llu, rx overflow %u, "
+                "measured load %.1f %%, worst-case computed %.1f %%\n",
+                g_config.bus_names[b], drives, static_cast<unsigned long long>(c.tx_frames),
+                static_cast<unsigned long long>(c.rx_frames), static_cast<unsigned long long>(c.tx_dropped),
+                c.rx_overflow, 100.0 * static_cast<double>(c.tx_bits + c.rx_bits) / (elapsed_s * 1e6),
+                100.0 * canopen::worst_case_load(traffic));
+  }
+  std::printf("sync %llu, rpdo sent %llu, tpdo received %llu\n", static_cast<unsigned long long>(backend.sync_count()),
+              static_cast<unsigned long long>(backend.rpdo_sent_total()),
+              static_cast<unsigned long long>(backend.tpdo_received_total()));
+  std::fflush(stdout);
+  return hal_errors == 0 ? 0 : 1;
+}
+
+}  // namespace walkreach::app

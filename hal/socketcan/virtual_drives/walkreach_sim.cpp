@@ -1,0 +1,402 @@
+// walkreach-sim: the simulated HRP-2 as 30 virtual CiA 402 drives on vcan, one process for
+// every bus (docs/can.md "Virtual drives"). Each drive is a CANopen slave: NMT, boot-up and
+// heartbeat producer, expedited SDO server (0x6060, 0x1017), RPDO1 in / TPDO1 out on SYNC,
+// the CiA 402 device state machine (firmware/canopen/cia402.hpp), EMCY on a fault. The
+// joints are first-order, velocity-limited position servos (the same model as hal/mock):
+// the ODE simulator is not used yet (docs/can.md says why).
+//
+//   walkreach-sim [--buses vcan0,vcan1,vcan2,vcan3] [--initial half-sitting|zero]
+//                 [--seconds S] [--silence-node N --at S] [--fault-node N --at S]
+//                 [--report FILE]
+// Exits on SIGINT/SIGTERM or after --seconds, writing the report (JSON: per-bus frame
+// counts and measured load, frames missing, final joint positions).
+#include <poll.h>
+#include <signal.h>
+#include <time.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "firmware/canopen/bus_load.hpp"
+#include "firmware/canopen/cia402.hpp"
+#include "firmware/canopen/cob_id.hpp"
+#include "firmware/canopen/drive_pdo.hpp"
+#include "firmware/canopen/nmt.hpp"
+#include "firmware/control/hrp2_postures.hpp"
+#include "hal/socketcan/can_socket.hpp"
+#include "hal/socketcan/socketcan_hal.hpp"
+
+namespace {
+
+using namespace walkreach;
+using canopen::CanFrame;
+using canopen::Cia402State;
+using canopen::NmtState;
+
+volatile sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+std::uint64_t now_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000ull + static_cast<std::uint64_t>(ts.tv_nsec) / 1000ull;
+}
+
+const char* const kJointNames[30] = {
+    "RLEG_JOINT0", "RLEG_JOINT1", "RLEG_JOINT2", "RLEG_JOINT3", "RLEG_JOINT4", "RLEG_JOINT5",
+    "LLEG_JOINT0", "LLEG_JOINT1", "LLEG_JOINT2", "LLEG_JOINT3", "LLEG_JOINT4", "LLEG_JOINT5",
+    "CHEST_JOINT0", "CHEST_JOINT1", "HEAD_JOINT0", "HEAD_JOINT1",
+    "RARM_JOINT0", "RARM_JOINT1", "RARM_JOINT2", "RARM_JOINT3", "RARM_JOINT4", "RARM_JOINT5", "RARM_JOINT6",
+    "LARM_JOINT0", "LARM_JOINT1", "LARM_JOINT2", "LARM_JOINT3", "LARM_JOINT4", "LARM_JOINT5", "LARM_JOINT6"};
+
+struct VirtualDrive {
+  int bus = 0;
+  std::uint8_t node = 0;
+  NmtState nmt = NmtState::pre_operational;
+  Cia402State state = Cia402State::not_ready_to_switch_on;
+  std::uint16_t controlword = 0;
+  std::uint16_t previous_controlword = 0;
+  std::int8_t mode = 0;              // 0x6060; the drives power up in no mode
+  std::uint16_t heartbeat_ms = 100;  // 0x1017
+  std::uint64_t next_heartbeat_us = 0;
+  std::int32_t rpdo_target = 0;      // [inc] last RPDO1
+  bool rpdo_since_sync = false;
+  double q = 0.0, dq = 0.0, q_ref = 0.0, tau = 0.0;
+  std::uint64_t last_sync_us = 0;
+  bool silent = false;
+  bool fault_pending = false;
+  std::uint64_t rpdo_received = 0, tpdo_sent = 0, syncs_without_rpdo = 0;
+  std::uint32_t transitions = 0;  // bit n: transition n taken at least once
+};
+
+struct Bus {
+  hal::CanSocket socket;
+  std::uint64_t rx_frames = 0, tx_frames = 0, bits = 0, syncs = 0;
+  std::uint64_t first_sync_us = 0, last_sync_us = 0, bits_at_first_sync = 0;
+  std::uint64_t worst_bits = 0;
+};
+
+constexpr int kJoints = 30;
+constexpr double kServoTimeConstant = 0.02;  // [s]
+constexpr double kVelocityLimit = 3.0;       // [rad/s]
+constexpr double kStiffness = 300.0;         // [N m/rad] torque estimate
+constexpr double kRatedTorque = 300.0;       // [N m] 0x6076
+
+VirtualDrive g_drives[kJoints];
+Bus g_buses[4];
+int g_bus_count = 4;
+
+CanFrame g_queue[4][hal::CanSocket::kBatch];
+int g_queued[4] = {};
+
+// Frames are queued per bus and sent with one sendmmsg (flush_all): under UML and qemu a
+// system call costs tens of microseconds.
+void flush_all() {
+  for (int b = 0; b < g_bus_count; ++b) {
+    if (g_queued[b] == 0) continue;
+    const int sent = g_buses[b].socket.send_batch(g_queue[b], g_queued[b]);
+    for (int i = 0; i < sent; ++i) {
+      ++g_buses[b].tx_frames;
+      g_buses[b].bits += canopen::exact_frame_bits(g_queue[b][i]);
+      g_buses[b].worst_bits += canopen::worst_case_frame_bits(g_queue[b][i].dlc);
+    }
+    g_queued[b] = 0;
+  }
+}
+
+void send(int b, const CanFrame& f) {
+  if (g_queued[b] == hal::CanSocket::kBatch) flush_all();
+  g_queue[b][g_queued[b]++] = f;
+}
+
+void boot(VirtualDrive& d) {
+  d.nmt = NmtState::pre_operational;
+  send(d.bus, canopen::encode_heartbeat(d.node, NmtState::boot_up));
+  d.next_heartbeat_us = now_us() + d.heartbeat_ms * 1000ull;
+}
+
+void sdo_reply(VirtualDrive& d, std::uint8_t cmd, std::uint16_t index, std::uint8_t sub, std::uint32_t value) {
+  CanFrame f;
+  f.id = canopen::kSdoTxBase + d.node;
+  f.dlc = 8;
+  f.data[0] = cmd;
+  canopen::put_u16(f.data + 1, index);
+  f.data[3] = sub;
+  canopen::put_u32(f.data + 4, value);
+  send(d.bus, f);
+}
+
+void on_sdo(VirtualDrive& d, const CanFrame& f) {
+  if (f.dlc != 8) return;
+  const std::uint8_t cmd = f.data[0];
+  const std::uint16_t index = canopen::get_u16(f.data + 1);
+  const std::uint8_t sub = f.data[3];
+  if ((cmd & 0xE3) != 0x23) return sdo_reply(d, 0x80, index, sub, 0x05040001);  // only expedited download
+  const std::uint32_t value = canopen::get_u32(f.data + 4);
+  if (index == canopen::x6060_modes_of_operation && sub == 0) {
+    if (static_cast<std::int8_t>(value) != canopen::kModeCyclicSynchronousPosition)
+      return sdo_reply(d, 0x80, index, sub, 0x06090030);  // value range exceeded: CSP only
+    d.mode = static_cast<std::int8_t>(value);
+    return sdo_reply(d, 0x60, index, sub, 0);
+  }
+  if (index == 0x1017 && sub == 0) {
+    d.heartbeat_ms = static_cast<std::uint16_t>(value);
+    return sdo_reply(d, 0x60, index, sub, 0);
+  }
+  sdo_reply(d, 0x80, index, sub, 0x06020000);  // object does not exist
+}
+
+void on_sync(int b, std::uint64_t t) {
+  Bus& bus = g_buses[b];
+  if (bus.syncs == 0) {
+    bus.first_sync_us = t;
+    bus.bits_at_first_sync = bus.bits;
+  }
+  ++bus.syncs;
+  bus.last_sync_us = t;
+  for (VirtualDrive& d : g_drives) {
+    if (d.bus != b || d.silent || d.nmt != NmtState::operational) continue;
+    // CiA 402 on SYNC: the controlword and target of the last RPDO1 take effect.
+    std::uint8_t transition = 0;
+    d.state = canopen::device_step(d.state, d.controlword, d.previous_controlword, d.fault_pending, transition);
+    if (d.state == Cia402State::fault_reaction_active)  // 13 -> 14 completes at once here
+      d.state = canopen::device_step(d.state, d.controlword, d.previous_controlword, false, transition);
+    if (transition) d.transitions |= 1u << transition;
+    if (d.fault_pending) {
+      canopen::Emergency e;
+      e.node_id = d.node;
+      e.error_code = 0x8611;  // following error
+      e.error_register = 0x81;
+      send(d.bus, canopen::encode_emcy(e));
+      d.fault_pending = false;
+    }
+    d.previous_controlword = d.controlword;
+    if (!d.rpdo_since_sync) ++d.syncs_without_rpdo;
+    d.rpdo_since_sync = false;
+    double dt = d.last_sync_us ? static_cast<double>(t - d.last_sync_us) * 1e-6 : 0.0;
+    if (dt > 0.05) dt = 0.05;
+    d.last_sync_us = t;
+    if (d.state == Cia402State::operation_enabled && d.mode == canopen::kModeCyclicSynchronousPosition) {
+      d.q_ref = canopen::counts_to_radians(d.rpdo_target);
+    } else {
+      d.q_ref = d.q;  // no power / no CSP: hold (brakes)
+    }
+    if (dt > 0.0) {
+      double step = (1.0 - std::exp(-dt / kServoTimeConstant)) * (d.q_ref - d.q);
+      const double max_step = kVelocityLimit * dt;
+      if (step > max_step) step = max_step;
+      if (step < -max_step) step = -max_step;
+      d.q += step;
+      d.dq = step / dt;
+    }
+    d.tau = kStiffness * (d.q_ref - d.q);
+    canopen::DriveFeedback fb;
+    fb.x6041_statusword = canopen::encode_statusword(d.state);
+    canopen::radians_to_counts(d.q, fb.x6064_position_actual);
+    double permille = std::round(d.tau / kRatedTorque * 1000.0);
+    if (permille > 32767) permille = 32767;
+    if (permille < -32767) permille = -32767;
+    fb.x6077_torque_actual = static_cast<std::int16_t>(permille);
+    send(d.bus, canopen::encode_tpdo1(d.node, fb));
+    ++d.tpdo_sent;
+  }
+}
+
+VirtualDrive* drive_for(int b, std::uint8_t node) {
+  for (VirtualDrive& d : g_drives)
+    if (d.bus == b && d.node == node) return &d;
+  return nullptr;
+}
+
+void on_frame(int b, const CanFrame& f, std::uint64_t t) {
+  ++g_buses[b].rx_frames;
+  g_buses[b].bits += canopen::exact_frame_bits(f);
+  g_buses[b].worst_bits += canopen::worst_case_frame_bits(f.dlc);
+  if (f.extended || f.remote) return;
+  if (f.id == canopen::kSyncId && f.dlc == 0) return on_sync(b, t);
+  canopen::NmtCommand command;
+  std::uint8_t node = 0;
+  if (canopen::decode_nmt(f, command, node) == canopen::FrameStatus::ok) {
+    for (VirtualDrive& d : g_drives) {
+      if (d.bus != b || d.silent || (node != 0 && node != d.node)) continue;
+      switch (command) {
+        case canopen::NmtCommand::start: d.nmt = NmtState::operational; break;
+        case canopen::NmtCommand::stop: d.nmt = NmtState::stopped; break;
+        case canopen::NmtCommand::enter_pre_operational: d.nmt = NmtState::pre_operational; break;
+        case canopen::NmtCommand::reset_node:
+          d.state = Cia402State::not_ready_to_switch_on;
+          d.mode = 0;
+          boot(d);
+          break;
+        case canopen::NmtCommand::reset_communication: boot(d); break;
+      }
+    }
+    return;
+  }
+  canopen::DriveCommand c;
+  if (canopen::decode_rpdo1(f, node, c) == canopen::FrameStatus::ok) {
+    VirtualDrive* d = drive_for(b, node);
+    if (d == nullptr || d->silent || d->nmt != NmtState::operational) return;
+    d->controlword = c.x6040_controlword;
+    d->rpdo_target = c.x607a_target_position;
+    d->rpdo_since_sync = true;
+    ++d->rpdo_received;
+    return;
+  }
+  if ((f.id & 0x780u) == canopen::kSdoRxBase) {
+    VirtualDrive* d = drive_for(b, static_cast<std::uint8_t>(f.id - canopen::kSdoRxBase));
+    if (d != nullptr && !d->silent && d->nmt != NmtState::stopped) on_sdo(*d, f);
+  }
+}
+
+int split_buses(char* list, const char** names) {
+  int n = 0;
+  for (char* tok = std::strtok(list, ","); tok != nullptr && n < 4; tok = std::strtok(nullptr, ",")) names[n++] = tok;
+  return n;
+}
+
+void write_report(const char* path, std::uint64_t started_us) {
+  FILE* out = path ? std::fopen(path, "w") : stdout;
+  if (out == nullptr) return;
+  const double seconds = static_cast<double>(now_us() - started_us) * 1e-6;
+  std::fprintf(out, "{\n  \"seconds\": %.3f,\n  \"buses\": [\n", seconds);
+  for (int b = 0; b < g_bus_count; ++b) {
+    const Bus& bus = g_buses[b];
+    const double window = static_cast<double>(bus.last_sync_us - bus.first_sync_us) * 1e-6;
+    // Measured load over the SYNC window: exact stuffed bits of every frame seen or sent.
+    const double load = window > 0.1 ? static_cast<double>(bus.bits - bus.bits_at_first_sync) / (window * 1e6) : 0.0;
+    int drives = 0;
+    for (const VirtualDrive& d : g_drives) drives += d.bus == b;
+    std::fprintf(out,
+                 "    {\"name\": \"%s\", \"drives\": %d, \"rx_frames\": %llu, \"tx_frames\": %llu, \"syncs\": %llu, "
+                 "\"sync_rate_hz\": %.2f, \"measured_load\": %.4f, \"rx_overflow\": %u}%s\n",
+                 bus.socket.name(), drives, static_cast<unsigned long long>(bus.rx_frames),
+                 static_cast<unsigned long long>(bus.tx_frames), static_cast<unsigned long long>(bus.syncs),
+                 window > 0 ? static_cast<double>(bus.syncs - 1) / window : 0.0, load, bus.socket.rx_overflow(),
+                 b + 1 < g_bus_count ? "," : "");
+  }
+  std::uint64_t rpdo = 0, tpdo = 0, missing = 0;
+  for (const VirtualDrive& d : g_drives) rpdo += d.rpdo_received, tpdo += d.tpdo_sent, missing += d.syncs_without_rpdo;
+  std::fprintf(out, "  ],\n  \"rpdo_received\": %llu,\n  \"tpdo_sent\": %llu,\n  \"syncs_without_rpdo\": %llu,\n",
+               static_cast<unsigned long long>(rpdo), static_cast<unsigned long long>(tpdo),
+               static_cast<unsigned long long>(missing));
+  std::fprintf(out, "  \"joints\": [\n");
+  for (int j = 0; j < kJoints; ++j) {
+    const VirtualDrive& d = g_drives[j];
+    std::fprintf(out,
+                 "    {\"name\": \"%s\", \"node\": %d, \"bus\": %d, \"q\": %.6f, \"state\": \"%s\", \"mode\": %d, "
+                 "\"transitions\": %u}%s\n",
+                 kJointNames[j], d.node, d.bus, d.q, canopen::name(d.state), d.mode, d.transitions,
+                 j + 1 < kJoints ? "," : "");
+  }
+  std::fprintf(out, "  ]\n}\n");
+  if (out != stdout) std::fclose(out);
+}
+
+int usage() {
+  std::fprintf(stderr,
+               "usage: walkreach-sim [--buses IF0,IF1,IF2,IF3] [--initial half-sitting|zero] [--seconds S]\n"
+               "                     [--silence-node N --at S] [--fault-node N --at S] [--report FILE]\n");
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  static char bus_list[256] = "vcan0,vcan1,vcan2,vcan3";
+  const char* names[4] = {};
+  const char* report = nullptr;
+  bool zero = false;
+  double seconds = 0.0;
+  int silence_node = 0, fault_node = 0;
+  double silence_at = 0.0, fault_at = 0.0;
+  for (int i = 1; i < argc; ++i) {
+    const bool has = i + 1 < argc;
+    if (!std::strcmp(argv[i], "--buses") && has) std::snprintf(bus_list, sizeof bus_list, "%s", argv[++i]);
+    else if (!std::strcmp(argv[i], "--initial") && has) zero = !std::strcmp(argv[++i], "zero");
+    else if (!std::strcmp(argv[i], "--seconds") && has) seconds = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--report") && has) report = argv[++i];
+    else if (!std::strcmp(argv[i], "--silence-node") && i + 3 < argc && !std::strcmp(argv[i + 2], "--at"))
+      silence_node = std::atoi(argv[i + 1]), silence_at = std::atof(argv[i + 3]), i += 3;
+    else if (!std::strcmp(argv[i], "--fault-node") && i + 3 < argc && !std::strcmp(argv[i + 2], "--at"))
+      fault_node = std::atoi(argv[i + 1]), fault_at = std::atof(argv[i + 3]), i += 3;
+    else return usage();
+  }
+  g_bus_count = split_buses(bus_list, names);
+  if (g_bus_count < 1) return usage();
+
+  static hal::SocketCanConfig map;
+  hal::hrp2_default_bus_map(map);
+  for (int j = 0; j < kJoints; ++j) {
+    VirtualDrive& d = g_drives[j];
+    d.bus = map.joint_bus[j] % g_bus_count;
+    d.node = map.joint_node[j];
+    d.q = zero ? 0.0 : control::kHrp2HalfSitting[j];
+    d.q_ref = d.q;
+  }
+  const hal::CanFilter filters[] = {
+      {canopen::kNmtId, 0x7FF}, {canopen::kSyncId, 0x7FF}, {canopen::kRpdo1Base, 0x780}, {canopen::kSdoRxBase, 0x780}};
+  for (int b = 0; b < g_bus_count; ++b) {
+    if (!g_buses[b].socket.open(names[b], filters, 4)) {
+      std::fprintf(stderr, "walkreach-sim: cannot open %s: %s\n", names[b], std::strerror(errno));
+      return 1;
+    }
+  }
+  signal(SIGINT, on_signal);
+  signal(SIGTERM, on_signal);
+  const std::uint64_t started = now_us();
+  for (VirtualDrive& d : g_drives) boot(d);  // power-on: boot-up message, pre-operational
+  for (VirtualDrive& d : g_drives) {
+    std::uint8_t transition = 0;
+    d.state = canopen::device_step(d.state, 0, 0, false, transition);  // 1: initialisation done
+  }
+  std::fprintf(stderr, "walkreach-sim: %d virtual CiA 402 drives on %d buses (%s), servo model\n", kJoints,
+               g_bus_count, bus_list);
+
+  pollfd fds[4];
+  for (int b = 0; b < g_bus_count; ++b) fds[b] = pollfd{g_buses[b].socket.fd(), POLLIN, 0};
+  while (!g_stop) {
+    const std::uint64_t t = now_us();
+    const double elapsed = static_cast<double>(t - started) * 1e-6;
+    if (seconds > 0.0 && elapsed >= seconds) break;
+    for (VirtualDrive& d : g_drives) {
+      if (silence_node == d.node && !d.silent && elapsed >= silence_at) {
+        d.silent = true;
+        std::fprintf(stderr, "walkreach-sim: node %d (%s) goes silent at %.2f s\n", d.node, kJointNames[d.node - 1],
+                     elapsed);
+      }
+      if (fault_node == d.node && elapsed >= fault_at) {
+        d.fault_pending = true;
+        fault_node = 0;
+        std::fprintf(stderr, "walkreach-sim: node %d (%s) faults at %.2f s\n", d.node, kJointNames[d.node - 1],
+                     elapsed);
+      }
+      if (!d.silent && d.heartbeat_ms > 0 && t >= d.next_heartbeat_us) {
+        send(d.bus, canopen::encode_heartbeat(d.node, d.nmt));
+        d.next_heartbeat_us += d.heartbeat_ms * 1000ull;
+        if (d.next_heartbeat_us < t) d.next_heartbeat_us = t + d.heartbeat_ms * 1000ull;
+      }
+    }
+    flush_all();
+    const int ready = poll(fds, static_cast<nfds_t>(g_bus_count), 2);
+    if (ready <= 0) continue;
+    for (int b = 0; b < g_bus_count; ++b) {
+      if (!(fds[b].revents & POLLIN)) continue;
+      CanFrame frames[hal::CanSocket::kBatch];
+      for (int round = 0; round < 16; ++round) {
+        const int n = g_buses[b].socket.receive_batch(frames, hal::CanSocket::kBatch);
+        const std::uint64_t t_rx = now_us();
+        for (int i = 0; i < n; ++i) on_frame(b, frames[i], t_rx);
+        if (n < hal::CanSocket::kBatch) break;
+      }
+    }
+    flush_all();
+  }
+  flush_all();
+  write_report(report, started);
+  std::fprintf(stderr, "walkreach-sim: stopped\n");
+  return 0;
+}
