@@ -142,14 +142,18 @@ int run_can(const CanRuntimeOptions& options) {
     }
 
     // The node bus: bounded work per tick; a flood waits in the socket queue.
-    CanFrame frame;
-    for (int n = 0; n < 64 && node_bus.receive(frame); ++n) {
+    // One recvmmsg of at most 64 frames per tick: 12,800 frames/s are handled, a faster
+    // flood waits in (and is finally dropped by) the kernel queue.
+    CanFrame frames[hal::CanSocket::kBatch];
+    const int received = node_bus.receive_batch(frames, hal::CanSocket::kBatch);
+    for (int n = 0; n < received; ++n) {
+      const CanFrame& frame = frames[n];
       const canopen::NodeAction action = node.on_frame(frame, now_us);
       using Kind = canopen::NodeAction::Kind;
       if (action.kind == Kind::goal) {
         const control::GoalVerdict verdict = controller.submit_goal(action.goal);
         node.report_verdict(static_cast<canopen::RejectReason>(verdict), frame, action.goal.sequence);
-        if (verdict == control::GoalVerdict::accepted)
+        if (verdict == control::GoalVerdict::accepted && node.goals_accepted() <= 8)  // log the first few only
           std::printf("goal %u accepted: distance %.3f m, lateral %.3f m, depth %.3f m\n", action.goal.sequence,
                       action.goal.drawer_distance_m, action.goal.lateral_offset_m, action.goal.object_depth_m);
       } else if (action.kind == Kind::command) {

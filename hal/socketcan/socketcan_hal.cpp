@@ -323,10 +323,16 @@ void SocketCanHal::shutdown(std::uint32_t drain_us) {
   for (int b = 0; b < config_.bus_count; ++b)
     if (sockets_[b].is_open()) send(b, canopen::encode_nmt(canopen::NmtCommand::stop, 0));
   flush();
-  const std::uint64_t until = now_monotonic_us() + drain_us;
-  while (now_monotonic_us() < until) {
+  // Drain until the buses have been quiet for drain_us (frames still in flight from a
+  // drive that was descheduled are counted, not lost), at most 2 s.
+  const std::uint64_t hard_stop = now_monotonic_us() + 2000000;
+  std::uint64_t quiet_since = now_monotonic_us();
+  std::uint64_t seen = tpdo_received_total();
+  while (now_monotonic_us() < hard_stop && now_monotonic_us() - quiet_since < drain_us) {
     sleep_until_us(now_monotonic_us() + 5000);
     drain(now_monotonic_us());
+    const std::uint64_t n = tpdo_received_total();
+    if (n != seen) seen = n, quiet_since = now_monotonic_us();
   }
 }
 

@@ -87,8 +87,8 @@ class SocketCanHal final : public HardwareInterface {
   // Resume after a stop: fault reset (15) on faulted drives, targets re-seeded from the
   // actual positions. Only while active.
   HalStatus clear_fault();
-  // NMT stop to every drive, then drains the buses for `drain_us`.
-  void shutdown(std::uint32_t drain_us = 50000);
+  // NMT stop to every drive, then drains the buses until they were quiet for `drain_us`.
+  void shutdown(std::uint32_t drain_us = 300000);
 
   std::uint32_t late_ticks() const { return late_ticks_; }
   std::uint32_t missed_deadlines() const { return missed_deadlines_; }

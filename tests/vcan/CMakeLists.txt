@@ -12,3 +12,19 @@ add_test(NAME vcan_smoke
           ${CMAKE_CURRENT_SOURCE_DIR}/smoke.sh $<TARGET_FILE:can_smoke> ${walkreach_vcan_emulator})
 set_tests_properties(vcan_smoke PROPERTIES LABELS vcan TIMEOUT 180 RESOURCE_LOCK uml)
 # Further vcan tests (CAN node, virtual drives): appended below.
+
+# ---- CAN node and CiA 402 drives (docs/can.md) -------------------------------------------
+if(TARGET walkreach-controller AND TARGET walkreach-sim)
+  add_executable(can_flood can_flood.cpp)
+  target_link_libraries(can_flood PRIVATE wr_hal_socketcan)
+  if(TARGET walkreach)
+    set(walkreach_can_cli $<TARGET_FILE:walkreach>)
+  else()
+    set(walkreach_can_cli -)
+  endif()
+  add_test(NAME vcan_can_closed_loop
+    COMMAND ${walkreach_vcan_harness} --links 5 --timeout 150 --
+            ${CMAKE_CURRENT_SOURCE_DIR}/can_closed_loop.sh $<TARGET_FILE:walkreach-controller>
+            $<TARGET_FILE:walkreach-sim> $<TARGET_FILE:can_flood> ${walkreach_can_cli} ${walkreach_vcan_emulator})
+  set_tests_properties(vcan_can_closed_loop PROPERTIES LABELS vcan TIMEOUT 200 RESOURCE_LOCK uml)
+endif()

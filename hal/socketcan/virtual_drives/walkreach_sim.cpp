@@ -7,10 +7,11 @@
 //
 //   walkreach-sim [--buses vcan0,vcan1,vcan2,vcan3] [--initial half-sitting|zero]
 //                 [--seconds S] [--silence-node N --at S] [--fault-node N --at S]
-//                 [--report FILE]
+//                 [--report FILE] [--rt-priority P]
 // Exits on SIGINT/SIGTERM or after --seconds, writing the report (JSON: per-bus frame
 // counts and measured load, frames missing, final joint positions).
 #include <poll.h>
+#include <sched.h>
 #include <signal.h>
 #include <time.h>
 
@@ -239,11 +240,12 @@ void on_frame(int b, const CanFrame& f, std::uint64_t t) {
   canopen::DriveCommand c;
   if (canopen::decode_rpdo1(f, node, c) == canopen::FrameStatus::ok) {
     VirtualDrive* d = drive_for(b, node);
-    if (d == nullptr || d->silent || d->nmt != NmtState::operational) return;
+    if (d == nullptr || d->silent) return;
+    ++d->rpdo_received;  // counted as received in any state: frames lost = sent - received
+    if (d->nmt != NmtState::operational) return;
     d->controlword = c.x6040_controlword;
     d->rpdo_target = c.x607a_target_position;
     d->rpdo_since_sync = true;
-    ++d->rpdo_received;
     return;
   }
   if ((f.id & 0x780u) == canopen::kSdoRxBase) {
@@ -299,7 +301,8 @@ void write_report(const char* path, std::uint64_t started_us) {
 int usage() {
   std::fprintf(stderr,
                "usage: walkreach-sim [--buses IF0,IF1,IF2,IF3] [--initial half-sitting|zero] [--seconds S]\n"
-               "                     [--silence-node N --at S] [--fault-node N --at S] [--report FILE]\n");
+               "                     [--silence-node N --at S] [--fault-node N --at S] [--report FILE]\n"
+               "                     [--rt-priority P]\n");
   return 2;
 }
 
@@ -311,6 +314,7 @@ int main(int argc, char** argv) {
   const char* report = nullptr;
   bool zero = false;
   double seconds = 0.0;
+  int rt_priority = 0;
   int silence_node = 0, fault_node = 0;
   double silence_at = 0.0, fault_at = 0.0;
   for (int i = 1; i < argc; ++i) {
@@ -319,6 +323,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--initial") && has) zero = !std::strcmp(argv[++i], "zero");
     else if (!std::strcmp(argv[i], "--seconds") && has) seconds = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--report") && has) report = argv[++i];
+    else if (!std::strcmp(argv[i], "--rt-priority") && has) rt_priority = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--silence-node") && i + 3 < argc && !std::strcmp(argv[i + 2], "--at"))
       silence_node = std::atoi(argv[i + 1]), silence_at = std::atof(argv[i + 3]), i += 3;
     else if (!std::strcmp(argv[i], "--fault-node") && i + 3 < argc && !std::strcmp(argv[i + 2], "--at"))
@@ -347,6 +352,11 @@ int main(int argc, char** argv) {
   }
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
+  if (rt_priority > 0) {  // the drives are hardware: nothing on the host may starve them
+    sched_param p{};
+    p.sched_priority = rt_priority;
+    if (sched_setscheduler(0, SCHED_FIFO, &p) != 0) std::fprintf(stderr, "walkreach-sim: no real-time priority\n");
+  }
   const std::uint64_t started = now_us();
   for (VirtualDrive& d : g_drives) boot(d);  // power-on: boot-up message, pre-operational
   for (VirtualDrive& d : g_drives) {
@@ -396,6 +406,13 @@ int main(int argc, char** argv) {
     flush_all();
   }
   flush_all();
+  // Frames still queued in the kernel were received: count them before reporting.
+  for (int b = 0; b < g_bus_count; ++b) {
+    CanFrame frames[hal::CanSocket::kBatch];
+    int n = 0;
+    while ((n = g_buses[b].socket.receive_batch(frames, hal::CanSocket::kBatch)) > 0)
+      for (int i = 0; i < n; ++i) on_frame(b, frames[i], now_us());
+  }
   write_report(report, started);
   std::fprintf(stderr, "walkreach-sim: stopped\n");
   return 0;

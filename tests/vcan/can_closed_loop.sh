@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# Closed loop over vcan, inside User-Mode Linux (toolchain/uml-vcan.sh --links 5): the
+# controller (--hal socketcan) drives the 30 virtual CiA 402 drives of walkreach-sim on
+# vcan0..3 and is a node on vcan4. Checks: goals by cansend (and by `walkreach goal` when
+# the host CLI is given) accepted and reported in STATUS; the posture change executed by
+# the simulated robot; bad input (wrong DLC, unknown id, NaN, out-of-range, a 10,000
+# frames/s flood on the goal id, random frames) rejected with REJECT frames while the
+# 5 ms period is kept; no frame lost; bus load per bus measured under 60 %.
+#   can_closed_loop.sh CONTROLLER SIM FLOOD CLI|- [EMULATOR ARGS...]
+set -u
+ctrl=$1 sim=$2 flood=$3 cli=$4
+shift 4
+emu=("$@")
+here=$(cd "$(dirname "$0")" && pwd)
+work=$(mktemp -d /tmp/can_closed_loop.XXXXXX)
+fail() { echo "FAIL: $*"; echo "--- controller"; cat "$work/ctrl.out"; echo "--- sim"; cat "$work/sim.out"; exit 1; }
+
+candump -L vcan4,190:7FF,290:7FF > "$work/node.log" &   # STATUS and REJECT only: not the flood itself
+dump_pid=$!
+"${emu[@]}" "$sim" --rt-priority 40 --report "$work/sim.json" > "$work/sim.out" 2>&1 &
+sim_pid=$!
+sleep 0.5
+"${emu[@]}" "$ctrl" --hal socketcan --seconds 24 --rt-priority 50 > "$work/ctrl.out" 2>&1 &
+ctrl_pid=$!
+for _ in $(seq 1 150); do grep -q "backend socketcan" "$work/ctrl.out" && break; sleep 0.1; done
+grep -q "backend socketcan" "$work/ctrl.out" || fail "controller did not start"
+sleep 1
+
+# Goal 7 by cansend: distance 2.5 m, lateral -0.1 m, depth 0.2 m.
+cansend vcan4 210#C4099CFFC8000700
+sleep 0.3
+if [ "$cli" != "-" ]; then
+  "$cli" goal --bus vcan4 --distance 3.0 --depth 0.25 --lateral 0.05 > "$work/cli_goal.out" 2>&1 || fail "walkreach goal: $(cat "$work/cli_goal.out")"
+  cat "$work/cli_goal.out"
+fi
+# Posture change: reach_ready.
+cansend vcan4 310#0101
+sleep 3
+# Bad input, one frame each.
+cansend vcan4 210#C409                 # wrong DLC
+sleep 0.1
+cansend vcan4 123#11                   # unknown id
+sleep 0.1
+cansend vcan4 210#0080000000000800     # distance = not a number
+sleep 0.1
+cansend vcan4 210#204E000000000900     # distance 20 m
+sleep 0.1
+cansend vcan4 210#C4090000E8030A00     # depth 1.0 m
+sleep 0.1
+cansend vcan4 310#0109                 # posture 9 does not exist
+sleep 0.3
+# 10,000 frames/s of goals for 3 s, then random frames at 2,000 frames/s for 2 s.
+"${emu[@]}" "$flood" vcan4 210 10000 3 goal > "$work/flood.out"
+"${emu[@]}" "$flood" vcan4 0 2000 2 random > "$work/random.out"
+cat "$work/flood.out" "$work/random.out"
+sleep 1
+# Still alive and answering: one more valid goal after the flood.
+cansend vcan4 210#D0070000C8005000     # goal 80: 2.0 m
+wait $ctrl_pid
+ctrl_status=$?
+sleep 0.5
+kill -TERM $sim_pid; wait $sim_pid
+kill $dump_pid 2>/dev/null; wait $dump_pid 2>/dev/null
+cat "$work/ctrl.out"
+[ $ctrl_status -eq 0 ] || fail "controller exit $ctrl_status"
+
+python3 "$here/can_check_closed_loop.py" "$work" "$cli" || fail "checks"
+echo "PASS: CAN closed loop"
