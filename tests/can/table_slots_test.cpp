@@ -1,0 +1,237 @@
+// A/B slots over SDO: a signed table flashed into the inactive slot becomes active only
+// after CRC, model hash, capacities and the Ed25519 signature (made with libsodium, the
+// host's library; throwaway keys) verified and the store committed; an interrupted
+// download, a flipped byte, a wrong signature or another model leave the old table active
+// and report why; restore() after a restart brings back the stored active slot.
+#include <gtest/gtest.h>
+#include <sodium.h>
+
+#include <cstring>
+#include <vector>
+
+#include "firmware/canopen/sdo_client.hpp"
+#include "firmware/canopen/table_slots.hpp"
+#include "firmware/common/checksum.hpp"
+
+namespace walkreach::canopen {
+namespace {
+
+constexpr std::uint64_t kModel = 0x1122334455667788ull;
+constexpr std::uint8_t kNode = 0x10;
+
+struct MemoryStore final : SlotStore {
+  std::vector<std::uint8_t> slot[2];
+  SlotState state;
+  int commits = 0;
+  bool fail = false;
+  bool begin_commit(int s, const std::uint8_t* image, std::size_t size, const SlotState& next) override {
+    if (fail) return false;
+    slot[s].assign(image, image + size);
+    state = next;
+    ++commits;
+    return true;
+  }
+  Result poll_commit() override { return Result::done; }
+};
+
+std::vector<std::uint8_t> make_table(std::uint64_t model_hash, double value) {
+  std::vector<std::uint8_t> buffer(4096);
+  tables::TableWriter w(buffer.data(), buffer.size());
+  const double values[4] = {value, 2.0, 3.0, 4.0};
+  EXPECT_EQ(w.add_f64(1, values, 4), tables::TableStatus::ok);
+  std::size_t size = 0;
+  EXPECT_EQ(w.finish(tables::TableKind::primitives, 1, model_hash, "test", size), tables::TableStatus::ok);
+  buffer.resize(size);
+  return buffer;
+}
+
+std::vector<std::uint8_t> sign(std::vector<std::uint8_t> table, const std::uint8_t* sk) {
+  std::uint8_t sig[64];
+  crypto_sign_detached(sig, nullptr, table.data(), table.size(), sk);
+  table.insert(table.end(), sig, sig + 64);
+  return table;
+}
+
+struct Slots : ::testing::Test {
+  std::vector<std::uint8_t> a = std::vector<std::uint8_t>(capacity::kMaxFlashImageBytes);
+  std::vector<std::uint8_t> b = std::vector<std::uint8_t>(capacity::kMaxFlashImageBytes);
+  std::uint8_t pk[32], sk[64];
+  MemoryStore store;
+  TableSlots slots;
+  SdoServer server;
+
+  void SetUp() override {
+    ASSERT_GE(sodium_init(), 0);
+    crypto_sign_keypair(pk, sk);  // throwaway test key pair
+    slots.init(SlotBuffers{{a.data(), b.data()}, a.size()}, pk, kModel, &store);
+    server.init(kNode, &slots);
+  }
+
+  // Block download into 0x1F50:1, stopping after `cut_after` frames if >= 0.
+  SdoBlockDownload::State download(const std::vector<std::uint8_t>& image, int cut_after = -1) {
+    SdoBlockDownload client;
+    CanFrame first;
+    client.start(kNode, x1f50_program_data, 1, image.data(), static_cast<std::uint32_t>(image.size()), first);
+    std::vector<CanFrame> to_server = {first};
+    int sent = 0;
+    while (!to_server.empty()) {
+      std::vector<CanFrame> replies;
+      for (const CanFrame& f : to_server) {
+        if (cut_after >= 0 && sent++ >= cut_after) return client.state();  // cable pulled
+        CanFrame r;
+        if (server.on_request(f, 0, r)) replies.push_back(r);
+      }
+      to_server.clear();
+      for (const CanFrame& r : replies) {
+        CanFrame out[128];
+        const int n = client.on_response(r, out, 128);
+        to_server.insert(to_server.end(), out, out + n);
+      }
+    }
+    return client.state();
+  }
+
+  SdoAbort command(std::uint8_t value) {
+    CanFrame r;
+    EXPECT_TRUE(server.on_request(sdo_expedited_write(kNode, x1f51_program_control, 1, value, 1), 0, r));
+    std::uint32_t v;
+    SdoAbort abort;
+    sdo_decode_response(r, v, abort);
+    return abort;
+  }
+
+  void finish_verification() {
+    for (int i = 0; i < 1000 && (slots.status() == FlashStatus::verifying || slots.status() == FlashStatus::persisting);
+         ++i)
+      slots.process();
+  }
+
+  double active_value() const {
+    tables::TableSection s;
+    EXPECT_NE(slots.active_table(), nullptr);
+    if (slots.active_table() == nullptr) return -1;
+    EXPECT_EQ(slots.active_table()->find(1, tables::ElementType::f64, 4, s), tables::TableStatus::ok);
+    return s.f64(0);
+  }
+
+  void flash_good(double value) {
+    ASSERT_EQ(download(sign(make_table(kModel, value), sk)), SdoBlockDownload::State::done);
+    ASSERT_EQ(slots.status(), FlashStatus::received);
+    ASSERT_EQ(command(1), SdoAbort::none);
+    EXPECT_EQ(slots.status(), FlashStatus::verifying);
+    finish_verification();
+    ASSERT_EQ(slots.status(), FlashStatus::activated);
+  }
+};
+
+TEST_F(Slots, signed_table_becomes_active_in_the_inactive_slot_and_is_stored) {
+  EXPECT_EQ(slots.active_table(), nullptr);
+  flash_good(1.5);
+  EXPECT_EQ(slots.active_slot(), 0);
+  EXPECT_DOUBLE_EQ(active_value(), 1.5);
+  EXPECT_EQ(store.commits, 1);
+  EXPECT_EQ(store.state.active, 0);
+  flash_good(2.5);
+  EXPECT_EQ(slots.active_slot(), 1);  // A/B alternate
+  EXPECT_DOUBLE_EQ(active_value(), 2.5);
+  EXPECT_EQ(slots.active_generation(), 2u);
+  const auto table = make_table(kModel, 2.5);
+  std::uint32_t crc;
+  std::memcpy(&crc, table.data() + table.size() - 4, 4);
+  EXPECT_EQ(slots.active_crc(), crc);
+  EXPECT_EQ(crc, crc32(table.data(), table.size() - 4));
+}
+
+TEST_F(Slots, interrupted_download_leaves_the_old_table_active) {
+  flash_good(1.5);
+  std::vector<std::uint8_t> big = sign(make_table(kModel, 9.0), sk);
+  EXPECT_NE(download(big, 10), SdoBlockDownload::State::done);  // 10 of ~27 frames
+  EXPECT_EQ(slots.status(), FlashStatus::receiving);
+  CanFrame timeout;
+  ASSERT_TRUE(server.process(5000000, timeout));  // SDO timeout: the transfer is dead
+  EXPECT_EQ(slots.status(), FlashStatus::transfer_aborted);
+  EXPECT_EQ(command(1), SdoAbort::device_state);  // nothing complete to activate
+  EXPECT_DOUBLE_EQ(active_value(), 1.5);
+  EXPECT_EQ(slots.active_slot(), 0);
+}
+
+TEST_F(Slots, flipped_byte_is_a_crc_mismatch_and_the_old_table_stays) {
+  flash_good(1.5);
+  auto image = sign(make_table(kModel, 7.0), sk);
+  image[100] ^= 0x01;
+  ASSERT_EQ(download(image), SdoBlockDownload::State::done);
+  EXPECT_EQ(command(1), SdoAbort::none);
+  EXPECT_EQ(slots.status(), FlashStatus::table_invalid);
+  EXPECT_EQ(slots.detail(), tables::TableStatus::crc_mismatch);
+  EXPECT_DOUBLE_EQ(active_value(), 1.5);
+}
+
+TEST_F(Slots, wrong_signature_is_refused_and_the_old_table_stays) {
+  flash_good(1.5);
+  std::uint8_t other_pk[32], other_sk[64];
+  crypto_sign_keypair(other_pk, other_sk);
+  ASSERT_EQ(download(sign(make_table(kModel, 7.0), other_sk)), SdoBlockDownload::State::done);
+  EXPECT_EQ(command(1), SdoAbort::none);
+  finish_verification();
+  EXPECT_EQ(slots.status(), FlashStatus::signature_invalid);
+  EXPECT_DOUBLE_EQ(active_value(), 1.5);
+  EXPECT_EQ(store.commits, 1);  // nothing stored
+}
+
+TEST_F(Slots, table_for_another_model_is_refused) {
+  flash_good(1.5);
+  ASSERT_EQ(download(sign(make_table(kModel + 1, 7.0), sk)), SdoBlockDownload::State::done);
+  EXPECT_EQ(command(1), SdoAbort::none);
+  EXPECT_EQ(slots.status(), FlashStatus::model_mismatch);
+  EXPECT_DOUBLE_EQ(active_value(), 1.5);
+}
+
+TEST_F(Slots, unsigned_table_is_a_size_mismatch) {
+  ASSERT_EQ(download(make_table(kModel, 7.0)), SdoBlockDownload::State::done);
+  EXPECT_EQ(command(1), SdoAbort::none);
+  EXPECT_NE(slots.status(), FlashStatus::verifying);
+  EXPECT_EQ(slots.active_table(), nullptr);
+}
+
+TEST_F(Slots, failed_commit_keeps_the_old_table) {
+  flash_good(1.5);
+  store.fail = true;
+  ASSERT_EQ(download(sign(make_table(kModel, 7.0), sk)), SdoBlockDownload::State::done);
+  EXPECT_EQ(command(1), SdoAbort::none);
+  finish_verification();
+  EXPECT_EQ(slots.status(), FlashStatus::persist_failed);
+  EXPECT_DOUBLE_EQ(active_value(), 1.5);
+}
+
+TEST_F(Slots, restart_restores_the_stored_active_slot_and_falls_back_when_it_is_damaged) {
+  flash_good(1.5);
+  flash_good(2.5);
+  // "Restart": fresh buffers loaded from the store, fresh slots.
+  std::vector<std::uint8_t> a2(capacity::kMaxFlashImageBytes), b2(capacity::kMaxFlashImageBytes);
+  std::memcpy(a2.data(), store.slot[0].data(), store.slot[0].size());
+  std::memcpy(b2.data(), store.slot[1].data(), store.slot[1].size());
+  TableSlots restarted;
+  restarted.init(SlotBuffers{{a2.data(), b2.data()}, a2.size()}, pk, kModel, &store);
+  EXPECT_EQ(restarted.restore(store.state), FlashStatus::activated);
+  EXPECT_EQ(restarted.active_slot(), 1);
+  b2[50] ^= 0xFF;  // the active slot's file got damaged: the other slot is used
+  TableSlots damaged;
+  damaged.init(SlotBuffers{{a2.data(), b2.data()}, a2.size()}, pk, kModel, &store);
+  EXPECT_EQ(damaged.restore(store.state), FlashStatus::activated);
+  EXPECT_EQ(damaged.active_slot(), 0);
+}
+
+TEST_F(Slots, flash_status_object_reports_status_slot_and_generation) {
+  flash_good(1.5);
+  CanFrame r;
+  ASSERT_TRUE(server.on_request(sdo_upload_request(kNode, x1f57_flash_status, 1), 0, r));
+  std::uint32_t v;
+  SdoAbort abort;
+  ASSERT_TRUE(sdo_decode_response(r, v, abort));
+  EXPECT_EQ(v & 0xFF, static_cast<std::uint32_t>(FlashStatus::activated));
+  EXPECT_EQ((v >> 16) & 0xFF, 0u);
+  EXPECT_EQ(v >> 24, 1u);
+}
+
+}  // namespace
+}  // namespace walkreach::canopen
