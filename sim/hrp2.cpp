@@ -31,7 +31,9 @@ ServoParams hrp2_servo(const std::string& joint) {
   ServoParams p;
   auto is = [&](const char* prefix) { return joint.rfind(prefix, 0) == 0; };
   if (is("RLEG") || is("LLEG")) {
-    p.kp = 5000.0, p.kd = 100.0, p.rotor_inertia = 0.5, p.viscous = 0.5, p.coulomb = 1.0;
+    // kd: the whole-body sway about the ankles (I ~ 57 kg x 0.8^2 m^2 ~ 36 kg m^2 against
+    // 2 x 5000 N m/rad) gets a damping ratio of about 0.5
+    p.kp = 5000.0, p.kd = 300.0, p.rotor_inertia = 0.5, p.viscous = 0.5, p.coulomb = 1.0;
   } else if (is("CHEST")) {
     p.kp = 5000.0, p.kd = 100.0, p.rotor_inertia = 0.5, p.viscous = 0.5, p.coulomb = 1.0;
   } else if (is("HEAD")) {

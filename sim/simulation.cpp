@@ -88,6 +88,11 @@ struct Simulation::Impl {
   int contact_count = 0;
   std::uint64_t contact_feedback_overflow = 0;
   std::vector<double> friction_torque;     // explicit Coulomb torque applied this step, joint order
+  // Geometry at the start of the step: ODE computes the constraint forces (joint and contact
+  // feedback) on it, so moments of those forces are taken about these points.
+  std::vector<Eigen::Vector3d> pre_com;       // body CoM [m], world
+  std::vector<Eigen::Isometry3d> pre_pose;    // body link frames
+  std::vector<Eigen::Vector3d> pre_anchor, pre_axis;  // hinge anchor (body1) and axis, robot joints
   ContactParams contact;
   double soft_erp = 0.2, soft_cfm = 1e-5;  // from contact stiffness and damping at physics_dt
   double scene_mu = 0.8;
@@ -122,6 +127,22 @@ struct Simulation::Impl {
   }
 
   void collide(dGeomID o1, dGeomID o2);
+
+  void capture_pre_step(const std::vector<Eigen::Isometry3d>& link_poses) {
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      const dReal* c = dBodyGetPosition(bodies[i]);
+      pre_com[i] = Eigen::Vector3d(c[0], c[1], c[2]);
+      pre_pose[i] = link_poses[i];
+    }
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+      if (dJointGetType(joints[j]) != dJointTypeHinge) continue;
+      dVector3 a, x;
+      dJointGetHingeAnchor(joints[j], a);
+      dJointGetHingeAxis(joints[j], x);
+      pre_anchor[j] = Eigen::Vector3d(a[0], a[1], a[2]);
+      pre_axis[j] = Eigen::Vector3d(x[0], x[1], x[2]);
+    }
+  }
 };
 
 namespace {
@@ -248,27 +269,37 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
     if (!f) throw std::runtime_error(std::string(what) + " frame '" + fname + "' is not a link of the URDF");
     return *f;
   };
+  // Every frame is optional (a test URDF may have none): an empty name disables the feature.
   for (int k = 0; k < 2; ++k) {
-    const Frame& sole = frame(config_.sole_frames[k], "sole");
-    m.foot_body[k] = sole.body;
-    m.sole_in_body[k] = sole.pose;
-    const Frame& ft = frame(config_.ft_frames[k], "force sensor");
-    m.ft_body[k] = ft.body;
-    m.ft_in_body[k] = ft.pose;
-    m.ft_joint[k] = robot_.bodies[static_cast<std::size_t>(ft.body)].joint;
-    if (m.ft_joint[k] < 0) throw std::runtime_error("force sensor frame on the root body: no joint to measure");
-    const Frame& hand = frame(config_.hand_frames[k], "hand");
-    m.hand_body[k] = hand.body;
-    m.hand_in_body[k] = hand.pose;
+    if (!config_.sole_frames[k].empty()) {
+      const Frame& sole = frame(config_.sole_frames[k], "sole");
+      m.foot_body[k] = sole.body;
+      m.sole_in_body[k] = sole.pose;
+    }
+    if (!config_.ft_frames[k].empty()) {
+      const Frame& ft = frame(config_.ft_frames[k], "force sensor");
+      m.ft_body[k] = ft.body;
+      m.ft_in_body[k] = ft.pose;
+      m.ft_joint[k] = robot_.bodies[static_cast<std::size_t>(ft.body)].joint;
+      if (m.ft_joint[k] < 0) throw std::runtime_error("force sensor frame on the root body: no joint to measure");
+    }
+    if (!config_.hand_frames[k].empty()) {
+      const Frame& hand = frame(config_.hand_frames[k], "hand");
+      m.hand_body[k] = hand.body;
+      m.hand_in_body[k] = hand.pose;
+    }
     if (!config_.gripper_joints[k].empty()) {
       auto it = std::find(config_.joint_names.begin(), config_.joint_names.end(), config_.gripper_joints[k]);
       if (it == config_.joint_names.end()) throw std::runtime_error("gripper joint '" + config_.gripper_joints[k] + "' not driven");
       m.gripper[k] = static_cast<int>(it - config_.joint_names.begin());
     }
   }
-  const Frame& imu = frame(config_.imu_frame, "IMU");
-  m.imu_body = imu.body;
-  m.imu_in_body = imu.pose;
+  m.imu_body = 0;  // no IMU frame: the root link origin
+  if (!config_.imu_frame.empty()) {
+    const Frame& imu = frame(config_.imu_frame, "IMU");
+    m.imu_body = imu.body;
+    m.imu_in_body = imu.pose;
+  }
 
   // ---- placement: forward kinematics, soles on z = 0 ------------------------------------------
   Eigen::Isometry3d root = Eigen::Isometry3d::Identity();
@@ -276,8 +307,9 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
   forward_kinematics(robot_, root, m.q0.data(), body_poses_);
   double lowest = 1e9;
   for (int k = 0; k < 2; ++k)
-    lowest = std::min(lowest, (body_poses_[static_cast<std::size_t>(m.foot_body[k])] * m.sole_in_body[k]).translation().z());
-  root.translation().z() = -lowest;
+    if (m.foot_body[k] >= 0)
+      lowest = std::min(lowest, (body_poses_[static_cast<std::size_t>(m.foot_body[k])] * m.sole_in_body[k]).translation().z());
+  root.translation().z() = lowest < 1e9 ? -lowest : config_.initial_height;  // no soles: root at initial_height
   forward_kinematics(robot_, root, m.q0.data(), body_poses_);
 
   // ---- ODE world ---------------------------------------------------------------------------
@@ -325,7 +357,9 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
 
     // collision shapes: the sole box for the feet, URDF shapes or the equivalent box otherwise
     std::vector<Shape> shapes;
-    const int foot = (static_cast<int>(i) == m.foot_body[0]) ? 0 : (static_cast<int>(i) == m.foot_body[1]) ? 1 : -1;
+    const int foot = (m.foot_body[0] >= 0 && static_cast<int>(i) == m.foot_body[0])   ? 0
+                     : (m.foot_body[1] >= 0 && static_cast<int>(i) == m.foot_body[1]) ? 1
+                                                                                      : -1;
     if (foot >= 0) {
       Shape s;
       s.kind = Shape::Kind::box;
@@ -392,6 +426,12 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
     }
     dJointSetFeedback(joint, &m.joint_fb[ji]);
     m.joints[ji] = joint;
+  }
+
+  if (config_.fixed_root) {
+    dJointID weld = dJointCreateFixed(m.world, nullptr);
+    dJointAttach(weld, m.bodies[0], nullptr);
+    dJointSetFixed(weld);
   }
 
   // ---- self-collision pairs ----------------------------------------------------------------
@@ -493,6 +533,11 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
   sensors_.tau.assign(nj, 0.0);
   sensors_.q_ref.assign(nj, 0.0);
   m.friction_torque.assign(nj, 0.0);
+  m.pre_com.resize(nb);
+  m.pre_pose.resize(nb);
+  m.pre_anchor.assign(robot_.joints.size(), Eigen::Vector3d::Zero());
+  m.pre_axis.assign(robot_.joints.size(), Eigen::Vector3d::UnitZ());
+  m.capture_pre_step(body_poses_);
   q_start_.resize(nj);
   q_goal_.resize(nj);
   for (std::size_t i = 0; i < nj; ++i) q_start_[i] = q_goal_[i] = m.q0[static_cast<std::size_t>(joint_map_[i])];
@@ -514,6 +559,14 @@ Simulation::~Simulation() {
 }
 
 const Scene& Simulation::scene() const { return impl_->scene; }
+
+std::uint64_t Simulation::contact_feedback_overflow() const { return impl_->contact_feedback_overflow; }
+
+void Simulation::robot_joint_positions(std::vector<double>& q) const {
+  q.resize(robot_.joints.size());
+  for (std::size_t i = 0; i < q.size(); ++i) q[i] = impl_->q0[i];
+  for (std::size_t i = 0; i < joint_map_.size(); ++i) q[static_cast<std::size_t>(joint_map_[i])] = sensors_.q[i];
+}
 
 Eigen::Isometry3d Simulation::frame_pose(const std::string& frame) const {
   const Frame* f = robot_.find_frame(frame);
@@ -562,23 +615,27 @@ void Simulation::update_servos() {
     // with reflected rotor inertia J_a, through ODE's motor row: J v+ = v_motor - CFM * tau,
     // i.e. tau = D (v_motor - dq+), D = 1 / CFM:
     //   tau = kp (q_ref - q - h dq+) + kd (dq_ref - dq+) - b dq+ - J_a (dq+ - dq) / h
-    double D = h * p.kp + p.kd + p.viscous + p.rotor_inertia / h;
+    const double ja = p.rotor_inertia;
+    double D = h * p.kp + p.kd + p.viscous + ja / h;
     double friction = 0.0;
     if (p.coulomb > 0.0) {
       if (std::fabs(dq) < kCoulombVelocityBand) D += p.coulomb / kCoulombVelocityBand;  // stiction band, implicit
       else friction = dq > 0 ? -p.coulomb : p.coulomb;                                  // sliding, explicit
     }
-    const double v_motor = (p.kp * (q_ref - q) + p.kd * dq_ref + p.rotor_inertia / h * dq) / D;
+    const double v_motor = D > 0.0 ? (p.kp * (q_ref - q) + p.kd * dq_ref + ja / h * dq) / D : 0.0;
     dJointID j = m.joints[ji];
+    const bool passive = !(D > 0.0);  // no gains, no rotor, no friction: a free joint
+    const double fmax = passive ? 0.0 : p.torque_limit;
+    const double cfm = passive ? config_.joint_cfm : 1.0 / D;
     if (dJointGetType(j) == dJointTypeSlider) {
-      dJointSetSliderParam(j, dParamVel, v_motor);
-      dJointSetSliderParam(j, dParamFMax, p.torque_limit);
-      dJointSetSliderParam(j, dParamCFM, 1.0 / D);
+      dJointSetSliderParam(j, dParamVel, passive ? 0.0 : v_motor);
+      dJointSetSliderParam(j, dParamFMax, fmax);
+      dJointSetSliderParam(j, dParamCFM, cfm);
       if (friction != 0.0) dJointAddSliderForce(j, friction);
     } else {
-      dJointSetHingeParam(j, dParamVel, v_motor);
-      dJointSetHingeParam(j, dParamFMax, p.torque_limit);
-      dJointSetHingeParam(j, dParamCFM, 1.0 / D);
+      dJointSetHingeParam(j, dParamVel, passive ? 0.0 : v_motor);
+      dJointSetHingeParam(j, dParamFMax, fmax);
+      dJointSetHingeParam(j, dParamCFM, cfm);
       if (friction != 0.0) dJointAddHingeTorque(j, friction);
     }
     m.friction_torque[i] = friction;
@@ -589,7 +646,7 @@ void Simulation::update_grasps() {
   Impl& m = *impl_;
   if (!m.has_scene) return;
   for (int k = 0; k < 2; ++k) {
-    if (m.gripper[k] < 0) continue;
+    if (m.gripper[k] < 0 || m.hand_body[k] < 0) continue;
     const bool closed = q_goal_[static_cast<std::size_t>(m.gripper[k])] < config_.gripper_closed_below;
     if (closed && !m.grasp_joint[k]) {
       const Eigen::Vector3d hand =
@@ -619,6 +676,7 @@ bool Simulation::step() {
     dBodyAddForce(m.bodies[0], push_force_.x(), push_force_.y(), push_force_.z());
   }
   m.contact_count = 0;
+  m.capture_pre_step(body_poses_);
   dSpaceCollide(m.space, impl_.get(), &near_callback);
   if (config_.stepper == Stepper::world_step)
     dWorldStep(m.world, config_.physics_dt);
@@ -666,22 +724,24 @@ void Simulation::read_sensors() {
       sensors_.dq[i] = dJointGetHingeAngleRate(j);
       // servo torque on the child about the hinge axis, from the joint feedback: moment of
       // the constraint wrench about the anchor, projected on the axis (= the motor row force)
-      dVector3 anchor, axis;
-      dJointGetHingeAnchor(j, anchor);
-      dJointGetHingeAxis(j, axis);
-      const Eigen::Vector3d c1 = v3(dBodyGetPosition(m.bodies[static_cast<std::size_t>(rj.child_body)]));
+      // (pre-step geometry: the forces were computed on it)
+      const Eigen::Vector3d& c1 = m.pre_com[static_cast<std::size_t>(rj.child_body)];
       const Eigen::Vector3d f1 = v3(m.joint_fb[ji].f1), t1 = v3(m.joint_fb[ji].t1);
-      const Eigen::Vector3d moment = t1 - (v3(anchor) - c1).cross(f1);
-      sensors_.tau[i] = moment.dot(v3(axis));
+      const Eigen::Vector3d moment = t1 - (m.pre_anchor[ji] - c1).cross(f1);
+      sensors_.tau[i] = moment.dot(m.pre_axis[ji]);
     }
   }
 
   // ground contacts: per-foot wrench about the sole frame origin, whole-robot centre of pressure
   for (int k = 0; k < 2; ++k) {
     sensors_.contact[k] = Wrench6{};
-    sensors_.sole_position[k] = (body_poses_[static_cast<std::size_t>(m.foot_body[k])] * m.sole_in_body[k]).translation();
     sensors_.foot_contact[k] = false;
+    if (m.foot_body[k] >= 0)
+      sensors_.sole_position[k] = (body_poses_[static_cast<std::size_t>(m.foot_body[k])] * m.sole_in_body[k]).translation();
   }
+  std::array<Eigen::Vector3d, 2> sole_pre;  // sole origins at the start of the step (contact moments)
+  for (int k = 0; k < 2; ++k)
+    if (m.foot_body[k] >= 0) sole_pre[k] = (m.pre_pose[static_cast<std::size_t>(m.foot_body[k])] * m.sole_in_body[k]).translation();
   double fz_sum = 0.0, px = 0.0, py = 0.0;
   for (int c = 0; c < m.contact_count; ++c) {
     const ContactRecord& rec = m.contact_rec[static_cast<std::size_t>(c)];
@@ -692,9 +752,9 @@ void Simulation::read_sensors() {
     px += rec.point.x() * f.z();
     py += rec.point.y() * f.z();
     for (int k = 0; k < 2; ++k)
-      if (rec.robot_body == m.foot_body[k]) {
+      if (m.foot_body[k] >= 0 && rec.robot_body == m.foot_body[k]) {
         sensors_.contact[k].force += f;
-        sensors_.contact[k].torque += (rec.point - sensors_.sole_position[k]).cross(f);
+        sensors_.contact[k].torque += (rec.point - sole_pre[k]).cross(f);
         sensors_.foot_contact[k] = true;
       }
   }
@@ -704,21 +764,19 @@ void Simulation::read_sensors() {
   // ankle F/T sensors from the ankle joint feedback: wrench of the foot on the shank (body2)
   double zmp_fz = 0.0, zmp_x = 0.0, zmp_y = 0.0;
   for (int k = 0; k < 2; ++k) {
+    if (m.ft_joint[k] < 0) continue;
     const std::size_t ji = static_cast<std::size_t>(m.ft_joint[k]);
     const Joint& rj = robot_.joints[ji];
     const dJointFeedback& fb = m.joint_fb[ji];
-    const Eigen::Isometry3d sensor = body_poses_[static_cast<std::size_t>(m.ft_body[k])] * m.ft_in_body[k];
+    const Eigen::Isometry3d sensor = m.pre_pose[static_cast<std::size_t>(m.ft_body[k])] * m.ft_in_body[k];
     const Eigen::Vector3d ps = sensor.translation();
-    const Eigen::Vector3d c2 = v3(dBodyGetPosition(m.bodies[static_cast<std::size_t>(rj.parent_body)]));
+    const Eigen::Vector3d& c2 = m.pre_com[static_cast<std::size_t>(rj.parent_body)];
     const Eigen::Vector3d f = v3(fb.f2);
     Eigen::Vector3d n = v3(fb.t2) - (ps - c2).cross(f);
     // explicit Coulomb torque of that joint's servo acts on the shank too (dJointAddHingeTorque: -tau axis on body2)
     for (std::size_t i = 0; i < joint_map_.size(); ++i)
-      if (static_cast<std::size_t>(joint_map_[i]) == ji && m.friction_torque[i] != 0.0) {
-        dVector3 axis;
-        dJointGetHingeAxis(m.joints[ji], axis);
-        n -= m.friction_torque[i] * v3(axis);
-      }
+      if (static_cast<std::size_t>(joint_map_[i]) == ji && m.friction_torque[i] != 0.0)
+        n -= m.friction_torque[i] * m.pre_axis[ji];
     sensors_.ft[k].force = sensor.linear().transpose() * f;
     sensors_.ft[k].torque = sensor.linear().transpose() * n;
 
@@ -727,7 +785,7 @@ void Simulation::read_sensors() {
     // sensor compensated statically; then the centre of pressure on z = 0, feet combined.
     const Body& foot = robot_.bodies[static_cast<std::size_t>(m.ft_body[k])];
     const Eigen::Vector3d weight(0, 0, -config_.gravity * foot.mass);
-    const Eigen::Vector3d foot_com = body_poses_[static_cast<std::size_t>(m.ft_body[k])] * foot.com;
+    const Eigen::Vector3d foot_com = m.pre_pose[static_cast<std::size_t>(m.ft_body[k])] * foot.com;
     const Eigen::Vector3d grf = f - weight;
     const Eigen::Vector3d grm = n - (foot_com - ps).cross(weight);  // about ps
     if (grf.z() > 1.0) {  // [N] contact threshold
@@ -766,7 +824,8 @@ void Simulation::read_sensors() {
   // fall detection
   sensors_.waist_height = body_poses_[0].translation().z();
   sensors_.trunk_tilt = std::acos(std::clamp(body_poses_[0].linear()(2, 2), -1.0, 1.0));
-  if (sensors_.waist_height < config_.fall.min_waist_height || sensors_.trunk_tilt > config_.fall.max_trunk_tilt)
+  if (!config_.fixed_root &&
+      (sensors_.waist_height < config_.fall.min_waist_height || sensors_.trunk_tilt > config_.fall.max_trunk_tilt))
     sensors_.fell = true;
 }
 

@@ -76,8 +76,10 @@ struct SimConfig {
   std::vector<ServoParams> servos;        // per joint_names entry; empty: ServoParams{} each
   std::vector<double> initial_q;          // [rad] per joint_names entry; empty: zeros
   double initial_yaw = 0.0;               // [rad] of the root about z; the soles are put flat on z = 0
+  double initial_height = 1.0;            // [m] root height when there are no sole frames
+  bool fixed_root = false;                // root body welded to the world (test rigs, pendulums)
 
-  // Frames (URDF link names). Feet: [0] right, [1] left.
+  // Frames (URDF link names; "" disables the feature). Feet: [0] right, [1] left.
   std::array<std::string, 2> sole_frames;      // sole centre, z up; foot box and ZMP
   std::array<std::string, 2> ft_frames;        // ankle force/torque sensors
   std::string imu_frame;
@@ -152,6 +154,12 @@ class Simulation {
   const RobotDescription& robot() const { return robot_; }
   const SimConfig& config() const { return config_; }
   int joint_count() const { return static_cast<int>(joint_map_.size()); }
+  // joint order index -> robot().joints index
+  const std::vector<int>& joint_map() const { return joint_map_; }
+  // Joint positions [rad] in robot().joints order (undriven joints: their creation value).
+  void robot_joint_positions(std::vector<double>& q) const;
+  // Contact joints whose force feedback did not fit the fixed buffer (should stay 0).
+  std::uint64_t contact_feedback_overflow() const;
   double robot_mass() const { return mass_; }
   double torque_limit(int joint) const { return servo_[joint].torque_limit; }
   // Link-frame poses of every body (robot().bodies order) and of named frames, world.

@@ -1,0 +1,365 @@
+#include "host/sim/sim_run.hpp"
+
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+
+#include "firmware/common/latency_histogram.hpp"
+#include "firmware/control/controller.hpp"
+#include "firmware/control/hrp2_postures.hpp"
+#include "hal/sim/sim_hal.hpp"
+#include "host/sim/heap_counter.hpp"
+#include "sim/multibody_zmp.hpp"
+
+namespace walkreach::host {
+
+const char* name(Motion m) {
+  switch (m) {
+    case Motion::stand: return "stand";
+    case Motion::squat: return "squat";
+    case Motion::weight_shift: return "weight-shift";
+  }
+  return "unknown";
+}
+
+bool parse_motion(const std::string& text, Motion& out) {
+  for (Motion m : {Motion::stand, Motion::squat, Motion::weight_shift})
+    if (text == name(m)) {
+      out = m;
+      return true;
+    }
+  return false;
+}
+
+std::vector<std::string> posture_names() { return {"half-sitting"}; }
+
+bool named_posture(const std::string& posture, std::vector<double>& q) {
+  if (posture == "half-sitting") {
+    q.assign(control::kHrp2HalfSitting, control::kHrp2HalfSitting + control::kHrp2JointCount);
+    return true;
+  }
+  return false;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Physics-rate observations: multibody ZMP, contact peaks, torque saturation.
+class Observer final : public hal::SimHal::StepObserver {
+ public:
+  explicit Observer(const sim::Simulation& sim) : mbz_(sim.robot(), sim.config().gravity) {
+    limits_.resize(static_cast<std::size_t>(sim.joint_count()));
+    for (int i = 0; i < sim.joint_count(); ++i) limits_[static_cast<std::size_t>(i)] = sim.torque_limit(i);
+  }
+  void on_physics_step(const sim::Simulation& sim) override {
+    const sim::SimSensors& s = sim.sensors();
+    sim.robot_joint_positions(q_robot_);
+    Eigen::Vector3d com;
+    if (mbz_.add(s.root_pose, q_robot_.data(), sim.config().physics_dt, zmp_multibody, com) && s.time > 0.5) {
+      zmp_sq += (s.zmp_measured - zmp_multibody).squaredNorm();
+      ++zmp_n;
+    }
+    for (int f = 0; f < 2; ++f) grf_peak = std::max(grf_peak, s.contact[static_cast<std::size_t>(f)].force.z());
+    bool saturated = false;
+    for (std::size_t i = 0; i < limits_.size(); ++i) {
+      const double r = std::fabs(s.tau[i]) / limits_[i];
+      ratio_max = std::max(ratio_max, r);
+      saturated |= r > 0.999;
+    }
+    saturated_steps += saturated ? 1 : 0;
+  }
+  Eigen::Vector2d zmp_multibody = Eigen::Vector2d::Zero();
+  double zmp_sq = 0.0;
+  std::uint64_t zmp_n = 0;
+  double grf_peak = 0.0, ratio_max = 0.0;
+  std::uint64_t saturated_steps = 0;
+
+ private:
+  sim::MultibodyZmp mbz_;
+  std::vector<double> q_robot_, limits_;
+};
+
+struct FileCloser {
+  void operator()(std::FILE* f) const {
+    if (f) std::fclose(f);
+  }
+};
+using File = std::unique_ptr<std::FILE, FileCloser>;
+
+File open_out(const std::string& path) {
+  File f(std::fopen(path.c_str(), "w"));
+  if (!f) throw std::runtime_error("cannot write '" + path + "'");
+  return f;
+}
+
+LatencyHistogram g_tick_us;  // 160 KiB: static
+
+}  // namespace
+
+RunResult run_simulation(const RunConfig& config) {
+  if (!(config.duration_s > 0.0) || !std::isfinite(config.duration_s))
+    throw std::runtime_error("duration must be a positive number of seconds");
+  std::vector<double> q_posture;
+  if (!named_posture(config.posture, q_posture)) {
+    std::string known;
+    for (const auto& n : posture_names()) known += (known.empty() ? "" : ", ") + n;
+    throw std::runtime_error("unknown posture '" + config.posture + "' (known: " + known + ")");
+  }
+  sim::SimConfig sc = config.sim;
+  sc.initial_q = q_posture;
+  if (sc.joint_names.size() != q_posture.size())
+    throw std::runtime_error("posture size differs from the simulated joint count");
+
+  RunResult result;
+  File log, frames;
+  if (!config.out_dir.empty()) {
+    ::mkdir(config.out_dir.c_str(), 0755);  // exists already: fine; failures show on open
+    result.log_path = config.out_dir + "/log.csv";
+    result.frames_path = config.out_dir + "/frames.csv";
+    result.metrics_path = config.out_dir + "/metrics.json";
+    log = open_out(result.log_path);
+    frames = open_out(result.frames_path);
+  }
+
+  sim::Simulation simulation(sc);
+  hal::SimHal hal(simulation);
+  Observer observer(simulation);
+  hal.set_observer(&observer);
+  const int nj = simulation.joint_count();
+  const sim::RobotDescription& robot = simulation.robot();
+
+  // controller: the firmware library, configured from the URDF limits
+  static control::ControllerConfig cc;
+  cc = control::ControllerConfig{};
+  cc.joint_count = nj;
+  for (int i = 0; i < nj; ++i) {
+    const sim::Joint& j = robot.joints[static_cast<std::size_t>(simulation.joint_map()[static_cast<std::size_t>(i)])];
+    cc.velocity_limit[i] = j.velocity;
+    cc.position_min[i] = j.lower;
+    cc.position_max[i] = j.upper;
+  }
+  static control::Controller controller;
+  controller = control::Controller{};
+  if (controller.configure(cc) != Status::ok) throw std::runtime_error("controller configuration rejected");
+
+  // log headers
+  if (log) {
+    std::fprintf(log.get(), "t");
+    for (const char* block : {"q_ref", "q", "tau"})
+      for (const std::string& n : sc.joint_names) std::fprintf(log.get(), ",%s.%s", block, n.c_str());
+    std::fprintf(log.get(),
+                 ",ft_r.fx,ft_r.fy,ft_r.fz,ft_r.tx,ft_r.ty,ft_r.tz,ft_l.fx,ft_l.fy,ft_l.fz,ft_l.tx,ft_l.ty,ft_l.tz"
+                 ",grf_r.fz,grf_l.fz,zmp_ref.x,zmp_ref.y,zmp.x,zmp.y,zmp_mb.x,zmp_mb.y,cop.x,cop.y,com.x,com.y,com.z"
+                 ",fz_sum,waist_z,tilt,fell\n");
+  }
+  const std::vector<std::string> extra_frames = {sc.sole_frames[0], sc.sole_frames[1], sc.hand_frames[0], sc.hand_frames[1]};
+  if (frames) {
+    std::fprintf(frames.get(), "# names");
+    for (const sim::Body& b : robot.bodies) std::fprintf(frames.get(), ",%s", b.name.c_str());
+    for (const std::string& f : extra_frames) std::fprintf(frames.get(), ",%s", f.c_str());
+    std::fprintf(frames.get(), "\n# parents");
+    for (const sim::Body& b : robot.bodies) std::fprintf(frames.get(), ",%d", b.parent);
+    for (const std::string& f : extra_frames) std::fprintf(frames.get(), ",%d", robot.find_frame(f)->body);
+    std::fprintf(frames.get(), "\nt");
+    for (std::size_t i = 0; i < robot.bodies.size() + extra_frames.size(); ++i)
+      std::fprintf(frames.get(), ",x%zu,y%zu,z%zu", i, i, i);
+    std::fprintf(frames.get(), "\n");
+  }
+  std::vector<Eigen::Isometry3d> extra_in_body;
+  std::vector<int> extra_body;
+  for (const std::string& f : extra_frames) {
+    extra_in_body.push_back(robot.find_frame(f)->pose);
+    extra_body.push_back(robot.find_frame(f)->body);
+  }
+
+  // scripted postures for the motions (firmware controller transitions, minimum jerk)
+  std::vector<double> q_squat = q_posture, q_left = q_posture, q_right = q_posture;
+  for (int leg = 0; leg < 2; ++leg) {
+    const std::size_t o = static_cast<std::size_t>(6 * leg);
+    q_squat[o + 2] -= 0.175, q_squat[o + 3] += 0.35, q_squat[o + 4] -= 0.175;
+    // hip roll -a with the feet fixed moves the pelvis to +y (left); ankle roll +a keeps the soles flat
+    q_left[o + 1] -= 0.12, q_left[o + 5] += 0.12;
+    q_right[o + 1] += 0.12, q_right[o + 5] -= 0.12;
+  }
+  struct Cue {
+    double t;
+    const std::vector<double>* q;
+    double duration;
+  };
+  std::vector<Cue> cues;
+  if (config.motion == Motion::squat)
+    cues = {{1.0, &q_squat, 1.5}, {3.0, &q_posture, 1.5}, {5.0, &q_squat, 1.0}, {6.5, &q_posture, 1.0}};
+  else if (config.motion == Motion::weight_shift)
+    cues = {{1.0, &q_left, 1.5}, {3.5, &q_right, 3.0}, {7.5, &q_posture, 1.5}};
+  std::size_t next_cue = 0;
+
+  static hal::SensorFrame sensors;
+  static hal::JointCommand command;
+  sensors = hal::SensorFrame{};
+  command = hal::JointCommand{};
+  std::uint64_t now_us = 0;
+  if (hal.configure() != hal::HalStatus::ok) throw std::runtime_error("simulation backend did not configure");
+  hal.wait_next_tick(now_us);
+  hal.read(now_us, hal.period_us(), sensors);
+  if (hal.activate() != hal::HalStatus::ok || controller.start(sensors) != Status::ok)
+    throw std::runtime_error("could not activate the controller");
+
+  g_tick_us = LatencyHistogram{};
+  // the first tick (t = one period) started the controller; the loop runs to t = duration
+  const auto total = static_cast<std::uint64_t>(std::llround(config.duration_s * 1e6 / hal.period_us()));
+  const std::uint64_t ticks = total > 0 ? total - 1 : 0;
+  const double mg = simulation.robot_mass() * sc.gravity;
+  double zmp_err_sq[2] = {0.0, 0.0}, lat_sum = 0.0, lat_sq = 0.0;
+  std::uint64_t zmp_count = 0;
+  HeapCounter::reset();
+  std::uint64_t heap_tick = 0, heap_sim = 0;
+  const auto wall_start = Clock::now();
+  std::uint64_t k = 0;
+  for (; k < ticks; ++k) {
+    const std::uint64_t previous_us = now_us;
+    const std::uint64_t before_sim = HeapCounter::count();
+    HeapCounter::enable(true);
+    const hal::HalStatus ts = hal.wait_next_tick(now_us);
+    HeapCounter::enable(false);
+    heap_sim += HeapCounter::count() - before_sim;
+    const sim::SimSensors& s = simulation.sensors();
+    if (ts == hal::HalStatus::stopped) break;
+    const double t = static_cast<double>(now_us) * 1e-6;
+    while (next_cue < cues.size() && t >= cues[next_cue].t) {
+      controller.request_posture(cues[next_cue].q->data(), cues[next_cue].duration);
+      ++next_cue;
+    }
+    if (config.push.time_s >= 0.0 && std::fabs(t - config.push.time_s) < 0.5 * hal.period_us() * 1e-6)
+      simulation.push(config.push.force, config.push.duration_s);
+    const auto dt_us = static_cast<std::uint32_t>(now_us - previous_us);
+
+    const std::uint64_t before_tick = HeapCounter::count();
+    const auto t0 = Clock::now();
+    HeapCounter::enable(true);
+    hal.read(now_us, dt_us, sensors);
+    hal::Goal goal;
+    while (hal.poll_goal(goal)) controller.submit_goal(goal);
+    controller.tick(sensors, now_us, dt_us, command);
+    hal.write(now_us, dt_us, command);
+    HeapCounter::enable(false);
+    g_tick_us.add(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    heap_tick += HeapCounter::count() - before_tick;
+
+    // metrics
+    const Eigen::Vector2d zmp_ref = s.com.head<2>();  // static reference until a WPG provides one
+    const Eigen::Vector2d e = s.zmp_measured - zmp_ref;
+    if (t > 0.5) {
+      zmp_err_sq[0] += e.x() * e.x();
+      zmp_err_sq[1] += e.y() * e.y();
+      lat_sum += e.y();
+      lat_sq += e.y() * e.y();
+      ++zmp_count;
+    }
+    if (config.motion == Motion::stand && t > 2.0 && (config.push.time_s < 0.0 || t < config.push.time_s))
+      result.force_sum_error_max_pct = std::max(result.force_sum_error_max_pct, 100.0 * std::fabs(s.vertical_force - mg) / mg);
+    for (int leg = 0; leg < 2; ++leg) {
+      const std::size_t ankle = static_cast<std::size_t>(6 * leg + 4);
+      if (ankle < s.tau.size()) result.ankle_pitch_torque_peak_Nm = std::max(result.ankle_pitch_torque_peak_Nm, std::fabs(s.tau[ankle]));
+    }
+
+    if (log) {
+      std::FILE* f = log.get();
+      std::fprintf(f, "%.17g", s.time);
+      for (const std::vector<double>* v : {&s.q_ref, &s.q, &s.tau})
+        for (double x : *v) std::fprintf(f, ",%.17g", x);
+      for (const auto& w : s.ft)
+        std::fprintf(f, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", w.force.x(), w.force.y(), w.force.z(), w.torque.x(),
+                     w.torque.y(), w.torque.z());
+      std::fprintf(f, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g",
+                   s.contact[0].force.z(), s.contact[1].force.z(), zmp_ref.x(), zmp_ref.y(), s.zmp_measured.x(),
+                   s.zmp_measured.y(), observer.zmp_multibody.x(), observer.zmp_multibody.y(), s.cop_contact.x(),
+                   s.cop_contact.y(), s.com.x(), s.com.y(), s.com.z(), s.vertical_force, s.waist_height);
+      std::fprintf(f, ",%.17g,%d\n", s.trunk_tilt, s.fell ? 1 : 0);
+    }
+    if (frames && k % static_cast<std::uint64_t>(std::max(1, config.frames_every_ticks)) == 0) {
+      std::FILE* f = frames.get();
+      std::fprintf(f, "%.17g", s.time);
+      for (const Eigen::Isometry3d& p : simulation.body_poses())
+        std::fprintf(f, ",%.6f,%.6f,%.6f", p.translation().x(), p.translation().y(), p.translation().z());
+      for (std::size_t i = 0; i < extra_frames.size(); ++i) {
+        const Eigen::Vector3d p = simulation.body_poses()[static_cast<std::size_t>(extra_body[i])] * extra_in_body[i].translation();
+        std::fprintf(f, ",%.6f,%.6f,%.6f", p.x(), p.y(), p.z());
+      }
+      std::fprintf(f, "\n");
+    }
+  }
+  result.wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  hal.deactivate();
+
+  const sim::SimSensors& s = simulation.sensors();
+  result.fell = s.fell;
+  if (s.fell) result.fall_time_s = s.time;
+  result.ticks = k;
+  result.simulated_s = s.time;
+  result.real_time_factor = result.wall_s > 0.0 ? result.simulated_s / result.wall_s : 0.0;
+  if (zmp_count > 0) {
+    const double n = static_cast<double>(zmp_count);
+    result.zmp_error_rms_mm[0] = 1e3 * std::sqrt(zmp_err_sq[0] / n);
+    result.zmp_error_rms_mm[1] = 1e3 * std::sqrt(zmp_err_sq[1] / n);
+    const double mean = lat_sum / n;
+    result.zmp_lateral_std_mm = 1e3 * std::sqrt(std::max(0.0, lat_sq / n - mean * mean));
+  }
+  if (observer.zmp_n > 0) result.zmp_multibody_rms_mm = 1e3 * std::sqrt(observer.zmp_sq / static_cast<double>(observer.zmp_n));
+  result.grf_peak_N = observer.grf_peak;
+  result.torque_limit_ratio_max = observer.ratio_max;
+  result.torque_saturated_steps = observer.saturated_steps;
+  result.tick_us = Statistics{g_tick_us.percentile(0.5), g_tick_us.percentile(0.99), g_tick_us.max()};
+  result.heap_allocations = heap_tick;
+  result.sim_heap_allocations = heap_sim;
+  result.heap_counted = HeapCounter::available();
+  log.reset();
+  frames.reset();
+  if (!result.metrics_path.empty()) write_metrics(config, result, result.metrics_path);
+  return result;
+}
+
+void write_metrics(const RunConfig& config, const RunResult& r, const std::string& path) {
+  File f = open_out(path);
+  std::FILE* o = f.get();
+  std::fprintf(o, "{\n");
+  std::fprintf(o, "  \"fell\": %s,\n", r.fell ? "true" : "false");
+  std::fprintf(o, "  \"fall_time_s\": %s,\n", r.fell ? std::to_string(r.fall_time_s).c_str() : "null");
+  std::fprintf(o, "  \"reached\": false,\n");
+  std::fprintf(o, "  \"steps_m\": [],\n");
+  std::fprintf(o, "  \"reach_distance_m\": null,\n");
+  std::fprintf(o, "  \"zmp_error_rms_mm\": {\"x\": %.4f, \"y\": %.4f},\n", r.zmp_error_rms_mm[0], r.zmp_error_rms_mm[1]);
+  std::fprintf(o, "  \"zmp_reference\": \"com_ground_projection\",\n");
+  std::fprintf(o, "  \"zmp_lateral_std_mm\": %.4f,\n", r.zmp_lateral_std_mm);
+  std::fprintf(o, "  \"zmp_multibody_rms_mm\": %.4f,\n", r.zmp_multibody_rms_mm);
+  std::fprintf(o, "  \"force_sum_error_max_pct\": %.5f,\n", r.force_sum_error_max_pct);
+  std::fprintf(o, "  \"ankle_pitch_torque_peak_Nm\": %.4f,\n", r.ankle_pitch_torque_peak_Nm);
+  std::fprintf(o, "  \"grf_peak_N\": %.4f,\n", r.grf_peak_N);
+  std::fprintf(o, "  \"torque_limit_ratio_max\": %.5f,\n", r.torque_limit_ratio_max);
+  std::fprintf(o, "  \"torque_saturated_steps\": %llu,\n", static_cast<unsigned long long>(r.torque_saturated_steps));
+  std::fprintf(o, "  \"tick_us\": {\"median\": %.1f, \"p99\": %.1f, \"max\": %.1f},\n", r.tick_us.median, r.tick_us.p99,
+               r.tick_us.max);
+  if (r.heap_counted) {
+    std::fprintf(o, "  \"heap_allocations\": %llu,\n", static_cast<unsigned long long>(r.heap_allocations));
+    std::fprintf(o, "  \"sim_heap_allocations\": %llu,\n", static_cast<unsigned long long>(r.sim_heap_allocations));
+  } else {
+    std::fprintf(o, "  \"heap_allocations\": null,\n  \"sim_heap_allocations\": null,\n");
+  }
+  std::fprintf(o, "  \"ticks\": %llu,\n", static_cast<unsigned long long>(r.ticks));
+  std::fprintf(o, "  \"simulated_s\": %.6f,\n", r.simulated_s);
+  std::fprintf(o, "  \"real_time_factor\": %.3f,\n", r.real_time_factor);
+  std::fprintf(o, "  \"posture\": \"%s\",\n", config.posture.c_str());
+  std::fprintf(o, "  \"motion\": \"%s\",\n", name(config.motion));
+  std::fprintf(o, "  \"stepper\": \"%s\",\n", sim::name(config.sim.stepper));
+  if (config.sim.stepper == sim::Stepper::quick_step)
+    std::fprintf(o, "  \"quick_iterations\": %d,\n", config.sim.quick_iterations);
+  std::fprintf(o, "  \"physics_dt_s\": %.6f,\n", config.sim.physics_dt);
+  std::fprintf(o, "  \"control_period_s\": %.6f\n", capacity::kControlPeriodUs * 1e-6);
+  std::fprintf(o, "}\n");
+}
+
+}  // namespace walkreach::host

@@ -1,0 +1,80 @@
+// Closed-loop simulation run: the firmware controller (firmware/control) against the ODE
+// model through the in-process HAL backend (hal/sim), in lockstep, with the per-tick log,
+// the stick-figure frames and metrics.json (docs/sim.md). Used by `walkreach sim` and the
+// simulator tests.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sim/simulation.hpp"
+
+namespace walkreach::host {
+
+enum class Motion : std::uint8_t {
+  stand = 0,         // hold the initial posture
+  squat = 1,         // knees +0.35 rad and back, twice (hip and ankle pitch share it)
+  weight_shift = 2,  // hip/ankle roll 0.12 rad: pelvis over the left foot, over the right, back
+};
+const char* name(Motion m);
+bool parse_motion(const std::string& text, Motion& out);
+
+// Named postures the run can start from and hold ("half-sitting").
+bool named_posture(const std::string& posture, std::vector<double>& q);
+std::vector<std::string> posture_names();
+
+struct Push {
+  double time_s = -1.0;                              // [s] <0: none
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();   // [N] world, at the root body
+  double duration_s = 0.1;                           // [s]
+};
+
+struct RunConfig {
+  sim::SimConfig sim;         // robot, physics, scene; initial_q is set from `posture`
+  std::string posture = "half-sitting";
+  double duration_s = 10.0;
+  Motion motion = Motion::stand;
+  Push push;
+  std::string out_dir;        // empty: no files
+  int frames_every_ticks = 20;  // stick-figure frames every 0.1 s
+};
+
+struct Statistics {  // fixed-bin percentiles of per-tick compute time
+  double median = 0.0, p99 = 0.0, max = 0.0;
+};
+
+struct RunResult {
+  bool fell = false;
+  double fall_time_s = -1.0;
+  double simulated_s = 0.0;
+  std::uint64_t ticks = 0;
+  double wall_s = 0.0;
+  double real_time_factor = 0.0;
+  // ZMP [mm]: measured (ankle F/T) against the reference (CoM ground projection while no
+  // WPG provides one) and against the kinematic multibody ZMP (sim/multibody_zmp.hpp)
+  double zmp_error_rms_mm[2] = {0.0, 0.0};
+  double zmp_lateral_std_mm = 0.0;
+  double zmp_multibody_rms_mm = 0.0;
+  double force_sum_error_max_pct = 0.0;  // |sum Fz - m g| / m g while static (stand), after 2 s
+  double grf_peak_N = 0.0;               // peak normal force on one foot
+  double ankle_pitch_torque_peak_Nm = 0.0;
+  double torque_limit_ratio_max = 0.0;   // max over joints and physics steps of |tau| / limit
+  std::uint64_t torque_saturated_steps = 0;  // physics steps with some joint at its limit
+  Statistics tick_us;                    // controller tick (read + tick + write) [us]
+  std::uint64_t heap_allocations = 0;    // inside the controller tick path after start
+  std::uint64_t sim_heap_allocations = 0;  // inside the physics steps (ODE)
+  bool heap_counted = false;
+  std::string log_path, frames_path, metrics_path;
+};
+
+// Runs the closed loop. Throws std::runtime_error on bad configuration (unknown posture,
+// missing URDF, non-positive duration, unwritable output directory).
+RunResult run_simulation(const RunConfig& config);
+
+// Writes metrics.json for a result (DESIGN.md "Simulation metrics" keys where applicable).
+void write_metrics(const RunConfig& config, const RunResult& result, const std::string& path);
+
+}  // namespace walkreach::host
