@@ -66,9 +66,10 @@ const Vector6& centroidal_momentum(const Model& model, Data& data, const ConfigV
   for (int i = 0; i < nb; ++i) {
     if (i > 0) {  // RBDA Table 5.1 velocity recursion, body coordinates
       const int p = model.parent[i];
-      const Matrix3& E = data.liR[i];
+      const Matrix3 E = data.oR[p].transpose() * data.oR[i];  // parent <- body
+      const Vector3 r = data.oR[p].transpose() * (data.op[i] - data.op[p]);
       data.w[i].noalias() = E.transpose() * data.w[p];
-      data.v[i].noalias() = E.transpose() * (data.v[p] + data.w[p].cross(data.lip[i]));
+      data.v[i].noalias() = E.transpose() * (data.v[p] + data.w[p].cross(r));
       const Vector3 u = model.joint_axis[i] * v[5 + i];
       if (model.joint_type[i] == JointType::prismatic) data.v[i] += u; else data.w[i] += u;
     }

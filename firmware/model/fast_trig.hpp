@@ -5,8 +5,6 @@
 // "one sin/cos per joint per tick" of the model algorithms (docs/model.md).
 #pragma once
 
-#include <cstdint>
-#include <cstring>
 
 namespace walkreach::model {
 
@@ -17,10 +15,12 @@ inline void sincos_array(const double* x, double* s, double* c, int n) {
   constexpr double kPio2_3 = 2.02226624871116645580e-21;   // next 33 bits
   constexpr double kRound = 6755399441055744.0;            // 1.5 * 2^52: round to nearest
   for (int i = 0; i < n; ++i) {
-    const double kd = (x[i] * kTwoOverPi + kRound) - kRound;
+    const double kd = (x[i] * kTwoOverPi + kRound) - kRound;  // k = round(2 x / pi)
+    // m = k mod 4 in {-2, -1, 0, 1, 2}, in floating point so that the loop vectorizes.
+    const double m = kd - 4.0 * ((kd * 0.25 + kRound) - kRound);
     const double r = ((x[i] - kd * kPio2_1) - kd * kPio2_2) - kd * kPio2_3;
     const double r2 = r * r;
-    // sin r = r - r^3/3! + ... + r^15/15!;  cos r = 1 - r^2/2! + ... + r^16/16!
+    // sin r = r - r^3/3! + ... - r^15/15!;  cos r = 1 - r^2/2! + ... + r^16/16!
     const double sp =
         r + r * r2 *
                 (-1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 + r2 * (1.0 / 362880 +
@@ -28,11 +28,14 @@ inline void sincos_array(const double* x, double* s, double* c, int n) {
     const double cp =
         1.0 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 + r2 * (-1.0 / 3628800 +
                     r2 * (1.0 / 479001600 + r2 * (-1.0 / 87178291200.0 + r2 * (1.0 / 20922789888000.0))))))));
-    const auto quadrant = static_cast<std::int64_t>(kd) & 3;
-    const double sw_s = (quadrant & 1) ? cp : sp;  // quadrants 1, 3 swap sin and cos
-    const double sw_c = (quadrant & 1) ? sp : cp;
-    s[i] = (quadrant & 2) ? -sw_s : sw_s;
-    c[i] = ((quadrant + 1) & 2) ? -sw_c : sw_c;
+    // x = r + m pi/2: m = +-1 swaps sin and cos (sin x = m cos r, cos x = -m sin r), m = +-2
+    // flips both signs. With o = m^2: odd = o (4 - o) / 3 is 1 for m = +-1, else 0; every
+    // factor is exactly 0, +-1 or +-0.5 * 2, so the result is exact.
+    const double o = m * m;
+    const double odd = o * (4.0 - o) * (1.0 / 3.0);
+    const double even = (1.0 - odd) * (1.0 - 0.5 * o);
+    s[i] = odd * m * cp + even * sp;
+    c[i] = even * cp - odd * m * sp;
   }
 }
 

@@ -1,5 +1,6 @@
 #include "firmware/model/kinematics.hpp"
 
+#include "firmware/model/axis_rotation.hpp"
 #include "firmware/model/fast_trig.hpp"
 
 namespace walkreach::model {
@@ -18,6 +19,7 @@ void compute_joint_placements(const Model& model, Data& data, const ConfigVector
   // One sin/cos per joint (body i <-> q[6 + i]).
   sincos_array(q.data() + 7, data.sin_q + 1, data.cos_q + 1, nb - 1);
   for (int i = 1; i < nb; ++i) {
+    if (model.elementary_axis[i] >= 0) continue;  // the algorithms use sin_q / cos_q directly
     const double s = data.sin_q[i], c = data.cos_q[i];
     Matrix3& R = data.liR[i];
     data.lip[i] = model.placement_translation[i];
@@ -57,8 +59,15 @@ void forward_kinematics_from_placements(const Model& model, Data& data, const Co
   data.op[0] = q.head<3>();
   for (int i = 1; i < model.n_bodies; ++i) {
     const int p = model.parent[i];
-    data.op[i].noalias() = data.op[p] + data.oR[p] * data.lip[i];
-    data.oR[i].noalias() = data.oR[p] * data.liR[i];
+    const double c = data.cos_q[i], s = data.sin_q[i];
+    const int axis = model.elementary_axis[i];
+    data.op[i].noalias() = data.op[p] + data.oR[p] * (axis >= 0 ? model.placement_translation[i] : data.lip[i]);
+    switch (axis) {
+      case 0: detail::compose<0>(data.oR[p], c, s, data.oR[i]); break;
+      case 1: detail::compose<1>(data.oR[p], c, s, data.oR[i]); break;
+      case 2: detail::compose<2>(data.oR[p], c, s, data.oR[i]); break;
+      default: data.oR[i].noalias() = data.oR[p] * data.liR[i]; break;
+    }
   }
 }
 

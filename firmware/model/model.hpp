@@ -93,6 +93,10 @@ struct Model {
   Matrix3 placement_rotation[kMaxBodies];
   Vector3 placement_translation[kMaxBodies];  // [m]
   bool placement_rotation_identity[kMaxBodies] = {};
+  // 0, 1, 2: revolute about x, y, z with an identity placement rotation (the specialized
+  // path of the algorithms); -1: any other joint (general 3x3 path). Set by load_model().
+  std::int8_t elementary_axis[kMaxBodies] = {};
+  bool placement_translation_zero[kMaxBodies] = {};  // joint at its parent's origin
   // Inertia in the body frame: mass [kg], CoM [m], rotational inertia about the CoM [kg m^2].
   double mass[kMaxBodies] = {};
   Vector3 com[kMaxBodies];
@@ -130,7 +134,9 @@ struct Data {
   // algorithm that runs on the same q.
   double sin_q[kMaxBodies] = {};
   double cos_q[kMaxBodies] = {};
-  // Local placement of body i in its parent: rotation liR (parent <- body) and translation.
+  // Local placement of body i in its parent: rotation liR (parent <- body) and translation;
+  // set for the general joints only (elementary_axis < 0): the specialized path uses
+  // sin_q / cos_q and the model's placement translation directly.
   Matrix3 liR[kMaxBodies];
   Vector3 lip[kMaxBodies];
   // World placement of every body: oR (world <- body), op [m].

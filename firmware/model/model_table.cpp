@@ -133,6 +133,12 @@ ModelStatus load_model(const tables::TableView& table, Model& model, ModelLoadEr
     if (!orthonormal(model.placement_rotation[i]))
       return L.fail(ModelStatus::bad_rotation, ModelSection::joint_placement, i);
     model.placement_rotation_identity[i] = model.placement_rotation[i] == Matrix3::Identity();
+    model.placement_translation_zero[i] = model.placement_translation[i] == Vector3::Zero();
+    const JointType t = model.joint_type[i];
+    const bool axis_joint = t == JointType::revolute_x || t == JointType::revolute_y || t == JointType::revolute_z;
+    model.elementary_axis[i] = static_cast<std::int8_t>(
+        i > 0 && axis_joint && model.placement_rotation_identity[i]
+            ? static_cast<int>(t) - static_cast<int>(JointType::revolute_x) : -1);
   }
   if ((st = L.get(ModelSection::body_inertia, ElementType::f64, nb_u * 10, 10, s)) != ModelStatus::ok) return st;
   model.total_mass = 0.0;

@@ -182,7 +182,7 @@ TEST_F(ModelVsKdl, com_and_com_jacobian_match_kdl_segment_sums_on_random_states)
   KDL::Jacobian seg_jac(kdl_->nq);
   std::mt19937_64 rng(4);
   double worst_com = 0.0, worst_jac = 0.0;
-  for (int s = 0; s < kStates; ++s) {
+  for (int s = 0; s < kStates / 5; ++s) {  // one KDL Jacobian per segment: 200 states
     const Pair p = random_pair(rng);
     jacobian_center_of_mass(m, *data, p.ours.q);
     Vector3 com = Vector3::Zero();

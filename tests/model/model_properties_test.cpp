@@ -64,20 +64,17 @@ TEST(ModelProperties, frame_jacobians_match_central_differences_of_forward_kinem
   for (int s = 0; s < kStates; ++s) {
     const State st = random_state(m, rng);
     const ConfigVector qp = integrate(m, st.q, st.v, zero, kStep), qm = integrate(m, st.q, st.v, zero, -kStep);
+    auto plus = std::make_unique<Data>(), minus = std::make_unique<Data>();
+    forward_kinematics(m, *plus, qp);
+    update_frame_placements(m, *plus);
+    forward_kinematics(m, *minus, qm);
+    update_frame_placements(m, *minus);
+    forward_kinematics(m, *data, st.q);
     for (int f = 0; f < m.n_frames; ++f) {
-      forward_kinematics(m, *data, qp);
-      update_frame_placements(m, *data);
-      const Vector3 pp = data->opf[f];
-      const Matrix3 Rp = data->oRf[f];
-      forward_kinematics(m, *data, qm);
-      update_frame_placements(m, *data);
-      const Vector3 pm = data->opf[f];
-      const Matrix3 Rm = data->oRf[f];
       Vector6 fd;
-      fd.head<3>() = (pp - pm) / (2 * kStep);
-      const Eigen::AngleAxisd turn(Matrix3(Rp * Rm.transpose()));
+      fd.head<3>() = (plus->opf[f] - minus->opf[f]) / (2 * kStep);
+      const Eigen::AngleAxisd turn(Matrix3(plus->oRf[f] * minus->oRf[f].transpose()));
       fd.tail<3>() = turn.axis() * turn.angle() / (2 * kStep);
-      forward_kinematics(m, *data, st.q);
       frame_jacobian(m, *data, f, J);
       const Vector6 twist = J.leftCols(m.nv) * st.v.head(m.nv);
       worst = std::max(worst, relative_error(twist, fd));
