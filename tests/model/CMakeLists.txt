@@ -10,6 +10,10 @@ if(WALKREACH_HOST_TOOLS)
   walkreach_test(model_kdl_test unit SOURCES model_kdl_test.cpp LIBS wr_host_model wr_model PkgConfig::WR_MODEL_TEST_KDL ${WR_MODEL_TEST_KDL_PARSER})
   target_compile_definitions(model_kdl_test PRIVATE WALKREACH_HRP2_URDF="${hrp2_urdf}")
 
+  walkreach_test(model_random_tree_test unit SOURCES model_random_tree_test.cpp
+    LIBS wr_host_model wr_model PkgConfig::WR_MODEL_TEST_KDL ${WR_MODEL_TEST_KDL_PARSER})
+  target_compile_definitions(model_random_tree_test PRIVATE WALKREACH_HRP2_URDF="${hrp2_urdf}")
+
   walkreach_test(model_properties_test unit SOURCES model_properties_test.cpp LIBS wr_host_model wr_model)
   target_compile_definitions(model_properties_test PRIVATE WALKREACH_HRP2_URDF="${hrp2_urdf}")
 

@@ -2,6 +2,7 @@
 // table -> firmware load_model(). Built once per test binary.
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <random>
 #include <string>
@@ -44,7 +45,7 @@ inline State random_state(const Model& model, std::mt19937_64& rng, double speed
   s.q[5] = quat.z();
   s.q[6] = quat.w();
   for (int j = 0; j < model.n_joints; ++j) {
-    const double lo = model.lower_limit[j], hi = model.upper_limit[j];
+    const double lo = std::max(model.lower_limit[j], -3.2), hi = std::min(model.upper_limit[j], 3.2);
     s.q[7 + j] = lo + (hi - lo) * 0.5 * (1.0 + u(rng));
   }
   for (int k = 0; k < model.nv; ++k) {

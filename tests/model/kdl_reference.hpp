@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "firmware/model/model.hpp"
+#include "tests/model/hrp2_fixture.hpp"
 
 namespace walkreach::model::test {
 
@@ -31,9 +32,21 @@ struct KdlRobot {
   int nq = 0;
 };
 
+inline std::unique_ptr<KdlRobot> make_kdl_robot_from_model(const urdf::ModelInterfaceSharedPtr& urdf);
+
 inline std::unique_ptr<KdlRobot> make_kdl_robot(const std::string& urdf_path) {
   auto urdf = urdf::parseURDFFile(urdf_path);
   if (!urdf) throw std::runtime_error("urdfdom failed on " + urdf_path);
+  return make_kdl_robot_from_model(urdf);
+}
+
+inline std::unique_ptr<KdlRobot> make_kdl_robot_from_string(const std::string& xml) {
+  auto urdf = urdf::parseURDF(xml);
+  if (!urdf) throw std::runtime_error("urdfdom failed on a generated URDF");
+  return make_kdl_robot_from_model(urdf);
+}
+
+inline std::unique_ptr<KdlRobot> make_kdl_robot_from_model(const urdf::ModelInterfaceSharedPtr& urdf) {
   KDL::Tree body_tree;
   if (!kdl_parser::treeFromUrdfModel(*urdf, body_tree)) throw std::runtime_error("kdl_parser failed");
   auto r = std::make_unique<KdlRobot>();
@@ -108,6 +121,75 @@ inline Eigen::Matrix3d to_eigen(const KDL::Rotation& R) {
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) M(r, c) = R(r, c);
   return M;
+}
+
+// One random state in both coordinate systems.
+struct Pair {
+  EulerBase base;
+  KDL::JntArray q, qd, qdd;
+  State ours;
+};
+
+inline Pair random_pair(const Model& m, const KdlRobot& kdl, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Pair p;
+  p.ours = random_state(m, rng);
+  for (int k = 0; k < 3; ++k) {
+    p.base.x[k] = u(rng);
+    p.base.xd[k] = 2 * u(rng);
+    p.base.xdd[k] = 10 * u(rng);
+    p.base.ed[k] = 2 * u(rng);
+    p.base.edd[k] = 10 * u(rng);
+  }
+  p.base.e[0] = 3.1 * u(rng);
+  p.base.e[1] = 1.2 * u(rng);
+  p.base.e[2] = 3.1 * u(rng);
+  euler_to_local(p.base, p.ours.q, p.ours.v, p.ours.a);
+  p.q.resize(kdl.nq);
+  p.qd.resize(kdl.nq);
+  p.qdd.resize(kdl.nq);
+  for (int k = 0; k < 3; ++k) {
+    p.q(kdl.q_index.at(kVirtualJoints[k])) = p.base.x[k];
+    p.qd(kdl.q_index.at(kVirtualJoints[k])) = p.base.xd[k];
+    p.qdd(kdl.q_index.at(kVirtualJoints[k])) = p.base.xdd[k];
+    p.q(kdl.q_index.at(kVirtualJoints[3 + k])) = p.base.e[k];
+    p.qd(kdl.q_index.at(kVirtualJoints[3 + k])) = p.base.ed[k];
+    p.qdd(kdl.q_index.at(kVirtualJoints[3 + k])) = p.base.edd[k];
+  }
+  for (int j = 0; j < m.n_joints; ++j) {
+    const int k = kdl.q_index.at(m.joint_name[j + 1]);
+    p.q(k) = p.ours.q[7 + j];
+    p.qd(k) = p.ours.v[6 + j];
+    p.qdd(k) = p.ours.a[6 + j];
+  }
+  return p;
+}
+
+// KDL's base wrench in our terms: the virtual-joint torques are the projections of the
+// force on the world axes and of the moment about the base origin on the rotation axes.
+inline Eigen::Matrix<double, 6, 1> base_wrench_as_virtual_torques(const Model& m, const KdlRobot& kdl,
+                                                                   const Pair& p, const TangentVector& tau) {
+  (void)m;
+  KDL::TreeFkSolverPos_recursive fk(kdl.tree);
+  const Eigen::Quaterniond quat(p.ours.q[6], p.ours.q[3], p.ours.q[4], p.ours.q[5]);
+  const Eigen::Matrix3d R = quat.toRotationMatrix();
+  const Eigen::Vector3d force = R * tau.segment<3>(0);
+  const Eigen::Vector3d moment = R * tau.segment<3>(3);
+  KDL::Frame after_z, after_y;
+  fk.JntToCart(p.q, after_z, "virtual_rz_link");
+  fk.JntToCart(p.q, after_y, "virtual_ry_link");
+  Eigen::Matrix<double, 6, 1> out;
+  out.head<3>() = force;
+  out[3] = moment.dot(Eigen::Vector3d::UnitZ());
+  out[4] = moment.dot(to_eigen(after_z.M) * Eigen::Vector3d::UnitY());
+  out[5] = moment.dot(to_eigen(after_y.M) * Eigen::Vector3d::UnitX());
+  return out;
+}
+
+inline Eigen::Matrix<double, 6, 1> kdl_virtual_torques(const KdlRobot& kdl, const KDL::JntArray& torques) {
+  Eigen::Matrix<double, 6, 1> out;
+  for (int k = 0; k < 6; ++k) out[k] = torques(kdl.q_index.at(kVirtualJoints[k]));
+  return out;
 }
 
 }  // namespace walkreach::model::test

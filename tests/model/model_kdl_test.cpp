@@ -18,12 +18,6 @@ namespace {
 constexpr int kStates = 1000;
 constexpr double kTolerance = 1e-9;  // relative (DESIGN issue 3)
 
-struct Pair {
-  EulerBase base;
-  KDL::JntArray q, qd, qdd;
-  State ours;
-};
-
 class ModelVsKdl : public ::testing::Test {
  protected:
   static void SetUpTestSuite() { kdl_ = make_kdl_robot(hrp2_urdf_path()).release(); }
@@ -32,42 +26,7 @@ class ModelVsKdl : public ::testing::Test {
     kdl_ = nullptr;
   }
 
-  // The same random state in both coordinate systems.
-  Pair random_pair(std::mt19937_64& rng) const {
-    const Model& m = hrp2_model();
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    Pair p;
-    p.ours = random_state(m, rng);
-    for (int k = 0; k < 3; ++k) {
-      p.base.x[k] = u(rng);
-      p.base.xd[k] = 2 * u(rng);
-      p.base.xdd[k] = 10 * u(rng);
-      p.base.ed[k] = 2 * u(rng);
-      p.base.edd[k] = 10 * u(rng);
-    }
-    p.base.e[0] = 3.1 * u(rng);
-    p.base.e[1] = 1.2 * u(rng);
-    p.base.e[2] = 3.1 * u(rng);
-    euler_to_local(p.base, p.ours.q, p.ours.v, p.ours.a);
-    p.q.resize(kdl_->nq);
-    p.qd.resize(kdl_->nq);
-    p.qdd.resize(kdl_->nq);
-    for (int k = 0; k < 3; ++k) {
-      p.q(kdl_->q_index.at(kVirtualJoints[k])) = p.base.x[k];
-      p.qd(kdl_->q_index.at(kVirtualJoints[k])) = p.base.xd[k];
-      p.qdd(kdl_->q_index.at(kVirtualJoints[k])) = p.base.xdd[k];
-      p.q(kdl_->q_index.at(kVirtualJoints[3 + k])) = p.base.e[k];
-      p.qd(kdl_->q_index.at(kVirtualJoints[3 + k])) = p.base.ed[k];
-      p.qdd(kdl_->q_index.at(kVirtualJoints[3 + k])) = p.base.edd[k];
-    }
-    for (int j = 0; j < m.n_joints; ++j) {
-      const int k = kdl_->q_index.at(m.joint_name[j + 1]);
-      p.q(k) = p.ours.q[7 + j];
-      p.qd(k) = p.ours.v[6 + j];
-      p.qdd(k) = p.ours.a[6 + j];
-    }
-    return p;
-  }
+  Pair random_pair(std::mt19937_64& rng) const { return test::random_pair(hrp2_model(), *kdl_, rng); }
 
   static KdlRobot* kdl_;
 };
