@@ -21,30 +21,43 @@ RULES
 )
 
 status=0
+# Strip // comments and string literals once per file (prose must not trigger a rule), into
+# a mirror tree; then one grep per rule over the whole mirror.
+mirror=$(mktemp -d)
+trap 'rm -rf "$mirror"' EXIT
 while IFS= read -r -d '' file; do
-  # strip // comments and string literals so that prose does not trigger a rule
-  stripped=$(sed -e 's://.*$::' -e 's/"[^"]*"/""/g' "$file")
-  while IFS=$'\t' read -r pattern what; do
-    hits=$(printf '%s\n' "$stripped" | grep -nE -- "$pattern" || true)
-    [ -z "$hits" ] && continue
-    while IFS= read -r hit; do
-      line=${hit%%:*}
-      grep -q 'alloc-ok:' <(sed -n "${line}p" "$file") && continue
-      echo "firmware rule violated: $file:$line: $what: $(sed -n "${line}p" "$file" | sed 's/^[[:space:]]*//')"
-      status=1
-    done <<< "$hits"
-  done <<< "$rules"
-  # Eigen template argument lists that mention Dynamic must give the compile-time maxima
-  # (Matrix<Scalar, Rows, Cols, Options, MaxRows, MaxCols>: five commas).
+  mkdir -p "$mirror/$(dirname "$file")"
+  sed -e 's://.*$::' -e 's/"[^"]*"/""/g' "$file" > "$mirror/$file"
+done < <(find "$root" -type f \( -name '*.hpp' -o -name '*.cpp' -o -name '*.h' -o -name '*.cc' \) -print0 | sort -z)
+
+report() {  # report FILE LINE WHAT
+  local file=$1 line=$2 what=$3 text
+  text=$(sed -n "${line}p" "$file")
+  case "$text" in *alloc-ok:*) return ;; esac
+  echo "firmware rule violated: $file:$line: $what: $(echo "$text" | sed 's/^[[:space:]]*//')"
+  status=1
+}
+
+while IFS=$'\t' read -r pattern what; do
   while IFS= read -r hit; do
     [ -z "$hit" ] && continue
-    line=${hit%%:*}
-    args=${hit#*:}
-    commas=${args//[^,]/}
-    if [ ${#commas} -lt 5 ] && ! sed -n "${line}p" "$file" | grep -q 'alloc-ok:'; then
-      echo "firmware rule violated: $file:$line: dynamic-size Eigen type without compile-time maxima: $(sed -n "${line}p" "$file" | sed 's/^[[:space:]]*//')"
-      status=1
-    fi
-  done < <(printf '%s\n' "$stripped" | grep -noE '<[^<>]*Dynamic[^<>]*>' || true)
-done < <(find "$root" -type f \( -name '*.hpp' -o -name '*.cpp' -o -name '*.h' -o -name '*.cc' \) -print0 | sort -z)
+    rest=${hit#"$mirror/"}
+    file=${rest%%:*}
+    rest=${rest#*:}
+    report "$file" "${rest%%:*}" "$what"
+  done < <(grep -rnE -- "$pattern" "$mirror" || true)
+done <<< "$rules"
+
+# Eigen template argument lists that mention Dynamic must give the compile-time maxima
+# (Matrix<Scalar, Rows, Cols, Options, MaxRows, MaxCols>: five commas).
+while IFS= read -r hit; do
+  [ -z "$hit" ] && continue
+  rest=${hit#"$mirror/"}
+  file=${rest%%:*}
+  rest=${rest#*:}
+  line=${rest%%:*}
+  args=${rest#*:}
+  commas=${args//[^,]/}
+  [ ${#commas} -lt 5 ] && report "$file" "$line" "dynamic-size Eigen type without compile-time maxima"
+done < <(grep -rnoE '<[^<>]*Dynamic[^<>]*>' "$mirror" || true)
 exit $status
