@@ -26,9 +26,9 @@ status=0
 mirror=$(mktemp -d)
 trap 'rm -rf "$mirror"' EXIT
 while IFS= read -r -d '' file; do
-  mkdir -p "$mirror/$(dirname "$file")"
-  sed -e 's://.*$::' -e 's/"[^"]*"/""/g' "$file" > "$mirror/$file"
-done < <(find "$root" -type f \( -name '*.hpp' -o -name '*.cpp' -o -name '*.h' -o -name '*.cc' \) -print0 | sort -z)
+  mkdir -p "$mirror$(dirname "$file")"
+  sed -e 's://.*$::' -e 's/"[^"]*"/""/g' "$file" > "$mirror$file"
+done < <(find "$(realpath "$root")" -type f \( -name '*.hpp' -o -name '*.cpp' -o -name '*.h' -o -name '*.cc' \) -print0 | sort -z)
 
 report() {  # report FILE LINE WHAT
   local file=$1 line=$2 what=$3 text
@@ -41,7 +41,7 @@ report() {  # report FILE LINE WHAT
 while IFS=$'\t' read -r pattern what; do
   while IFS= read -r hit; do
     [ -z "$hit" ] && continue
-    rest=${hit#"$mirror/"}
+    rest=${hit#"$mirror"}
     file=${rest%%:*}
     rest=${rest#*:}
     report "$file" "${rest%%:*}" "$what"
@@ -52,7 +52,7 @@ done <<< "$rules"
 # (Matrix<Scalar, Rows, Cols, Options, MaxRows, MaxCols>: five commas).
 while IFS= read -r hit; do
   [ -z "$hit" ] && continue
-  rest=${hit#"$mirror/"}
+  rest=${hit#"$mirror"}
   file=${rest%%:*}
   rest=${rest#*:}
   line=${rest%%:*}
