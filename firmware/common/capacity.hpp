@@ -30,6 +30,8 @@ inline constexpr int kMaxSupportVectors = 256;  // per source SVR
 inline constexpr int kMaxTrainingExamples = 64; // LWLR memory
 inline constexpr int kMaxTaskParameters = 8;
 inline constexpr int kMaxPlannedSteps = 16;
+inline constexpr int kMaxPhaseTableSize = 512;     // baked source samples per source
+inline constexpr int kMaxPelvisProfileSize = 128;  // pelvis velocity / yaw-rate samples per action
 
 // ---- tables (firmware/tables) ---------------------------------------------------------
 inline constexpr std::size_t kMaxTableBytes = 256 * 1024;  // DESIGN.md budget

@@ -1,0 +1,2 @@
+walkreach_firmware_library(wr_primitives primitive_model.cpp synthesis.cpp)
+target_link_libraries(wr_primitives PUBLIC wr_tables)

@@ -1,0 +1,420 @@
+#include "firmware/primitives/synthesis.hpp"
+
+#include <cmath>
+
+namespace walkreach::primitives {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTwoPi = 2.0 * kPi;
+constexpr double kDt = capacity::kControlPeriodUs * 1e-6;  // [s] 5 ms
+constexpr double kFootHalfWidth = 0.095;                    // [m] lateral foot offset (ROBOT.md)
+
+std::uint32_t ticks_per_action(const PrimitiveModel& m) {
+  return static_cast<std::uint32_t>(std::lround(m.period / kDt));
+}
+
+// Quintic smoothstep: 0 -> 1 with zero velocity and acceleration at both ends.
+double smoothstep5(double u) {
+  if (u <= 0) return 0;
+  if (u >= 1) return 1;
+  return u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
+}
+
+// Linear interpolation of a pelvis profile sampled at u = k / (Pp - 1), u in [0, 1].
+double profile(const double* p, int size, double u) {
+  double x = u * (size - 1);
+  if (x <= 0) return p[0];
+  if (x >= size - 1) return p[size - 1];
+  const int i = static_cast<int>(x);
+  const double f = x - i;
+  return p[i] + f * (p[i + 1] - p[i]);
+}
+
+// Periodic Catmull-Rom interpolation of a phase table at u in [0, P) table units.
+inline double table_at(const double* t, int size, double u) {
+  int i = static_cast<int>(u);
+  if (i >= size) i -= size;
+  const double f = u - static_cast<double>(static_cast<int>(u));
+  const int im = i == 0 ? size - 1 : i - 1;
+  const int ip = i + 1 >= size ? i + 1 - size : i + 1;
+  const int ip2 = ip + 1 >= size ? ip + 1 - size : ip + 1;
+  const double p0 = t[im], p1 = t[i], p2 = t[ip], p3 = t[ip2];
+  return p1 + 0.5 * f * (p2 - p0 + f * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3 + f * (3.0 * (p1 - p2) + p3 - p0)));
+}
+
+// Andronov-Hopf oscillators (Sec. 3.3.2), followers coupled to the leader:
+//   x' = (1 - r^2) x - omega y + k (x_0 - x),  y' = (1 - r^2) y + omega x + k (y_0 - y).
+void hopf(const PrimitiveModel& m, const double* x, const double* y, double* dx, double* dy) {
+  for (int j = 0; j < m.sources; ++j) {
+    const double r2 = x[j] * x[j] + y[j] * y[j];
+    dx[j] = (1.0 - r2) * x[j] - m.omega * y[j];
+    dy[j] = (1.0 - r2) * y[j] + m.omega * x[j];
+    if (j > 0) {
+      dx[j] += m.coupling * (x[0] - x[j]);
+      dy[j] += m.coupling * (y[0] - y[j]);
+    }
+  }
+}
+
+void rk4_step(const PrimitiveModel& m, double* x, double* y) {
+  constexpr int S = capacity::kMaxSources;
+  double k1x[S], k1y[S], k2x[S], k2y[S], k3x[S], k3y[S], k4x[S], k4y[S];
+  double tx[S] = {}, ty[S] = {};
+  const int n = m.sources;
+  hopf(m, x, y, k1x, k1y);
+  for (int j = 0; j < n; ++j) tx[j] = x[j] + 0.5 * kDt * k1x[j], ty[j] = y[j] + 0.5 * kDt * k1y[j];
+  hopf(m, tx, ty, k2x, k2y);
+  for (int j = 0; j < n; ++j) tx[j] = x[j] + 0.5 * kDt * k2x[j], ty[j] = y[j] + 0.5 * kDt * k2y[j];
+  hopf(m, tx, ty, k3x, k3y);
+  for (int j = 0; j < n; ++j) tx[j] = x[j] + kDt * k3x[j], ty[j] = y[j] + kDt * k3y[j];
+  hopf(m, tx, ty, k4x, k4y);
+  for (int j = 0; j < n; ++j) {
+    x[j] += kDt / 6.0 * (k1x[j] + 2.0 * k2x[j] + 2.0 * k3x[j] + k4x[j]);
+    y[j] += kDt / 6.0 * (k1y[j] + 2.0 * k2y[j] + 2.0 * k3y[j] + k4y[j]);
+  }
+}
+
+// Anechoic mixing (Sec. 3.3.1) for planned action c at leader phase phi [rad, 0..2 pi],
+// oscillator phases in table units u[j].
+void mix(const PrimitiveModel& m, const SynthesisData& d, int c, double phi, const double* u, double* q) {
+  const int a = d.plan.actions[c].action - 1;
+  const int J = m.sources_action[a];
+  const double s0 = std::cos(0.5 * phi);  // non-periodic source s_0 = cos(pi t / T)
+  const double P = m.phase_size;
+  for (int i = 0; i < m.nj; ++i) {
+    const double* w = d.weights[c][i];
+    double v = w[0] + w[1] * s0;
+    for (int j = 0; j < J; ++j) {
+      double uj = u[j] - m.delay_units[a][i][j];  // delay = rotation by omega tau
+      if (uj < 0) uj += P;
+      v += w[2 + j] * table_at(m.phase_table[j], m.phase_size, uj);
+    }
+    q[i] = v;
+  }
+}
+
+// Cholesky solve of the (n x n) SPD system G g = e_0, n <= 9.
+bool solve_first_column(double G[capacity::kMaxTaskParameters + 1][capacity::kMaxTaskParameters + 1], int n,
+                        double* g) {
+  double L[capacity::kMaxTaskParameters + 1][capacity::kMaxTaskParameters + 1] = {};
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j <= i; ++j) {
+      double s = G[i][j];
+      for (int k = 0; k < j; ++k) s -= L[i][k] * L[j][k];
+      if (i == j) {
+        if (!(s > 0)) return false;
+        L[i][i] = std::sqrt(s);
+      } else {
+        L[i][j] = s / L[j][j];
+      }
+    }
+  double z[capacity::kMaxTaskParameters + 1];
+  for (int i = 0; i < n; ++i) {
+    double s = i == 0 ? 1.0 : 0.0;
+    for (int k = 0; k < i; ++k) s -= L[i][k] * z[k];
+    z[i] = s / L[i][i];
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    double s = z[i];
+    for (int k = i + 1; k < n; ++k) s -= L[k][i] * g[k];
+    g[i] = s / L[i][i];
+  }
+  return true;
+}
+
+void compute_footsteps(const PrimitiveModel& m, Plan& p) {
+  p.footstep_count = 0;
+  const std::uint32_t tpa = ticks_per_action(m);
+  for (int c = 0; c < p.count && p.footstep_count + 2 <= kMaxFootsteps; ++c) {
+    const PlannedAction& a = p.actions[c];
+    if (a.action == 3) break;
+    const double t0 = a.start_tick * kDt, L = a.step_length;
+    Footstep r{0, t0 + 0.5 * tpa * kDt, a.start_x + (a.action == 1 ? 0.75 * L : 0.6 * L), -kFootHalfWidth};
+    Footstep l{1, t0 + tpa * kDt, a.start_x + (a.action == 1 ? 1.25 * L : L), kFootHalfWidth};
+    p.footsteps[p.footstep_count++] = r;
+    p.footsteps[p.footstep_count++] = l;
+  }
+}
+
+// Fills the plan from action index `first` on: `normal` normal steps, the shortened step,
+// the standing reach; then LWLR weights for those actions only.
+PrimitiveStatus build(const PrimitiveModel& m, SynthesisData& d, int first, const double* normal_lengths, int normal,
+                      double l2, double depth) {
+  if (first + normal + 2 > capacity::kMaxPlannedSteps) return PrimitiveStatus::goal_unreachable;
+  Plan& p = d.plan;
+  const std::uint32_t tpa = ticks_per_action(m);
+  double x = 0;
+  std::uint32_t tick = 0;
+  if (first > 0) {
+    const PlannedAction& prev = p.actions[first - 1];
+    x = prev.start_x + prev.step_length;
+    tick = prev.start_tick + tpa;
+  }
+  const double* pl = m.planner;
+  const double reach = pl[kPlnReach0] + pl[kPlnReachDepth] * depth + pl[kPlnReachStep] * l2;
+  int c = first;
+  for (int k = 0; k < normal + 2; ++k, ++c) {
+    PlannedAction& a = p.actions[c];
+    a = PlannedAction{};
+    a.action = k < normal ? 1 : (k == normal ? 2 : 3);
+    a.step_length = k < normal ? normal_lengths[k] : (k == normal ? l2 : 0.0);
+    a.start_x = x;
+    a.start_tick = tick;
+    if (a.action == 3) {
+      a.params[0] = reach;
+      a.params[1] = depth;
+      a.param_count = 2;
+    } else {
+      a.params[0] = a.step_length;
+      a.param_count = 1;
+    }
+    if (a.param_count != m.lwlr_params[a.action - 1]) return PrimitiveStatus::value_out_of_range;
+    x += a.step_length;
+    tick += tpa;
+  }
+  p.count = c;
+  p.normal_steps = 0;
+  for (int k = 0; k < p.count; ++k) p.normal_steps += p.actions[k].action == 1;
+  p.reach = reach;
+  p.depth = depth;
+  p.standoff = reach - depth + pl[kPlnDrawerPull];
+  p.total_ticks = tick;
+  compute_footsteps(m, p);
+  for (int k = first; k < p.count; ++k) {
+    const PlannedAction& a = p.actions[k];
+    lwlr_weights(m, a.action, a.params, d.lwlr_kernel, d.weights[k]);
+  }
+  return PrimitiveStatus::ok;
+}
+
+void reset_state(const PrimitiveModel& m, SynthesisData& d) {
+  for (int j = 0; j < m.sources; ++j) d.osc_x[j] = 1.0, d.osc_y[j] = 0.0;
+  d.leader_phase = 0;
+  d.tick = 0;
+  d.offset_active = false;
+  d.has_output = false;
+  d.rate_limited_ticks = 0;
+  d.position_limited_ticks = 0;
+  d.pelvis_x = 0;
+  d.v_ref = d.omega_ref = 0;
+  d.action_index = 0;
+  for (int i = 0; i < capacity::kMaxJoints; ++i) d.offset[i] = 0;
+}
+
+double residual_scale(const PrimitiveModel& m, const SynthesisData& d, std::uint32_t tick) {
+  if (!d.offset_active) return 0.0;
+  return 1.0 - smoothstep5((tick - d.offset_tick) * kDt / m.blend_time);
+}
+
+void add_jump(const PrimitiveModel& m, SynthesisData& d, const double* q_old, const double* q_new) {
+  const double r = residual_scale(m, d, d.tick);
+  for (int i = 0; i < m.nj; ++i) d.offset[i] = r * d.offset[i] + (q_old[i] - q_new[i]);
+  d.offset_tick = d.tick;
+  d.offset_active = true;
+}
+
+void phase_units(const PrimitiveModel& m, const SynthesisData& d, double* u) {
+  const double scale = m.phase_size / kTwoPi;
+  for (int j = 0; j < m.sources; ++j) {
+    double th = std::atan2(d.osc_y[j], d.osc_x[j]);
+    if (th < 0) th += kTwoPi;
+    u[j] = th * scale;
+  }
+}
+
+double action_phase(const PrimitiveModel& m, const SynthesisData& d, int c) {
+  (void)m;
+  const double phi = d.leader_phase - kTwoPi * c;
+  return phi < 0 ? 0.0 : (phi > kTwoPi ? kTwoPi : phi);
+}
+
+}  // namespace
+
+double source_value(const PrimitiveModel& model, int j, double theta) {
+  double u = theta / kTwoPi * model.phase_size;
+  u -= std::floor(u / model.phase_size) * model.phase_size;
+  if (u >= model.phase_size) u -= model.phase_size;
+  return table_at(model.phase_table[j], model.phase_size, u);
+}
+
+// Locally weighted linear regression (Atkeson et al. 1997): a Gaussian kernel around the
+// query, an affine model fit by weighted least squares, its value at the query.
+void lwlr_weights(const PrimitiveModel& m, int action, const double* x, double* kernel,
+                  double (*out)[kMaxWeightsPerJoint]) {
+  const int a = action - 1;
+  const int n = m.lwlr_count[a], P = m.lwlr_params[a], J = m.sources_action[a];
+  double dmin = 1e300;
+  for (int e = 0; e < n; ++e) {
+    double s = 0;
+    for (int k = 0; k < P; ++k) {
+      const double z = (m.lwlr_x[a][e][k] - x[k]) / m.lwlr_bandwidth[a][k];
+      s += z * z;
+    }
+    kernel[e] = s;
+    dmin = s < dmin ? s : dmin;
+  }
+  double G[capacity::kMaxTaskParameters + 1][capacity::kMaxTaskParameters + 1] = {};
+  double sum = 0;
+  for (int e = 0; e < n; ++e) {
+    kernel[e] = std::exp(-0.5 * (kernel[e] - dmin));  // shifted: scale-free, never underflows
+    sum += kernel[e];
+    double z[capacity::kMaxTaskParameters + 1];
+    z[0] = 1.0;
+    for (int k = 0; k < P; ++k) z[k + 1] = (m.lwlr_x[a][e][k] - x[k]) / m.lwlr_bandwidth[a][k];
+    for (int r = 0; r <= P; ++r)
+      for (int c = 0; c <= P; ++c) G[r][c] += kernel[e] * z[r] * z[c];
+  }
+  // Ridge on the slopes keeps the fit defined where the data are one-sided.
+  for (int k = 1; k <= P; ++k) G[k][k] += 1e-3 * sum;
+  double g[capacity::kMaxTaskParameters + 1] = {};
+  if (!solve_first_column(G, P + 1, g)) {
+    g[0] = 1.0 / sum;
+    for (int k = 1; k <= P; ++k) g[k] = 0;
+  }
+  const int per_joint = 2 + J;
+  for (int i = 0; i < m.nj; ++i)
+    for (int w = 0; w < per_joint; ++w) out[i][w] = 0;
+  const tables::TableSection& Y = m.lwlr_weights[a];
+  for (int e = 0; e < n; ++e) {
+    double coef = g[0];
+    for (int k = 0; k < P; ++k) coef += g[k + 1] * (m.lwlr_x[a][e][k] - x[k]) / m.lwlr_bandwidth[a][k];
+    coef *= kernel[e];
+    double row[capacity::kMaxJoints * kMaxWeightsPerJoint];
+    Y.copy_f64(row, static_cast<std::uint32_t>(m.nj * per_joint), static_cast<std::uint32_t>(e * m.nj * per_joint));
+    for (int i = 0; i < m.nj; ++i)
+      for (int w = 0; w < per_joint; ++w) out[i][w] += coef * row[i * per_joint + w];
+  }
+}
+
+PrimitiveStatus solve_steps(const PrimitiveModel& m, double distance, double depth, int min_normal, int max_normal,
+                            StepSolution& out) {
+  if (!std::isfinite(distance) || !std::isfinite(depth) || distance <= 0 || depth < 0)
+    return PrimitiveStatus::goal_invalid;
+  const double* pl = m.planner;
+  const double b = 1.0 + pl[kPlnReachStep];
+  // Pelvis travel W = n L1 + b L2 leaves the comfortable reach R = r0 + r_d d + r_s L2.
+  const double W = distance + depth - pl[kPlnDrawerPull] - pl[kPlnReach0] - pl[kPlnReachDepth] * depth;
+  const double s1 = pl[kPlnL1Sigma] * pl[kPlnL1Sigma], s2 = pl[kPlnL2Sigma] * pl[kPlnL2Sigma];
+  double best = 1e300;
+  bool found = false;
+  for (int n = min_normal; n <= max_normal; ++n) {
+    double l1 = pl[kPlnL1Nominal], l2;
+    if (n == 0) {
+      l2 = W / b;
+    } else {
+      // Least change from the nominal steps; the shortened step absorbs most (s2 >> s1).
+      const double mu = (W - n * pl[kPlnL1Nominal] - b * pl[kPlnL2Nominal]) / (n * s1 + b * b * s2);
+      l1 = pl[kPlnL1Nominal] + mu * s1;
+      l2 = pl[kPlnL2Nominal] + mu * b * s2;
+      if (l2 < pl[kPlnL2Min] || l2 > pl[kPlnL2Max]) {
+        l2 = l2 < pl[kPlnL2Min] ? pl[kPlnL2Min] : pl[kPlnL2Max];
+        l1 = (W - b * l2) / n;
+      }
+    }
+    if (l2 < pl[kPlnL2Min] - 1e-12 || l2 > pl[kPlnL2Max] + 1e-12) continue;
+    if (n > 0 && (l1 < pl[kPlnL1Min] || l1 > pl[kPlnL1Max])) continue;
+    const double cost = n * (l1 - pl[kPlnL1Nominal]) * (l1 - pl[kPlnL1Nominal]) / s1 +
+                        (l2 - pl[kPlnL2Nominal]) * (l2 - pl[kPlnL2Nominal]) / s2;
+    if (cost < best) {
+      best = cost;
+      found = true;
+      out.normal = n;
+      out.l1 = l1;
+      out.l2 = l2;
+    }
+  }
+  if (!found) return PrimitiveStatus::goal_unreachable;
+  out.reach = pl[kPlnReach0] + pl[kPlnReachDepth] * depth + pl[kPlnReachStep] * out.l2;
+  return PrimitiveStatus::ok;
+}
+
+PrimitiveStatus plan_steps(const PrimitiveModel& m, const double* normal_lengths, int normal, double l2, double depth,
+                           SynthesisData& d) {
+  if (m.nj == 0) return PrimitiveStatus::not_ready;
+  if (normal < 0 || normal + 2 > capacity::kMaxPlannedSteps) return PrimitiveStatus::goal_unreachable;
+  reset_state(m, d);
+  return build(m, d, 0, normal_lengths, normal, l2, depth);
+}
+
+PrimitiveStatus plan_goal(const PrimitiveModel& m, const Goal& goal, SynthesisData& d) {
+  if (m.nj == 0) return PrimitiveStatus::not_ready;
+  StepSolution s;
+  const PrimitiveStatus st = solve_steps(m, goal.distance, goal.depth, 1, capacity::kMaxPlannedSteps - 2, s);
+  if (st != PrimitiveStatus::ok) return st;
+  double lengths[capacity::kMaxPlannedSteps];
+  for (int k = 0; k < s.normal; ++k) lengths[k] = s.l1;
+  reset_state(m, d);
+  return build(m, d, 0, lengths, s.normal, s.l2, goal.depth);
+}
+
+PrimitiveStatus replan_goal(const PrimitiveModel& m, const Goal& goal, SynthesisData& d) {
+  if (m.nj == 0 || d.plan.count == 0) return PrimitiveStatus::not_ready;
+  const std::uint32_t tpa = ticks_per_action(m);
+  int c = static_cast<int>(d.tick / tpa);
+  if (c >= d.plan.count) return PrimitiveStatus::ok;  // finished
+  if (d.plan.actions[c].action != 1) return PrimitiveStatus::ok;  // approach already ending: keep it
+  const PlannedAction& cur = d.plan.actions[c];
+  StepSolution s;
+  const PrimitiveStatus st = solve_steps(m, goal.distance - (cur.start_x + cur.step_length), goal.depth, 0,
+                                         capacity::kMaxPlannedSteps - 2 - (c + 1), s);
+  if (st != PrimitiveStatus::ok) return st;  // the old plan stays active
+  double lengths[capacity::kMaxPlannedSteps];
+  for (int k = 0; k < s.normal; ++k) lengths[k] = s.l1;
+  return build(m, d, c + 1, lengths, s.normal, s.l2, goal.depth);
+}
+
+PrimitiveStatus synthesize_tick(const PrimitiveModel& m, SynthesisData& d) {
+  if (m.nj == 0 || d.plan.count == 0) return PrimitiveStatus::not_ready;
+  if (d.tick >= d.plan.total_ticks) return PrimitiveStatus::not_ready;
+  const std::uint32_t tpa = ticks_per_action(m);
+  const int c = static_cast<int>(d.tick / tpa);
+  double u[capacity::kMaxSources];
+  phase_units(m, d, u);
+  const double phi = action_phase(m, d, c);
+  double q[capacity::kMaxJoints];
+  mix(m, d, c, phi, u, q);
+  if (c > 0 && d.tick % tpa == 0) {  // action boundary: the old action's end -> blended
+    double q_old[capacity::kMaxJoints];
+    mix(m, d, c - 1, kTwoPi, u, q_old);
+    add_jump(m, d, q_old, q);
+  }
+  const double r = residual_scale(m, d, d.tick);
+  if (d.offset_active && r <= 0) d.offset_active = false;
+  bool rate_limited = false, position_limited = false;
+  for (int i = 0; i < m.nj; ++i) {
+    double v = q[i] + (d.offset_active ? r * d.offset[i] : 0.0);
+    if (v < m.lower[i]) v = m.lower[i], position_limited = true;
+    if (v > m.upper[i]) v = m.upper[i], position_limited = true;
+    if (d.has_output) {
+      const double step = m.vmax[i] * kDt;
+      if (v > d.q[i] + step) v = d.q[i] + step, rate_limited = true;
+      if (v < d.q[i] - step) v = d.q[i] - step, rate_limited = true;
+    }
+    d.q[i] = v;
+  }
+  d.rate_limited_ticks += rate_limited;
+  d.position_limited_ticks += position_limited;
+  d.has_output = true;
+  d.action_index = c;
+  // Pelvis references (Sec. 3.2: velocities in the horizontal plane and yaw rate).
+  const PlannedAction& act = d.plan.actions[c];
+  const int a = act.action - 1;
+  const double uphase = phi / kTwoPi;
+  const double l_prev = c > 0 ? d.plan.actions[c - 1].step_length : act.step_length;
+  d.v_ref = act.step_length * profile(m.pelvis_speed[a], m.pelvis_size, uphase) +
+            l_prev * profile(m.pelvis_speed_prev[a], m.pelvis_size, uphase);
+  d.omega_ref = profile(m.pelvis_yaw_rate[a], m.pelvis_size, uphase);
+  d.pelvis_x += d.v_ref * kDt;
+  // Advance the canonical dynamics; the leader's unwrapped phase times s_0.
+  const double th_old = std::atan2(d.osc_y[0], d.osc_x[0]);
+  rk4_step(m, d.osc_x, d.osc_y);
+  double dth = std::atan2(d.osc_y[0], d.osc_x[0]) - th_old;
+  if (dth < -kPi) dth += kTwoPi;
+  if (dth > kPi) dth -= kTwoPi;
+  d.leader_phase += dth;
+  ++d.tick;
+  return PrimitiveStatus::ok;
+}
+
+}  // namespace walkreach::primitives

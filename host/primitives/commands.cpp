@@ -1,0 +1,214 @@
+// walkreach train / walkreach plan (issue 6). docs/primitives.md.
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cinttypes>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "firmware/primitives/synthesis.hpp"
+#include "host/cli/command.hpp"
+#include "host/common/table_file.hpp"
+#include "host/primitives/training.hpp"
+
+namespace {
+
+using namespace walkreach;
+
+std::string source_path(const std::string& rel) { return std::string(WALKREACH_SOURCE_DIR) + "/" + rel; }
+
+std::uint64_t model_hash_of(const std::string& path) {
+  const auto image = host::read_file(path);
+  tables::TableView view;
+  tables::TableExpectation e;
+  e.kind = tables::TableKind::model;
+  const auto st = view.parse(image.data(), image.size(), e);
+  if (st != tables::TableStatus::ok)
+    throw host::TableFileError(path + ": not a valid model table: " + tables::name(st) + ": " + tables::describe(st));
+  return view.header().model_hash;
+}
+
+void run_plot(const std::string& script, const std::string& dir) {
+  const std::string cmd = "python3 " + source_path("host/primitives/" + script) + " " + dir;
+  if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "warning: %s failed (plots not written)\n", script.c_str());
+}
+
+}  // namespace
+
+WALKREACH_COMMAND(train, "train",
+                  "--demos DIR --sources K1+K2 --out FILE [--summary FILE.json] [--model MODEL_TABLE] [--urdf FILE] "
+                  "[--full-body] [--plots DIR]  learn the primitive table") {
+  cli::Options o(args, {"full-body"});
+  o.only({"demos", "sources", "out", "summary", "model", "urdf", "full-body", "plots"});
+  primitives::TrainOptions opt;
+  primitives::parse_sources(o.get("sources", "4+3"), opt.k1, opt.k2);
+  opt.full_body = o.has("full-body");
+  const bool tty = isatty(2);
+  opt.progress = [tty](const std::string& stage, double f) {
+    static std::string last;
+    if (tty) {
+      std::fprintf(stderr, "\r  %-24s [%-20s] %3.0f%%", stage.c_str(), std::string(static_cast<int>(20 * f), '#').c_str(), 100 * f);
+      if (f >= 1) std::fprintf(stderr, "\n");
+    } else if (stage != last || f >= 1) {
+      static const auto t0 = std::chrono::steady_clock::now();
+      if (f >= 1)
+        std::fprintf(stderr, "  %s: done (%.1f s)\n", stage.c_str(),
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    last = stage;
+  };
+  std::uint64_t hash = 0;
+  if (o.has("model")) {
+    hash = model_hash_of(o.get("model"));
+  } else {
+    std::fprintf(stderr, "warning: no --model: the table carries model hash 0; a controller with a model loaded refuses it\n");
+  }
+  const std::string urdf = o.get("urdf", source_path("sim/robot/hrp2.urdf"));
+  const auto limits = demos::load_joint_limits(urdf);
+  const std::string dir = o.get("demos");
+  std::vector<demos::Trial> trials;
+  {
+    auto t = demos::read_trials(dir, opt.min_trials);
+    trials = std::move(t);
+  }
+  std::fprintf(stderr, "walkreach train: %zu trials from %s, sources %d+%d%s\n", trials.size(), dir.c_str(), opt.k1,
+               opt.k2, opt.full_body ? ", full body" : "");
+  const auto res = primitives::train(trials, limits, hash, opt);
+  host::write_file_atomic(o.get("out"), res.table);
+  if (o.has("summary")) {
+    std::ofstream js(o.get("summary"));
+    js << res.summary_json;
+  }
+  const auto& dm = res.demixing;
+  std::printf("primitive table %s: %zu bytes, model hash %016" PRIx64 ", %.2f s\n", o.get("out").c_str(),
+              res.table.size(), hash, res.seconds);
+  std::printf("  Q anechoic  action1 %.4f  action2 %.4f  action3 %.4f\n", dm.Q[0], dm.Q[1], dm.Q[2]);
+  std::printf("  Q PCA       action1 %.4f  action2 %.4f  action3 %.4f  (same number of components)\n", dm.Q_pca[0],
+              dm.Q_pca[1], dm.Q_pca[2]);
+  if (o.has("plots")) {
+    // Fig. 4 and Fig. 5: Q against the number of sources for 3+2, 4+3, 5+4, and the sources.
+    const std::string pd = o.get("plots");
+    ::mkdir(pd.c_str(), 0755);
+    std::ofstream q(pd + "/q_vs_sources.csv");
+    q << "config,total_sources,action,q_anechoic,q_pca\n";
+    const auto data = primitives::preprocess(trials, opt);
+    for (auto [k1, k2] : {std::pair{3, 2}, std::pair{4, 3}, std::pair{5, 4}}) {
+      primitives::TrainOptions po = opt;
+      po.k1 = k1, po.k2 = k2;
+      po.progress = nullptr;
+      const auto d = (k1 == opt.k1 && k2 == opt.k2) ? dm : primitives::demix(data, po);
+      for (int a = 0; a < 3; ++a)
+        q << k1 << "+" << k2 << "," << 1 + (a == 0 ? k1 : k1 + k2) << "," << a + 1 << "," << d.Q[a] << "," << d.Q_pca[a]
+          << "\n";
+      std::fprintf(stderr, "  %d+%d: Q anechoic %.4f %.4f %.4f | PCA %.4f %.4f %.4f\n", k1, k2, d.Q[0], d.Q[1], d.Q[2],
+                   d.Q_pca[0], d.Q_pca[1], d.Q_pca[2]);
+    }
+    std::ofstream pc(pd + "/q_pca_curve.csv");
+    pc << "components,action,q_pca\n";
+    for (int c = 1; c <= 10; ++c)
+      for (int a = 1; a <= 3; ++a) pc << c << "," << a << "," << primitives::pca_q(data, a, c) << "\n";
+    std::ofstream s(pd + "/sources.csv");
+    s << "t_s";
+    for (int j = 0; j < opt.k1 + opt.k2; ++j) s << ",s" << j + 1;
+    s << ",s0\n";
+    for (int n = 0; n <= 200; ++n) {
+      const double t = dm.period * n / 200;
+      s << t;
+      for (int j = 0; j < opt.k1 + opt.k2; ++j) s << "," << dm.source(j, t);
+      s << "," << std::cos(3.14159265358979323846 * t / dm.period) << "\n";
+    }
+    s.close();
+    run_plot("plot_training.py", pd);
+  }
+  return 0;
+}
+
+WALKREACH_COMMAND(plan, "plan",
+                  "--table FILE --distance D --depth d [--jump-at T --jump-to D2] [--model MODEL_TABLE] --out DIR  "
+                  "synthesize a drawer approach and write CSV, JSON and PNG") {
+  cli::Options o(args);
+  o.only({"table", "distance", "depth", "jump-at", "jump-to", "model", "out"});
+  const std::string path = o.get("table");
+  const auto image = host::read_file(path);
+  std::uint64_t hash = 0;
+  if (o.has("model")) {
+    hash = model_hash_of(o.get("model"));
+  } else {  // no model given: accept the table's own claim (host tool, no robot attached)
+    tables::TableView v;
+    if (v.parse(image.data(), image.size()) == tables::TableStatus::ok) hash = v.header().model_hash;
+  }
+  static primitives::PrimitiveModel model;
+  static primitives::SynthesisData data;
+  tables::TableView view;
+  tables::TableStatus ts;
+  const auto st = primitives::load_primitive_table(image.data(), image.size(), hash, view, model, &ts);
+  if (st != primitives::PrimitiveStatus::ok) {
+    std::fprintf(stderr, "%s: refused: %s%s%s\n", path.c_str(), primitives::name(st),
+                 st == primitives::PrimitiveStatus::table_invalid ? ": " : "",
+                 st == primitives::PrimitiveStatus::table_invalid ? tables::describe(ts) : "");
+    return 1;
+  }
+  primitives::Goal goal{o.number("distance"), o.number("depth")};
+  auto ps = primitives::plan_goal(model, goal, data);
+  if (ps != primitives::PrimitiveStatus::ok) {
+    std::fprintf(stderr, "plan refused: %s\n", primitives::name(ps));
+    return 1;
+  }
+  const double jump_at = o.number("jump-at", -1);
+  const double jump_to = o.number("jump-to", goal.distance);
+  const std::string dir = o.get("out");
+  ::mkdir(dir.c_str(), 0755);
+  std::ofstream csv(dir + "/trajectory.csv");
+  csv << "time_s,action_index,action,v_ref_mps,omega_ref_radps,pelvis_x_m";
+  const auto& names = demos::hrp2_joint_names();
+  for (int i = 0; i < model.nj; ++i) csv << "," << names[model.joint_index[i]];
+  csv << "\n";
+  const int first_normal = data.plan.normal_steps;
+  std::string initial_plan;
+  auto plan_json = [&](const primitives::Plan& p) {
+    std::ostringstream js;
+    js << "{\"normal_steps\": " << p.normal_steps << ", \"reach_m\": " << p.reach << ", \"standoff_m\": " << p.standoff
+       << ", \"duration_s\": " << p.total_ticks * 0.005 << ", \"actions\": [";
+    for (int c = 0; c < p.count; ++c)
+      js << (c ? ", " : "") << "{\"action\": " << p.actions[c].action << ", \"step_length_m\": " << p.actions[c].step_length
+         << ", \"start_x_m\": " << p.actions[c].start_x << ", \"start_s\": " << p.actions[c].start_tick * 0.005 << "}";
+    js << "], \"footsteps\": [";
+    for (int f = 0; f < p.footstep_count; ++f)
+      js << (f ? ", " : "") << "{\"side\": \"" << (p.footsteps[f].side ? "left" : "right") << "\", \"t_s\": " << p.footsteps[f].time
+         << ", \"x_m\": " << p.footsteps[f].x << ", \"y_m\": " << p.footsteps[f].y << "}";
+    js << "]}";
+    return js.str();
+  };
+  initial_plan = plan_json(data.plan);
+  bool jumped = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!primitives::finished(data)) {
+    if (!jumped && jump_at >= 0 && data.tick * 0.005 >= jump_at) {
+      jumped = true;
+      const auto rs = primitives::replan_goal(model, {jump_to, goal.depth}, data);
+      if (rs != primitives::PrimitiveStatus::ok) std::fprintf(stderr, "re-plan refused: %s (old plan kept)\n", primitives::name(rs));
+    }
+    const double t = data.tick * 0.005;
+    primitives::synthesize_tick(model, data);
+    csv << t << "," << data.action_index << "," << data.plan.actions[data.action_index].action << "," << data.v_ref << ","
+        << data.omega_ref << "," << data.pelvis_x;
+    for (int i = 0; i < model.nj; ++i) csv << "," << data.q[i];
+    csv << "\n";
+  }
+  const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  csv.close();
+  std::ofstream js(dir + "/plan.json");
+  js << "{\n  \"goal\": {\"distance_m\": " << goal.distance << ", \"depth_m\": " << goal.depth << "},\n";
+  if (jumped) js << "  \"jump\": {\"at_s\": " << jump_at << ", \"to_m\": " << jump_to << "},\n";
+  js << "  \"initial_plan\": " << initial_plan << ",\n  \"plan\": " << plan_json(data.plan)
+     << ",\n  \"rate_limited_ticks\": " << data.rate_limited_ticks << ",\n  \"position_limited_ticks\": "
+     << data.position_limited_ticks << ",\n  \"synthesis_us\": " << us << "\n}\n";
+  js.close();
+  std::printf("plan: %d normal steps%s, reach %.3f m, %u ticks (%.1f s), synthesized in %.0f us\n",
+              data.plan.normal_steps, jumped ? (" (" + std::to_string(first_normal) + " before the jump)").c_str() : "",
+              data.plan.reach, data.plan.total_ticks, data.plan.total_ticks * 0.005, us);
+  run_plot("plot_plan.py", dir);
+  return 0;
+}

@@ -1,0 +1,11 @@
+# Learned primitives (issue 6).
+walkreach_test(primitives_firmware_test unit SOURCES primitives_firmware_test.cpp LIBS wr_primitives wr_tables)
+if(WALKREACH_HOST_TOOLS)
+  # Trains 4+3 primitives once (seconds in Release, much longer under ASan): label sim.
+  walkreach_test(primitives_training_test sim SOURCES primitives_training_test.cpp LIBS wr_host_primitives)
+endif()
+if(NOT WALKREACH_SANITIZE)
+  walkreach_test(primitives_alloc_test unit SOURCES primitives_alloc_test.cpp LIBS wr_primitives wr_tables)
+  target_sources(primitives_alloc_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/alloc_heap_counter.cpp)
+endif()
+walkreach_benchmark(bench_primitives SOURCES bench_primitives.cpp LIBS wr_primitives wr_tables)
