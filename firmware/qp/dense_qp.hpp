@@ -83,6 +83,38 @@ struct QpSettings {
   double max_condition = 1e14;     // bound on (max/min Cholesky pivot of H)^2
 };
 
+// Cholesky H = L L' of the leading n x n block of H into L (lower triangle; the strict
+// upper triangle is zeroed). not_convex if a pivot is <= 0, ill_conditioned if the
+// squared pivots span more than max_condition. Any fixed-size Eigen matrices.
+template <typename MatIn, typename MatOut>
+QpStatus cholesky(const MatIn& H, int n, MatOut& L, double max_condition = 1e14) {
+  double pmin = 0.0, pmax = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double djj = H(j, j) - L.row(j).head(j).squaredNorm();
+    if (!(djj > 0.0)) return QpStatus::not_convex;
+    const double ljj = std::sqrt(djj);
+    L(j, j) = ljj;
+    pmin = j == 0 ? djj : (djj < pmin ? djj : pmin);
+    pmax = j == 0 ? djj : (djj > pmax ? djj : pmax);
+    for (int i = j + 1; i < n; ++i) L(i, j) = (H(i, j) - L.row(i).head(j).dot(L.row(j).head(j))) / ljj;
+    for (int i = 0; i < j; ++i) L(i, j) = 0.0;
+  }
+  if (pmax > max_condition * pmin) return QpStatus::ill_conditioned;
+  return QpStatus::ok;
+}
+// Solves L y = v in place (first n entries), L lower triangular.
+template <typename Mat, typename Vec>
+void forward_substitute(const Mat& L, int n, Vec& v) {
+  for (int r = 0; r < n; ++r) v(r) = (v(r) - L.row(r).head(r).dot(v.head(r))) / L(r, r);
+}
+// Solves L' y = v in place (first n entries), L lower triangular.
+template <typename Mat, typename Vec>
+void back_substitute_transposed(const Mat& L, int n, Vec& v) {
+  for (int r = n - 1; r >= 0; --r) {
+    v(r) = (v(r) - L.col(r).segment(r + 1, n - r - 1).dot(v.segment(r + 1, n - r - 1))) / L(r, r);
+  }
+}
+
 template <int MaxVars, int MaxCons>
 class DenseQpSolver {
  public:
@@ -138,10 +170,7 @@ class DenseQpSolver {
     const QpStatus st = solve_least_distance(warm_start);
     // x = L^-T u (back substitution), also for a non-optimal status (last dual iterate).
     x_.head(n) = u_.head(n);
-    for (int r = n - 1; r >= 0; --r) {
-      const double s = x_(r) - L_.col(r).segment(r + 1, n - r - 1).dot(x_.segment(r + 1, n - r - 1));
-      x_(r) = s / L_(r, r);
-    }
+    back_substitute_transposed(L_, n, x_);
     return st;
   }
 
@@ -155,8 +184,10 @@ class DenseQpSolver {
     if (!ld_.u0.head(n).allFinite() || !ld_.D.topLeftCorner(m, n).allFinite() || !ld_.b.head(m).allFinite()) {
       return finish(QpStatus::invalid_input);
     }
+    last_added_ = -1;
     for (int i = 0; i < m; ++i) {
       in_w_[i] = false;
+      skip_[i] = false;
       row_norm2_(i) = ld_.D.row(i).head(n).squaredNorm();
       lambda_(i) = 0.0;
     }
@@ -192,6 +223,11 @@ class DenseQpSolver {
       }
       if (block >= 0) {
         for (int k = 0; k < q_; ++k) lam_(k) += t * (lstar_(k) - lam_(k));
+        // Anti-cycling: a row that was just added after a full step has lambda*_j =
+        // -s_j / pivot^2 > 0 in exact arithmetic; if rounding says otherwise (a violation at
+        // the noise level of an ill-conditioned M), it would be added and dropped forever.
+        // Such a row is left out for the rest of this solve.
+        if (w_[block] == last_added_ && t <= 0.0) skip_[last_added_] = true;
         remove(block);
         continue;
       }
@@ -205,7 +241,11 @@ class DenseQpSolver {
         if (status == QpStatus::infeasible) certificate_for_equalities();
         break;
       }
-      if (q_ < n && append_if_independent(j, 0.0)) continue;
+      if (q_ < n && append_if_independent(j, 0.0)) {
+        last_added_ = j;
+        continue;
+      }
+      last_added_ = -1;
       // 4. j is linearly dependent on W: null direction (dir_W, 1) of M.
       //    dir_W = -M_WW^-1 M_Wj = -Lm^-T l, l = Lm^-1 M_Wj.
       project_on_working_set(j);
@@ -274,31 +314,6 @@ class DenseQpSolver {
   const int* active_set() const { return warm_; }
   const VecM& certificate() const { return certificate_; }  // valid when infeasible
   const MatNN& hessian_factor() const { return L_; }        // solve() only
-
-  // Cholesky H = L L' of the leading n x n block into L (lower). Public so that callers
-  // with block structure can factor their blocks with the same code.
-  static QpStatus cholesky(const MatNN& H, int n, MatNN& L, double max_condition = 1e14) {
-    double pmin = 0.0, pmax = 0.0;
-    for (int j = 0; j < n; ++j) {
-      const double djj = H(j, j) - L.row(j).head(j).squaredNorm();
-      if (!(djj > 0.0)) return QpStatus::not_convex;
-      const double ljj = std::sqrt(djj);
-      L(j, j) = ljj;
-      pmin = j == 0 ? djj : (djj < pmin ? djj : pmin);
-      pmax = j == 0 ? djj : (djj > pmax ? djj : pmax);
-      for (int i = j + 1; i < n; ++i) {
-        L(i, j) = (H(i, j) - L.row(i).head(j).dot(L.row(j).head(j))) / ljj;
-      }
-      for (int i = 0; i < j; ++i) L(i, j) = 0.0;
-    }
-    if (pmax > max_condition * pmin) return QpStatus::ill_conditioned;
-    return QpStatus::ok;
-  }
-  // Solves L y = v in place (v: first n entries).
-  template <typename Vec>
-  static void forward_substitute(const MatNN& L, int n, Vec& v) {
-    for (int r = 0; r < n; ++r) v(r) = (v(r) - L.row(r).head(r).dot(v.head(r))) / L(r, r);
-  }
 
  private:
   using VecW = Eigen::Matrix<double, MaxVars, 1>;  // working-set sized vectors (q <= n)
@@ -388,7 +403,7 @@ class DenseQpSolver {
     for (int i = ld_.n_eq; i < ld_.m; ++i) {
       const double s = ld_.b(i) - ld_.D.row(i).head(n).dot(u_.head(n));
       slack_(i) = s;
-      if (in_w_[i] || s >= -settings_.primal_tolerance || row_norm2_(i) <= 0.0) continue;
+      if (in_w_[i] || skip_[i] || s >= -settings_.primal_tolerance || row_norm2_(i) <= 0.0) continue;
       const double v = s * s / row_norm2_(i);
       if (v > best_v) {
         best_v = v;
@@ -458,6 +473,8 @@ class DenseQpSolver {
   VecW lam_, lstar_, dir_, tmp_, rhs_, dw_;
   int w_[MaxVars] = {};      // working set (row indices), equalities included
   bool in_w_[MaxCons] = {};
+  bool skip_[MaxCons] = {};  // left out by the anti-cycling rule in this solve
+  int last_added_ = -1;
   int q_ = 0;
   int warm_[MaxVars] = {};   // active inequality rows of the last solve
   int warm_count_ = 0;
