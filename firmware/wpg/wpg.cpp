@@ -575,17 +575,17 @@ void fill_least_distance(WpgData& d) {
 
 // Maps the previous active set (by tag) onto this tick's rows.
 void warm_start(WpgData& d) {
-  int warm[kQpVariables];
   int count = 0;
   for (int a = 0; a < d.active_tag_count; ++a) {
     for (int r = d.eq_count; r < d.row_count; ++r) {
       if (d.rows[r].tag == d.active_tags[a]) {
-        warm[count++] = r;
+        d.warm_rows[count++] = r;
         break;
       }
     }
   }
-  d.solver.set_active_set(warm, count);
+  d.warm_count = count;
+  d.solver.set_active_set(d.warm_rows, count);
 }
 
 void remember_active_set(WpgData& d) {

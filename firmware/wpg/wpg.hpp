@@ -261,6 +261,8 @@ struct WpgData {
   Eigen::Matrix<double, kQpVariables, 1> solution;  // [X_x; X_y], X = [jerks (kJerks); footsteps]
   std::uint32_t active_tags[kQpVariables] = {};
   int active_tag_count = 0;
+  int warm_rows[kQpVariables] = {};  // warm-start guess given to the solver this tick
+  int warm_count = 0;
   // Fallback: last feasible plan.
   Eigen::Matrix<double, kQpVariables, 1> plan;
   double plan_age = 1e9;  // [s] since the plan was computed
