@@ -604,7 +604,9 @@ void Simulation::update_servos() {
   const double h = config_.physics_dt;
   const double t_next = sensors_.time + h;
   const double s = ramp_duration_ > 0.0 ? std::clamp((t_next - ramp_start_) / ramp_duration_, 0.0, 1.0) : 1.0;
-  const bool ramping = ramp_duration_ > 0.0 && (t_next - ramp_start_) < ramp_duration_;
+  // the step [t, t + h] lies inside the ramp: feed its slope forward (half a step of margin
+  // against rounding of the step times)
+  const bool ramping = ramp_duration_ > 0.0 && (sensors_.time - ramp_start_) < ramp_duration_ - 0.5 * h;
   for (std::size_t i = 0; i < joint_map_.size(); ++i) {
     const ServoParams& p = servo_[i];
     const std::size_t ji = static_cast<std::size_t>(joint_map_[i]);
