@@ -1,5 +1,12 @@
 # Walking pattern generator: scenarios checked by independent geometry and KKT code.
 walkreach_test(wpg_test unit SOURCES wpg_test.cpp LIBS wr_wpg)
+walkreach_test(preview_control_test unit SOURCES preview_control_test.cpp LIBS wr_wpg)
 
 # Benchmarks: QpSolve/walkreach (warm), QpSolveCold/walkreach, WpgTick/walkreach.
 walkreach_benchmark(bench_wpg SOURCES bench_wpg.cpp LIBS wr_wpg)
+
+# Zero allocations (interposes malloc / operator new: not with the sanitizers).
+if(NOT WALKREACH_SANITIZE)
+  walkreach_test(wpg_alloc_test unit SOURCES wpg_alloc_test.cpp ${PROJECT_SOURCE_DIR}/tests/unit/alloc_heap_counter.cpp
+                 LIBS wr_wpg)
+endif()
