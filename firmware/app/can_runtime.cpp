@@ -10,6 +10,9 @@
 #include <cstring>
 
 #include "firmware/app/postures.hpp"
+#include "firmware/app/slot_files.hpp"
+#include "firmware/canopen/sdo_server.hpp"
+#include "firmware/canopen/table_slots.hpp"
 #include "firmware/canopen/bus_load.hpp"
 #include "firmware/canopen/cob_id.hpp"
 #include "firmware/canopen/controller_node.hpp"
@@ -44,6 +47,40 @@ LatencyHistogram g_wake;     // [us] wake latency after the deadline is not visi
 hal::SocketCanConfig g_config;
 char g_bus_list[256];
 
+// A/B slot images: static, 2 x 256 KiB + signature (DESIGN.md: table <= 256 KiB).
+std::uint8_t g_slot_a[capacity::kMaxFlashImageBytes];
+std::uint8_t g_slot_b[capacity::kMaxFlashImageBytes];
+
+int hex_value(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+// The key as 64 hex digits, or a file whose first 64 hex digits are the key.
+bool load_public_key(const char* arg, std::uint8_t key[32]) {
+  char text[160] = {};
+  std::size_t n = std::strlen(arg);
+  if (n == 64) {
+    std::memcpy(text, arg, 64);
+  } else {
+    FILE* f = std::fopen(arg, "r");
+    if (f == nullptr) return false;
+    n = std::fread(text, 1, sizeof text - 1, f);
+    std::fclose(f);
+  }
+  int digits = 0;
+  for (std::size_t i = 0; i < n && digits < 64; ++i) {
+    const int v = hex_value(text[i]);
+    if (v < 0) continue;
+    if (digits % 2 == 0) key[digits / 2] = static_cast<std::uint8_t>(v << 4);
+    else key[digits / 2] = static_cast<std::uint8_t>(key[digits / 2] | v);
+    ++digits;
+  }
+  return digits == 64;
+}
+
 int split(char* list, const char** names, int max) {
   int n = 0;
   for (char* tok = std::strtok(list, ","); tok != nullptr && n < max; tok = std::strtok(nullptr, ",")) names[n++] = tok;
@@ -61,6 +98,7 @@ int run_can(const CanRuntimeOptions& options) {
     return 2;
   }
   for (int j = 0; j < g_config.joint_count; ++j) g_config.joint_bus[j] %= static_cast<std::uint8_t>(g_config.bus_count);
+  g_config.heartbeat_consumer_us = options.heartbeat_timeout_ms * 1000u;
   static hal::SocketCanHal backend(g_config);
 
   static hal::CanSocket node_bus;
@@ -103,6 +141,36 @@ int run_can(const CanRuntimeOptions& options) {
   std::printf("walkreach-controller: backend socketcan, %d drives on %d buses (%s), node bus %s\n",
               backend.joint_count(), g_config.bus_count, options.buses, options.node_bus);
   std::fflush(stdout);
+
+  // Tables: A/B slots in --state-dir, verified against --public-key and --model-hash.
+  static SlotFiles files;
+  static canopen::TableSlots slots;
+  static canopen::SdoServer sdo;
+  std::uint8_t key[32] = {};
+  const bool flashing = options.state_dir != nullptr;
+  if (flashing) {
+    if (options.public_key == nullptr || !load_public_key(options.public_key, key)) {
+      std::fprintf(stderr, "walkreach-controller: --state-dir needs --public-key (64 hex digits or a file)\n");
+      return 2;
+    }
+    if (!files.open(options.state_dir)) {
+      std::fprintf(stderr, "walkreach-controller: %s: %s\n", options.state_dir, files.error());
+      return 1;
+    }
+  }
+  const canopen::SlotBuffers buffers{{g_slot_a, g_slot_b}, capacity::kMaxFlashImageBytes};
+  slots.init(buffers, key, options.model_hash, flashing ? &files : nullptr);
+  if (flashing) {
+    slots.restore(files.load(buffers));
+    if (slots.active_slot() >= 0)
+      std::printf("active table: slot %c, generation %u, crc32 %08x, %u bytes\n", slots.active_slot() == 0 ? 'A' : 'B',
+                  slots.active_generation(), slots.active_crc(), slots.active_table()->header().total_size);
+    else
+      std::printf("active table: none\n");
+    sdo.init(canopen::kControllerNodeId, &slots);
+  }
+  std::uint32_t flash_events = slots.events();
+  double flash_started = 0.0;
 
   static canopen::ControllerNode node;
   node.configure(canopen::ControllerNodeConfig{}, now_us);
@@ -180,6 +248,38 @@ int run_can(const CanRuntimeOptions& options) {
           }
         }
         node.report_verdict(verdict, frame, 0xFFFF);
+      } else if (action.kind == Kind::sdo) {
+        CanFrame response;
+        if (!flashing) {
+          node.reject(canopen::RejectReason::unknown_id, frame);
+        } else {
+          if (!sdo.busy() && flash_started == 0.0) flash_started = monotonic_us();
+          if (sdo.on_request(frame, now_us, response) && !node_bus.send(response)) ++node_tx_dropped;
+        }
+      }
+    }
+    if (flashing) {
+      CanFrame response;
+      if (sdo.process(now_us, response) && !node_bus.send(response)) ++node_tx_dropped;  // SDO timeout
+      slots.process();  // bounded: one verification step per tick
+      if (slots.events() != flash_events) {
+        flash_events = slots.events();
+        node.flash_event();
+        node.status_event();
+        const canopen::FlashStatus fs = slots.status();
+        if (fs == canopen::FlashStatus::activated) {
+          std::printf("table activated: slot %c, generation %u, crc32 %08x, %u bytes, %.0f ms after the first SDO frame\n",
+                      slots.active_slot() == 0 ? 'A' : 'B', slots.active_generation(), slots.active_crc(),
+                      slots.active_table()->header().total_size, (monotonic_us() - flash_started) * 1e-3);
+        } else if (fs != canopen::FlashStatus::receiving && fs != canopen::FlashStatus::received &&
+                   fs != canopen::FlashStatus::verifying && fs != canopen::FlashStatus::persisting) {
+          std::printf("flash refused: %s (%s); active table unchanged\n", canopen::name(fs),
+                      tables::name(slots.detail()));
+        }
+        if (fs != canopen::FlashStatus::receiving && fs != canopen::FlashStatus::received &&
+            fs != canopen::FlashStatus::verifying && fs != canopen::FlashStatus::persisting)
+          flash_started = 0.0;
+        std::fflush(stdout);
       }
     }
 
@@ -193,7 +293,15 @@ int run_can(const CanRuntimeOptions& options) {
     status.fault_node = fault_node;
     status.goal_sequence = t.goal.sequence;
     status.flags = static_cast<std::uint8_t>((t.has_goal ? canopen::kFlagHasGoal : 0) |
-                                             (t.state == control::ControllerState::moving ? canopen::kFlagPostureMoving : 0));
+                                             (t.state == control::ControllerState::moving ? canopen::kFlagPostureMoving : 0) |
+                                             (slots.active_slot() >= 0 ? canopen::kFlagTableActive : 0) |
+                                             (slots.active_slot() == 1 ? canopen::kFlagSlotB : 0) |
+                                             (slots.busy() ? canopen::kFlagFlashBusy : 0));
+    flash.status = static_cast<std::uint8_t>(slots.status());
+    flash.detail = static_cast<std::uint8_t>(slots.detail());
+    flash.active_slot = static_cast<std::uint8_t>(slots.active_slot());
+    flash.generation = static_cast<std::uint8_t>(slots.active_generation());
+    flash.active_crc = slots.active_crc();
     canopen::NodeTelemetry telemetry;
     telemetry.tick_period_us = static_cast<std::uint16_t>(last_period_us > 65535 ? 65535 : last_period_us);
     telemetry.late_ticks = static_cast<std::uint16_t>(backend.late_ticks() > 65535 ? 65535 : backend.late_ticks());

@@ -4,7 +4,7 @@
 //   walkreach-controller [--hal mock] [--seconds S] [--lockstep]
 //   walkreach-controller --hal socketcan [--buses IF0,IF1,IF2,IF3] [--node-bus IF]
 //                        [--state-dir DIR] [--public-key HEX|FILE] [--model-hash HEX] [--seconds S]
-//                        [--rt-priority P]
+//                        [--rt-priority P] [--heartbeat-timeout-ms MS]
 //
 // Thin by design (STYLE.md "Thin app around pure libraries"): argument parsing, backend
 // selection, the loop, timing. Everything else is in the firmware libraries.
@@ -42,7 +42,7 @@ int usage() {
                "usage: walkreach-controller [--hal mock] [--seconds S] [--lockstep]\n"
                "       walkreach-controller --hal socketcan [--buses IF0,IF1,IF2,IF3] [--node-bus IF]\n"
                "                            [--state-dir DIR] [--public-key HEX|FILE] [--model-hash HEX] [--seconds S]\n"
-               "                            [--rt-priority P]\n");
+               "                            [--rt-priority P] [--heartbeat-timeout-ms MS]\n");
   return 2;
 }
 
@@ -58,6 +58,10 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--buses") == 0 && i + 1 < argc) {
       can.buses = argv[++i];
+    } else if (std::strcmp(argv[i], "--heartbeat-timeout-ms") == 0 && i + 1 < argc) {
+      const long ms = std::atol(argv[++i]);
+      if (ms < 10 || ms > 60000) return usage();
+      can.heartbeat_timeout_ms = static_cast<std::uint32_t>(ms);
     } else if (std::strcmp(argv[i], "--rt-priority") == 0 && i + 1 < argc) {
       can.rt_priority = std::atoi(argv[++i]);
     } else if (std::strcmp(argv[i], "--node-bus") == 0 && i + 1 < argc) {

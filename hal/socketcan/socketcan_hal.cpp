@@ -121,7 +121,9 @@ void SocketCanHal::handle(int bus, const CanFrame& f, std::uint64_t now_us) {
     d.diag.statusword = fb.x6041_statusword;
     d.diag.state = canopen::decode_statusword(fb.x6041_statusword);
     ++d.diag.tpdo_received;
-    if (lifecycle_ == Lifecycle::active && d.diag.state == Cia402State::fault) raise(RobotFault::drive_fault, node);
+    // A drive in fault stops the robot, unless we are resetting it (resume).
+    if (lifecycle_ == Lifecycle::active && d.diag.state == Cia402State::fault && !d.fault_reset)
+      raise(RobotFault::drive_fault, node);
   } else if (function == canopen::kHeartbeatBase) {
     canopen::NmtState state;
     if (canopen::decode_heartbeat(f, node, state) != FrameStatus::ok || joint_of(bus, node) < 0) return;
@@ -309,6 +311,9 @@ HalStatus SocketCanHal::deactivate() {
 
 HalStatus SocketCanHal::clear_fault() {
   if (lifecycle_ != Lifecycle::active) return HalStatus::wrong_state;
+  // A drive that is still silent cannot be resumed.
+  for (int j = 0; j < config_.joint_count; ++j)
+    if (!heartbeat_.heard(drives_[j].node)) return HalStatus::device_fault;
   for (int j = 0; j < config_.joint_count; ++j) {
     drives_[j].fault_reset = drives_[j].diag.state == Cia402State::fault;
     drives_[j].target = drives_[j].actual;

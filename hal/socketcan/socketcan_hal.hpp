@@ -85,7 +85,7 @@ class SocketCanHal final : public HardwareInterface {
   canopen::RobotFault fault() const { return fault_; }
   std::uint8_t fault_node() const { return fault_node_; }
   // Resume after a stop: fault reset (15) on faulted drives, targets re-seeded from the
-  // actual positions. Only while active.
+  // actual positions. Only while active, and refused (device_fault) while a drive is silent.
   HalStatus clear_fault();
   // NMT stop to every drive, then drains the buses until they were quiet for `drain_us`.
   void shutdown(std::uint32_t drain_us = 300000);

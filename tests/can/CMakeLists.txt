@@ -2,6 +2,7 @@
 walkreach_test(cia402_test unit SOURCES cia402_test.cpp LIBS wr_canopen)
 walkreach_test(canopen_frames_test unit SOURCES frames_test.cpp LIBS wr_canopen)
 walkreach_test(sdo_server_test unit SOURCES sdo_server_test.cpp LIBS wr_canopen)
+walkreach_test(controller_node_test unit SOURCES controller_node_test.cpp LIBS wr_canopen)
 
 # Tests that sign with libsodium (the host's signing library): host builds only.
 find_package(PkgConfig QUIET)

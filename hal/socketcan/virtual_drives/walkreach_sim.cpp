@@ -8,10 +8,12 @@
 //   walkreach-sim [--buses vcan0,vcan1,vcan2,vcan3] [--initial half-sitting|zero]
 //                 [--seconds S] [--silence-node N --at S] [--fault-node N --at S]
 //                 [--report FILE] [--rt-priority P]
+// --at counts seconds from the first NMT start (the controller's start-up done).
 // Exits on SIGINT/SIGTERM or after --seconds, writing the report (JSON: per-bus frame
 // counts and measured load, frames missing, final joint positions).
 #include <poll.h>
 #include <sched.h>
+#include <sys/mman.h>
 #include <signal.h>
 #include <time.h>
 
@@ -87,6 +89,7 @@ constexpr double kStiffness = 300.0;         // [N m/rad] torque estimate
 constexpr double kRatedTorque = 300.0;       // [N m] 0x6076
 
 VirtualDrive g_drives[kJoints];
+std::uint64_t g_started_us = 0;  // first NMT start: fault injection times count from here
 Bus g_buses[4];
 int g_bus_count = 4;
 
@@ -224,7 +227,10 @@ void on_frame(int b, const CanFrame& f, std::uint64_t t) {
     for (VirtualDrive& d : g_drives) {
       if (d.bus != b || d.silent || (node != 0 && node != d.node)) continue;
       switch (command) {
-        case canopen::NmtCommand::start: d.nmt = NmtState::operational; break;
+        case canopen::NmtCommand::start:
+          d.nmt = NmtState::operational;
+          if (g_started_us == 0) g_started_us = now_us();
+          break;
         case canopen::NmtCommand::stop: d.nmt = NmtState::stopped; break;
         case canopen::NmtCommand::enter_pre_operational: d.nmt = NmtState::pre_operational; break;
         case canopen::NmtCommand::reset_node:
@@ -355,7 +361,8 @@ int main(int argc, char** argv) {
   if (rt_priority > 0) {  // the drives are hardware: nothing on the host may starve them
     sched_param p{};
     p.sched_priority = rt_priority;
-    if (sched_setscheduler(0, SCHED_FIFO, &p) != 0) std::fprintf(stderr, "walkreach-sim: no real-time priority\n");
+    if (sched_setscheduler(0, SCHED_FIFO, &p) != 0 || mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+      std::fprintf(stderr, "walkreach-sim: no real-time priority\n");
   }
   const std::uint64_t started = now_us();
   for (VirtualDrive& d : g_drives) boot(d);  // power-on: boot-up message, pre-operational
@@ -372,13 +379,14 @@ int main(int argc, char** argv) {
     const std::uint64_t t = now_us();
     const double elapsed = static_cast<double>(t - started) * 1e-6;
     if (seconds > 0.0 && elapsed >= seconds) break;
+    const double since_start = g_started_us ? static_cast<double>(t - g_started_us) * 1e-6 : -1.0;
     for (VirtualDrive& d : g_drives) {
-      if (silence_node == d.node && !d.silent && elapsed >= silence_at) {
+      if (silence_node == d.node && !d.silent && since_start >= silence_at) {
         d.silent = true;
         std::fprintf(stderr, "walkreach-sim: node %d (%s) goes silent at %.2f s\n", d.node, kJointNames[d.node - 1],
                      elapsed);
       }
-      if (fault_node == d.node && elapsed >= fault_at) {
+      if (fault_node == d.node && since_start >= fault_at) {
         d.fault_pending = true;
         fault_node = 0;
         std::fprintf(stderr, "walkreach-sim: node %d (%s) faults at %.2f s\n", d.node, kJointNames[d.node - 1],

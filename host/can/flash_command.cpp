@@ -1,0 +1,175 @@
+// walkreach flash: signs a table with the host's Ed25519 secret key (libsodium) and
+// downloads it by SDO block transfer into the controller's inactive A/B slot
+// (0x1F50:1), then asks for verification and activation (0x1F51:1 = 1) and waits for the
+// FLASH frame with the verdict (docs/can.md "Flashing a table").
+#include <sodium.h>
+
+#include <cstdio>
+#include <cstring>
+
+#include "firmware/canopen/cob_id.hpp"
+#include "firmware/canopen/node_frames.hpp"
+#include "firmware/canopen/sdo_client.hpp"
+#include "firmware/canopen/table_slots.hpp"
+#include "host/can/can_tools.hpp"
+#include "host/cli/command.hpp"
+#include "host/common/table_file.hpp"
+
+using namespace walkreach;
+
+namespace {
+
+bool final_status(std::uint8_t s) {
+  using F = canopen::FlashStatus;
+  const auto f = static_cast<F>(s);
+  return f != F::idle && f != F::receiving && f != F::received && f != F::verifying && f != F::persisting;
+}
+
+void progress(std::uint32_t done, std::uint32_t total, double started) {
+  const int width = 30;
+  const int filled = total ? static_cast<int>(static_cast<double>(done) / total * width) : width;
+  std::fprintf(stderr, "\rflash: [%.*s%.*s] %3.0f %%  %u / %u bytes  %.1f s", filled,
+               "##############################", width - filled, "------------------------------",
+               total ? 100.0 * done / total : 100.0, done, total, host::now_s() - started);
+}
+
+}  // namespace
+
+WALKREACH_COMMAND(can_flash, "flash",
+                  "--bus IF --key SECRET_KEY_FILE FILE  sign a table and flash it over CAN into the inactive A/B slot") {
+  cli::Options o(args, {"no-progress"});
+  o.only({"bus", "key", "cut-after", "flip-byte", "timeout", "no-progress"});
+  if (o.positional().size() != 1) throw cli::UsageError{"give exactly one table FILE"};
+  const std::string path = o.positional()[0];
+  std::vector<std::uint8_t> table = host::read_file(path);
+  tables::TableView view;
+  const tables::TableStatus ts = view.parse(table.data(), table.size());
+  if (ts != tables::TableStatus::ok)
+    throw host::CanToolError(path + ": not a valid table: " + tables::name(ts) + ": " + tables::describe(ts));
+  table.resize(view.header().total_size);
+
+  if (sodium_init() < 0) throw host::CanToolError("libsodium failed to initialise");
+  std::vector<std::uint8_t> secret = host::read_hex_file(o.get("key"), crypto_sign_SECRETKEYBYTES);
+  std::uint8_t signature[crypto_sign_BYTES];
+  crypto_sign_detached(signature, nullptr, table.data(), table.size(), secret.data());
+  sodium_memzero(secret.data(), secret.size());
+  std::vector<std::uint8_t> image = table;
+  image.insert(image.end(), signature, signature + sizeof signature);
+  if (o.has("flip-byte")) {  // fault injection for tests: corrupt the image after signing
+    const auto at = static_cast<std::size_t>(o.number("flip-byte"));
+    if (at >= image.size()) throw cli::UsageError{"--flip-byte beyond the image"};
+    image[at] ^= 0x01;
+  }
+  const long cut_after = o.has("cut-after") ? static_cast<long>(o.number("cut-after")) : -1;
+  const double timeout = o.number("timeout", 2.0);
+  const bool show = !o.has("no-progress");
+
+  host::HostBus bus(o.get("bus"));
+  const double started = host::now_s();
+  canopen::SdoBlockDownload client;
+  canopen::CanFrame first;
+  client.start(canopen::kControllerNodeId, canopen::x1f50_program_data, 1, image.data(),
+               static_cast<std::uint32_t>(image.size()), first);
+  std::vector<canopen::CanFrame> pending = {first};
+  long frames_sent = 0;
+  while (client.state() != canopen::SdoBlockDownload::State::done) {
+    if (cut_after >= 0 && frames_sent + static_cast<long>(pending.size()) > cut_after) {
+      bus.send_many(pending.data(), static_cast<int>(cut_after - frames_sent));
+      if (show) std::fprintf(stderr, "\n");
+      std::printf("flash: transfer cut after %ld frames on purpose (--cut-after)\n", cut_after);
+      return 3;
+    }
+    bus.send_many(pending.data(), static_cast<int>(pending.size()));
+    frames_sent += static_cast<long>(pending.size());
+    pending.clear();
+    canopen::CanFrame r;
+    bool answered = false;
+    const double until = host::now_s() + timeout;
+    while (!answered && host::now_s() < until && bus.receive(r, until - host::now_s())) {
+      if (r.id != canopen::kControllerSdoTx) continue;
+      answered = true;
+      canopen::CanFrame out[128];
+      const int n = client.on_response(r, out, 128);
+      pending.assign(out, out + n);
+    }
+    if (!answered) {
+      bus.send(client.abort(canopen::SdoAbort::timeout));
+      throw host::CanToolError("no SDO answer from the controller within " + std::to_string(timeout) + " s");
+    }
+    if (client.state() == canopen::SdoBlockDownload::State::aborted) {
+      if (show) std::fprintf(stderr, "\n");
+      std::printf("flash: download aborted by the controller: %s (0x%08x)\n", canopen::name(client.abort_code()),
+                  static_cast<unsigned>(client.abort_code()));
+      return 1;
+    }
+    if (show) progress(client.acknowledged(), client.size(), started);
+  }
+  const double transferred = host::now_s();
+  if (show) std::fprintf(stderr, "\n");
+
+  bus.send(canopen::sdo_expedited_write(canopen::kControllerNodeId, canopen::x1f51_program_control, 1, 1, 1));
+  canopen::CanFrame r;
+  const double until = host::now_s() + 10.0;
+  bool confirmed = false;
+  while (host::now_s() < until && bus.receive(r, until - host::now_s())) {
+    if (r.id == canopen::kControllerSdoTx && !confirmed) {
+      std::uint32_t v;
+      canopen::SdoAbort abort;
+      if (!canopen::sdo_decode_response(r, v, abort)) {
+        std::printf("flash: activation refused: %s\n", canopen::name(abort));
+        return 1;
+      }
+      confirmed = true;
+      continue;
+    }
+    canopen::FlashReport report;
+    if (confirmed && canopen::decode_flash(r, report) == canopen::FrameStatus::ok && final_status(report.status)) {
+      const auto status = static_cast<canopen::FlashStatus>(report.status);
+      if (status != canopen::FlashStatus::activated) {
+        std::printf("flash: refused by the controller: %s (table status %s); the previous table stays active\n",
+                    canopen::name(status), tables::name(static_cast<tables::TableStatus>(report.detail)));
+        return 1;
+      }
+      std::printf("flash: activated in slot %c, generation %u, crc32 %08x; image %zu bytes (table %zu + signature "
+                  "64), transfer %.0f ms, total %.0f ms\n",
+                  report.active_slot == 0 ? 'A' : 'B', report.generation, report.active_crc, image.size(),
+                  table.size(), (transferred - started) * 1e3, (host::now_s() - started) * 1e3);
+      return 0;
+    }
+  }
+  std::printf("flash: no verdict from the controller within 10 s\n");
+  return 1;
+}
+
+WALKREACH_COMMAND(can_keygen, "keygen", "--out PREFIX  make an Ed25519 key pair for table signing (PREFIX.pub, PREFIX.key)") {
+  cli::Options o(args);
+  o.only({"out"});
+  if (sodium_init() < 0) throw host::CanToolError("libsodium failed to initialise");
+  std::uint8_t pk[crypto_sign_PUBLICKEYBYTES], sk[crypto_sign_SECRETKEYBYTES];
+  crypto_sign_keypair(pk, sk);
+  const std::string prefix = o.get("out");
+  const std::string pub = host::to_hex(pk, sizeof pk) + "\n";
+  const std::string key = host::to_hex(sk, sizeof sk) + "\n";
+  host::write_file_atomic(prefix + ".pub", std::vector<std::uint8_t>(pub.begin(), pub.end()));
+  host::write_file_atomic(prefix + ".key", std::vector<std::uint8_t>(key.begin(), key.end()));
+  sodium_memzero(sk, sizeof sk);
+  std::printf("public key %s.pub (give it to the controller: --public-key)\nsecret key %s.key (keep it on the host; "
+              "never commit it)\n",
+              prefix.c_str(), prefix.c_str());
+  return 0;
+}
+
+WALKREACH_COMMAND(can_test_table, "can test-table",
+                  "--model-hash HEX --out FILE [--bytes N] [--label L]  write a filler table for flashing tests") {
+  cli::Options o(args);
+  o.only({"model-hash", "out", "bytes", "label"});
+  const std::uint64_t model_hash = std::stoull(o.get("model-hash"), nullptr, 16);
+  const auto bytes = static_cast<std::size_t>(o.number("bytes", 20000));
+  std::vector<double> values(bytes / 8);
+  for (std::size_t i = 0; i < values.size(); ++i) values[i] = 0.001 * static_cast<double>(i);
+  host::TableBuilder b;
+  b.add_f64(0xCA00, values);  // filler: flashing tests only
+  host::write_file_atomic(o.get("out"),
+                          b.finish(tables::TableKind::primitives, 0, model_hash, o.get("label", "can test table")));
+  return 0;
+}

@@ -1,0 +1,53 @@
+// libFuzzer target: the SDO server with the controller's A/B table slots behind it (the
+// object dictionary that receives flashed tables) must survive any request sequence: no
+// crash, no write outside the slot buffers (ASan), and never an active table that did not
+// pass verification (no public key matches: nothing may ever become active).
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+
+#include "firmware/canopen/cob_id.hpp"
+#include "firmware/canopen/sdo_server.hpp"
+#include "firmware/canopen/table_slots.hpp"
+
+using namespace walkreach;
+using namespace walkreach::canopen;
+
+namespace {
+struct NullStore final : SlotStore {
+  bool begin_commit(int, const std::uint8_t*, std::size_t, const SlotState&) override { return true; }
+  Result poll_commit() override { return Result::done; }
+};
+std::uint8_t g_a[capacity::kMaxFlashImageBytes];
+std::uint8_t g_b[capacity::kMaxFlashImageBytes];
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static NullStore store;
+  static TableSlots slots;
+  static SdoServer server;
+  const std::uint8_t key[32] = {};  // not a valid point: no signature verifies
+  slots.init(SlotBuffers{{g_a, g_b}, sizeof g_a}, key, 0, &store);
+  server.init(kControllerNodeId, &slots, 1000000);
+  std::uint64_t now = 0;
+  // Each 10 bytes: time step (1), dlc (1), data (8). Block segments are generated when the
+  // first byte is 0xFE, to reach deep into block transfers.
+  for (std::size_t at = 0; at + 10 <= size; at += 10) {
+    now += data[at] * 5000u;
+    CanFrame f;
+    f.id = kControllerSdoRx;
+    f.dlc = data[at + 1] % 9;
+    std::memcpy(f.data, data + at + 2, 8);
+    CanFrame response;
+    const int repeat = data[at + 1] == 0xFE ? 127 : 1;
+    for (int k = 0; k < repeat; ++k) {
+      if (repeat > 1) f.data[0] = static_cast<std::uint8_t>((k + 1) | (k == 126 ? 0x80 : 0)), f.dlc = 8;
+      if (server.on_request(f, now, response) && (response.id != kControllerSdoTx || response.dlc != 8)) std::abort();
+    }
+    if (server.process(now, response) && response.data[0] != 0x80) std::abort();
+    for (int k = 0; k < 40; ++k) slots.process();
+    if (slots.active_table() != nullptr) std::abort();
+  }
+  return 0;
+}
