@@ -110,8 +110,14 @@ PrimitiveStatus bind(const tables::TableView& view, PrimitiveModel& m) {
     const auto n = static_cast<std::uint32_t>(m.lwlr_count[a]);
     const auto p = static_cast<std::uint32_t>(m.lwlr_params[a]);
     WR_TRY(section(view, static_cast<std::uint16_t>(kSecLwlrParams + a), ElementType::f64, n * p, p, s));
+    for (std::uint32_t k = 0; k < p; ++k) m.lwlr_min[a][k] = 1e300, m.lwlr_max[a][k] = -1e300;
     for (std::uint32_t e = 0; e < n; ++e)
-      for (std::uint32_t k = 0; k < p; ++k) m.lwlr_x[a][e][k] = s.f64(e * p + k);
+      for (std::uint32_t k = 0; k < p; ++k) {
+        const double v = s.f64(e * p + k);
+        m.lwlr_x[a][e][k] = v;
+        m.lwlr_min[a][k] = v < m.lwlr_min[a][k] ? v : m.lwlr_min[a][k];
+        m.lwlr_max[a][k] = v > m.lwlr_max[a][k] ? v : m.lwlr_max[a][k];
+      }
     const std::uint32_t per_example = nj * (2 + ja);
     WR_TRY(section(view, static_cast<std::uint16_t>(kSecLwlrWeights + a), ElementType::f64, n * per_example,
                    per_example, m.lwlr_weights[a]));

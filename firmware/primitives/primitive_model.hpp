@@ -80,6 +80,8 @@ struct PrimitiveModel {
   int lwlr_params[kActions] = {0, 0, 0};
   double lwlr_x[kActions][capacity::kMaxTrainingExamples][capacity::kMaxTaskParameters] = {};
   double lwlr_bandwidth[kActions][capacity::kMaxTaskParameters] = {};
+  // Range of the memory per parameter: queries are clamped into it (LWLR does not extrapolate).
+  double lwlr_min[kActions][capacity::kMaxTaskParameters] = {}, lwlr_max[kActions][capacity::kMaxTaskParameters] = {};
   tables::TableSection lwlr_weights[kActions];
   double pelvis_speed[kActions][capacity::kMaxPelvisProfileSize] = {};
   double pelvis_speed_prev[kActions][capacity::kMaxPelvisProfileSize] = {};

@@ -240,10 +240,15 @@ double source_value(const PrimitiveModel& model, int j, double theta) {
 
 // Locally weighted linear regression (Atkeson et al. 1997): a Gaussian kernel around the
 // query, an affine model fit by weighted least squares, its value at the query.
-void lwlr_weights(const PrimitiveModel& m, int action, const double* x, double* kernel,
+void lwlr_weights(const PrimitiveModel& m, int action, const double* query, double* kernel,
                   double (*out)[kMaxWeightsPerJoint]) {
   const int a = action - 1;
   const int n = m.lwlr_count[a], P = m.lwlr_params[a], J = m.sources_action[a];
+  double x[capacity::kMaxTaskParameters];
+  for (int k = 0; k < P; ++k) {  // no extrapolation outside the demonstrated range
+    const double v = query[k];
+    x[k] = v < m.lwlr_min[a][k] ? m.lwlr_min[a][k] : (v > m.lwlr_max[a][k] ? m.lwlr_max[a][k] : v);
+  }
   double dmin = 1e300;
   for (int e = 0; e < n; ++e) {
     double s = 0;

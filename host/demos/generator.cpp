@@ -252,7 +252,7 @@ std::vector<Trial> generate_demonstrations(const GeneratorOptions& opt, Generato
     // Key times [s].
     const double t2 = seg_t0[n], t3 = seg_t0[n + 1], t_end = seg_t0[n + 2];
     const double t_grasp = t3 + 0.12 * seg_T[n + 1];
-    const double t_pull0 = t3 + 0.22 * seg_T[n + 1], t_pull1 = t3 + 0.62 * seg_T[n + 1];
+    const double t_pull0 = t3 + 0.20 * seg_T[n + 1], t_pull1 = t3 + 0.75 * seg_T[n + 1];
     const double t_reach0 = t3 + right_onset_u * seg_T[n + 1], t_reach1 = t3 + 0.93 * seg_T[n + 1];
     const double lean_final = std::clamp(0.22 + 1.2 * (reach - 0.40), 0.1, 0.7);
     const double lean_grasp = std::clamp(0.12 + 1.0 * (standoff - kHandleProtrusion - 0.40), 0.05, 0.5);
@@ -427,14 +427,14 @@ std::vector<Trial> generate_demonstrations(const GeneratorOptions& opt, Generato
         for (int j = 23; j < 29; ++j) q[j] = q_left_ik[j];
       }
       q[29] = 0.1745 + (0.7 - 0.1745) * minjerk((t - tl0) / (t_grasp - tl0 - 0.1)) -
-              0.55 * minjerk((t - t_grasp) / 0.25);  // open, then close on the handle
+              0.55 * minjerk((t - t_grasp) / 0.5);  // open, then close on the handle
       // Right arm: from the (decaying) swing toward the object posture; the posture that
       // reaches the object is re-solved at the end with the final chest.
       for (int j = 16; j < 22; ++j) {
         const double b = minjerk((t - t_reach0 - joint_lag[j]) / (t_reach1 - t_reach0 - joint_lag[j]));
         q[j] = (1 - b) * q[j] + b * q_object[j];
       }
-      q[22] = 0.1745 + (0.8 - 0.1745) * minjerk((t - t_reach0) / (t_reach1 - t_reach0));
+      q[22] = 0.1745 + (0.8 - 0.1745) * minjerk((t - t_reach0) / (t_reach1 - t_reach0));  // opens to grasp
       // Noise: smooth + white; none on an arm while its hand is at the handle / object.
       const double contact_left = minjerk((t - t_grasp + 0.3) / 0.3);
       const double contact_right = minjerk((t - t_reach1 + 0.4) / 0.4);

@@ -31,7 +31,7 @@ std::uint64_t model_hash_of(const std::string& path) {
 }
 
 void run_plot(const std::string& script, const std::string& dir) {
-  const std::string cmd = "python3 " + source_path("host/primitives/" + script) + " " + dir;
+  const std::string cmd = "/usr/bin/python3 " + source_path("host/primitives/" + script) + " " + dir;
   if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "warning: %s failed (plots not written)\n", script.c_str());
 }
 

@@ -1,5 +1,6 @@
 #include "host/primitives/reference.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Dense>
@@ -11,8 +12,15 @@ constexpr double kPi = 3.14159265358979323846;
 
 // LWLR by weighted least squares with Eigen: beta = (Z' A Z + ridge)^-1 Z' A Y, value at
 // the query = beta row 0 (the affine model is centred on the query).
-Eigen::MatrixXd lwlr(const PrimitiveModel& m, int a, const double* x) {
+Eigen::MatrixXd lwlr(const PrimitiveModel& m, int a, const double* query) {
   const int n = m.lwlr_count[a], P = m.lwlr_params[a];
+  // the query is clamped into the range spanned by the memory
+  std::vector<double> x(query, query + P);
+  for (int k = 0; k < P; ++k) {
+    double lo = m.lwlr_x[a][0][k], hi = lo;
+    for (int e = 1; e < n; ++e) lo = std::min(lo, m.lwlr_x[a][e][k]), hi = std::max(hi, m.lwlr_x[a][e][k]);
+    x[k] = std::clamp(x[k], lo, hi);
+  }
   const int cols = m.nj * (2 + m.sources_action[a]);
   Eigen::MatrixXd Z(n, P + 1), Y(n, cols);
   Eigen::VectorXd d2(n);

@@ -100,6 +100,7 @@ Dataset preprocess(const std::vector<demos::Trial>& trials, const TrainOptions& 
         in.example = e;
         in.action = t.action[starts[g]];
         in.q.resize(nj, N);
+        in.q_end.resize(nj);
         in.speed.resize(N + 1);
         in.yaw.resize(N + 1);
         std::vector<double> xs(N + 1);
@@ -113,11 +114,12 @@ Dataset preprocess(const std::vector<demos::Trial>& trials, const TrainOptions& 
           xs[n] = scale * at(t.pelvis_x);
           const double yaw = at(t.pelvis_yaw);
           in.yaw(n) = o.yaw_keep * yaw;
-          if (n < N)
-            for (int j = 0; j < nj; ++j) {
-              const double a = t.joints[i][col[j]], b = t.joints[i + 1][col[j]];
-              in.q(j, n) = a + f * (b - a) + (j == chest_yaw ? (1 - o.yaw_keep) * yaw : 0.0);
-            }
+          for (int j = 0; j < nj; ++j) {
+            const double a = t.joints[i][col[j]], b = t.joints[i + 1][col[j]];
+            const double v = a + f * (b - a) + (j == chest_yaw ? (1 - o.yaw_keep) * yaw : 0.0);
+            if (n < N) in.q(j, n) = v;
+            else in.q_end(j) = v;
+          }
         }
         const double h = o.period / N;
         for (int n = 0; n <= N; ++n) {
@@ -395,15 +397,19 @@ Demixing demix(const Dataset& ds, const TrainOptions& o) {
   const int nj = static_cast<int>(ds.joints.size());
   const double w0 = 2 * kPi / ds.period;
   dm.C = Eigen::MatrixXcd::Zero(J, H);
-  // Stage 0: mean and the fixed non-periodic source s_0 = cos(pi t / T) per instance.
-  Eigen::MatrixXd B(N, 2);
-  for (int n = 0; n < N; ++n) B(n, 0) = 1, B(n, 1) = std::cos(kPi * n / N);
-  const Eigen::MatrixXd Bp = (B.transpose() * B).inverse() * B.transpose();
+  // Stage 0: the fixed non-periodic source s_0 = cos(pi t / T) carries the change of
+  // posture over the action: w_0 = (q(0) - q(T)) / 2 makes the residual periodic (no Gibbs
+  // ramps at the action ends, continuity across actions); then the mean.
   std::vector<Eigen::MatrixXd> resid(ds.instances.size());
+  std::vector<Eigen::VectorXd> w_s0(ds.instances.size());
+  Eigen::RowVectorXd s0(N);
+  for (int n = 0; n < N; ++n) s0(n) = std::cos(kPi * n / N);
   for (std::size_t e = 0; e < ds.instances.size(); ++e) {
     const Eigen::MatrixXd& q = ds.instances[e].q;
-    const Eigen::MatrixXd coef = q * Bp.transpose();  // nj x 2
-    resid[e] = q - coef * B.transpose();
+    w_s0[e] = 0.5 * (q.col(0) - ds.instances[e].q_end);
+    Eigen::MatrixXd r = q - w_s0[e] * s0;
+    r = r.colwise() - r.rowwise().mean();
+    resid[e] = r;
   }
   // Spectra of the residuals: X_k = (1/N) sum_n r(t_n) exp(-i k w t_n), k = 1..H.
   Eigen::MatrixXcd F(N, H);
@@ -484,14 +490,16 @@ Demixing demix(const Dataset& ds, const TrainOptions& o) {
       for (int i = 0; i < nj; ++i) dm.shifted[a].push_back(shifted_sources(dm, a, i, N));
     }
     for (int i = 0; i < nj; ++i) {
-      Eigen::MatrixXd A(N, 2 + Ja);
-      for (int n = 0; n < N; ++n) {
-        A(n, 0) = 1;
-        A(n, 1) = std::cos(kPi * n / N);
-      }
+      // w_0 stays the endpoint value; mean and source weights by least squares
+      Eigen::MatrixXd A(N, 1 + Ja);
+      A.col(0).setOnes();
       A.rightCols(Ja) = dm.shifted[a][i];
-      const Eigen::MatrixXd G = A.transpose() * A + 1e-10 * Eigen::MatrixXd::Identity(2 + Ja, 2 + Ja);
-      dm.W[e].row(i) = G.ldlt().solve(A.transpose() * in.q.row(i).transpose()).transpose();
+      const Eigen::VectorXd y = in.q.row(i).transpose() - w_s0[e](i) * s0.transpose();
+      const Eigen::MatrixXd G = A.transpose() * A + 1e-10 * Eigen::MatrixXd::Identity(1 + Ja, 1 + Ja);
+      const Eigen::VectorXd sol = G.ldlt().solve(A.transpose() * y);
+      dm.W[e](i, 0) = sol(0);
+      dm.W[e](i, 1) = w_s0[e](i);
+      dm.W[e].row(i).tail(Ja) = sol.tail(Ja).transpose();
     }
   }
   for (int a = 0; a < 3; ++a) {

@@ -39,6 +39,7 @@ struct Instance {
   int example = 0, action = 1;
   double step_length = 0;   // [m] pelvis advance
   Eigen::MatrixXd q;        // joints x samples [rad]
+  Eigen::VectorXd q_end;    // [rad] posture at t = period (first sample of the next action)
   Eigen::VectorXd speed;    // [m/s] forward pelvis speed, samples + 1 points (end included)
   Eigen::VectorXd yaw;      // [rad] pelvis yaw after compensation, samples + 1 points
 };
