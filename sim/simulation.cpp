@@ -707,6 +707,13 @@ void Simulation::read_sensors() {
   }
   sensors_.com = com / mass_;
   sensors_.root_pose = body_poses_[0];
+  {
+    const Eigen::Vector3d o = body_poses_[0].translation();
+    dVector3 v;
+    dBodyGetPointVel(m.bodies[0], o.x(), o.y(), o.z(), v);
+    sensors_.root_linear_velocity = v3(v);
+    sensors_.root_angular_velocity = v3(dBodyGetAngularVel(m.bodies[0]));
+  }
 
   // joints
   const double t_now = sensors_.time;

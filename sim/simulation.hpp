@@ -118,6 +118,8 @@ struct SimSensors {
   double vertical_force = 0.0;           // [N] sum of the ground contact normal forces on the robot
   Eigen::Vector3d com = Eigen::Vector3d::Zero();  // [m] world, whole robot
   Eigen::Isometry3d root_pose = Eigen::Isometry3d::Identity();  // root link frame in the world
+  Eigen::Vector3d root_linear_velocity = Eigen::Vector3d::Zero();   // [m/s] of the root link origin, world
+  Eigen::Vector3d root_angular_velocity = Eigen::Vector3d::Zero();  // [rad/s] world
   std::array<Eigen::Vector3d, 2> sole_position;  // [m] world
   std::array<bool, 2> foot_contact = {false, false};
   std::array<bool, 2> grasping = {false, false};

@@ -4,13 +4,19 @@ if(WALKREACH_HOST_TOOLS)
   target_compile_definitions(sim_builder_test PRIVATE WALKREACH_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   walkreach_test(sim_standing_test sim SOURCES sim_standing_test.cpp LIBS wr_sim)
   walkreach_test(sim_motion_test sim SOURCES sim_motion_test.cpp LIBS wr_sim_run)
+  walkreach_test(sim_scene_test sim SOURCES sim_scene_test.cpp LIBS wr_sim)
   walkreach_test(sim_fall_test sim SOURCES sim_fall_test.cpp LIBS wr_hal_sim)
   walkreach_test(sim_determinism_test sim SOURCES sim_determinism_test.cpp LIBS wr_sim_run)
+  if(TARGET wr_host_model)
+    walkreach_test(sim_zmp_model_test sim SOURCES sim_zmp_model_test.cpp LIBS wr_sim wr_host_model wr_model)
+  endif()
 
   # bad input to `walkreach sim`: one-line errors, no crash
   add_test(NAME sim_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim_cli_test.sh $<TARGET_FILE:walkreach>
            ${CMAKE_CURRENT_BINARY_DIR}/sim_cli_test)
   set_tests_properties(sim_cli_test PROPERTIES LABELS unit TIMEOUT 120)
 
-  walkreach_benchmark(bench_sim SOURCES bench_sim.cpp LIBS wr_sim)
+  if(TARGET wr_host_model)
+    walkreach_benchmark(bench_sim SOURCES bench_sim.cpp LIBS wr_sim wr_host_model wr_model)
+  endif()
 endif()

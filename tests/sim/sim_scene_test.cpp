@@ -1,0 +1,93 @@
+// The drawer scene and the grasp model: the cabinet and drawer stand where the scene
+// config puts them, the object rests inside at the configured depth; closing the left
+// gripper at the handle attaches the hand (a fixed joint); pulling the arm back opens the
+// drawer along its slide, and the object rides along; opening the gripper lets go.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "firmware/control/hrp2_postures.hpp"
+#include "sim/hrp2.hpp"
+
+namespace walkreach::sim {
+namespace {
+
+constexpr int kLeftGripper = 29;   // LARM_JOINT6
+constexpr int kLeftShoulder = 23;  // LARM_JOINT0 (pitch: + swings the arm backwards)
+
+TEST(SimScene, object_rests_in_the_drawer_at_the_configured_place) {
+  SimConfig c = hrp2_config();
+  c.scene.enabled = true;
+  c.scene.drawer_distance = 1.5;
+  c.scene.lateral_offset = 0.2;
+  c.scene.object_depth = 0.25;
+  Simulation sim(c);
+  for (int k = 0; k < 1000; ++k) ASSERT_TRUE(sim.step());
+  const Scene& scene = sim.scene();
+  EXPECT_NEAR(scene.object_position.x(), 1.5 + 0.25, 1e-3);
+  EXPECT_NEAR(scene.object_position.y(), 0.2, 1e-3);
+  EXPECT_NEAR(scene.drawer_opening, 0.0, 1e-6);  // closed, held by the slide friction
+  EXPECT_NEAR(scene.handle_position.x(), 1.5 - 0.06, 1e-6);
+  EXPECT_FALSE(sim.sensors().fell);
+  EXPECT_FALSE(sim.sensors().grasping[1]);
+}
+
+TEST(SimScene, closed_left_hand_at_the_handle_grasps_and_pulls_the_drawer_open) {
+  // find where the left hand is in half-sitting, and put the handle there
+  Eigen::Vector3d hand;
+  {
+    Simulation probe(hrp2_config());
+    hand = probe.frame_pose("LARM_HAND").translation();
+  }
+  SimConfig c = hrp2_config();
+  c.scene.enabled = true;
+  c.scene.drawer_distance = hand.x() + 0.06;  // the handle bar is 6 cm in front of the drawer
+  c.scene.lateral_offset = hand.y();
+  c.scene.drawer_top_height = hand.z() + c.scene.handle_height_below_top;
+  c.scene.object_depth = 0.2;
+  Simulation sim(c);
+  ASSERT_LT((sim.scene().handle_position - hand).norm(), 1e-9);
+
+  double q[control::kHrp2JointCount];
+  for (int i = 0; i < control::kHrp2JointCount; ++i) q[i] = control::kHrp2HalfSitting[i];
+  q[kLeftGripper] = -0.1;  // close
+  sim.set_targets(q, 0.005);
+  ASSERT_TRUE(sim.step());
+  EXPECT_TRUE(sim.sensors().grasping[1]);
+  EXPECT_FALSE(sim.sensors().grasping[0]);
+  const double object_x0 = sim.scene().object_position.x();
+
+  q[kLeftShoulder] += 0.35;  // swing the arm back
+  sim.set_targets(q, 1.5);
+  while (sim.time() < 2.5) ASSERT_TRUE(sim.step());
+  const double opening = sim.scene().drawer_opening;
+  std::printf("drawer opened by %.1f mm, object moved %.1f mm\n", 1e3 * opening,
+              1e3 * (object_x0 - sim.scene().object_position.x()));
+  EXPECT_GT(opening, 0.03);
+  EXPECT_NEAR(object_x0 - sim.scene().object_position.x(), opening, 0.01);
+  EXPECT_FALSE(sim.sensors().fell);
+
+  q[kLeftGripper] = 0.3;  // open: let go
+  sim.set_targets(q, 0.1);
+  for (int k = 0; k < 50; ++k) ASSERT_TRUE(sim.step());
+  EXPECT_FALSE(sim.sensors().grasping[1]);
+}
+
+TEST(SimScene, a_hand_far_from_any_grasp_point_does_not_grasp) {
+  SimConfig c = hrp2_config();
+  c.scene.enabled = true;
+  c.scene.drawer_distance = 1.0;
+  Simulation sim(c);
+  double q[control::kHrp2JointCount];
+  for (int i = 0; i < control::kHrp2JointCount; ++i) q[i] = control::kHrp2HalfSitting[i];
+  q[kLeftGripper] = -0.1;
+  q[kLeftGripper - 7] = -0.1;
+  sim.set_targets(q, 0.005);
+  for (int k = 0; k < 20; ++k) ASSERT_TRUE(sim.step());
+  EXPECT_FALSE(sim.sensors().grasping[0]);
+  EXPECT_FALSE(sim.sensors().grasping[1]);
+}
+
+}  // namespace
+}  // namespace walkreach::sim
