@@ -91,8 +91,13 @@ PrimitiveStatus bind(const tables::TableView& view, PrimitiveModel& m) {
 
   WR_TRY(section(view, kSecPhaseTable, ElementType::f64, static_cast<std::uint32_t>(m.sources * m.phase_size),
                  static_cast<std::uint32_t>(m.phase_size), s));
-  for (int j = 0; j < m.sources; ++j)
-    s.copy_f64(m.phase_table[j], static_cast<std::uint32_t>(m.phase_size), static_cast<std::uint32_t>(j * m.phase_size));
+  for (int j = 0; j < m.sources; ++j) {
+    double* t = m.phase_table[j];
+    s.copy_f64(t + 1, static_cast<std::uint32_t>(m.phase_size), static_cast<std::uint32_t>(j * m.phase_size));
+    t[0] = t[m.phase_size];
+    t[m.phase_size + 1] = t[1];
+    t[m.phase_size + 2] = t[2];
+  }
 
   for (int a = 0; a < kActions; ++a) {
     const auto ja = static_cast<std::uint32_t>(m.sources_action[a]);

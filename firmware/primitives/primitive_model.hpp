@@ -72,7 +72,9 @@ struct PrimitiveModel {
   double blend_time = 0.4;   // [s] transition blending
   std::uint32_t joint_index[capacity::kMaxJoints] = {};
   double lower[capacity::kMaxJoints] = {}, upper[capacity::kMaxJoints] = {}, vmax[capacity::kMaxJoints] = {};
-  double phase_table[capacity::kMaxSources][capacity::kMaxPhaseTableSize] = {};
+  // Baked sources with a periodic guard: phase_table[j][k + 1] is sample k, entries 0,
+  // P + 1 and P + 2 repeat samples P - 1, 0 and 1 (no index wrapping in the tick).
+  double phase_table[capacity::kMaxSources][capacity::kMaxPhaseTableSize + 3] = {};
   double delay_phase[kActions][capacity::kMaxJoints][capacity::kMaxSources] = {};
   // The same delays in phase-table units, wrapped into [0, P): a delay is a rotation.
   double delay_units[kActions][capacity::kMaxJoints][capacity::kMaxSources] = {};

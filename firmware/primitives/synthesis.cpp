@@ -31,15 +31,12 @@ double profile(const double* p, int size, double u) {
   return p[i] + f * (p[i + 1] - p[i]);
 }
 
-// Periodic Catmull-Rom interpolation of a phase table at u in [0, P) table units.
+// Periodic Catmull-Rom interpolation of a guarded phase table at u in [0, P) table units.
 inline double table_at(const double* t, int size, double u) {
   int i = static_cast<int>(u);
   if (i >= size) i -= size;
-  const double f = u - static_cast<double>(static_cast<int>(u));
-  const int im = i == 0 ? size - 1 : i - 1;
-  const int ip = i + 1 >= size ? i + 1 - size : i + 1;
-  const int ip2 = ip + 1 >= size ? ip + 1 - size : ip + 1;
-  const double p0 = t[im], p1 = t[i], p2 = t[ip], p3 = t[ip2];
+  const double f = u - static_cast<double>(i);
+  const double p0 = t[i], p1 = t[i + 1], p2 = t[i + 2], p3 = t[i + 3];
   return p1 + 0.5 * f * (p2 - p0 + f * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3 + f * (3.0 * (p1 - p2) + p3 - p0)));
 }
 

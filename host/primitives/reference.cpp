@@ -48,8 +48,8 @@ double baked(const PrimitiveModel& m, int j, double theta) {
   u *= P / (2 * kPi);
   const int i = static_cast<int>(std::floor(u)) % P;
   const double f = u - std::floor(u);
-  const double p0 = m.phase_table[j][(i + P - 1) % P], p1 = m.phase_table[j][i];
-  const double p2 = m.phase_table[j][(i + 1) % P], p3 = m.phase_table[j][(i + 2) % P];
+  auto sample = [&](int k) { return m.phase_table[j][1 + (k + P) % P]; };  // guard offset 1
+  const double p0 = sample(i - 1), p1 = sample(i), p2 = sample(i + 1), p3 = sample(i + 2);
   // Hermite form with Catmull-Rom tangents
   const double m1 = 0.5 * (p2 - p0), m2 = 0.5 * (p3 - p1);
   const double f2 = f * f, f3 = f2 * f;

@@ -66,7 +66,7 @@ TEST(PrimitivesFirmware, baked_source_interpolates_the_table_exactly_at_samples)
   Fixture& f = fx();
   ASSERT_EQ(load_primitive_table(f.image, f.size, testing::kSynthModelHash, f.view, f.model), PrimitiveStatus::ok);
   for (int k = 0; k < f.model.phase_size; k += 17)
-    EXPECT_NEAR(source_value(f.model, 2, 2 * kPi * k / f.model.phase_size), f.model.phase_table[2][k], 1e-12);
+    EXPECT_NEAR(source_value(f.model, 2, 2 * kPi * k / f.model.phase_size), f.model.phase_table[2][k + 1], 1e-12);
   // between samples: close to the analytic shape the table was sampled from
   const double th = 1.2345;
   EXPECT_NEAR(source_value(f.model, 0, th), std::sin(th) + 0.2 * std::cos(3 * th), 1e-5);
