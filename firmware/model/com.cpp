@@ -1,6 +1,7 @@
 #include "firmware/model/com.hpp"
 
 #include "firmware/model/kinematics.hpp"
+#include "firmware/model/scalar3.hpp"
 
 namespace walkreach::model {
 
@@ -23,36 +24,48 @@ const Matrix3x& jacobian_center_of_mass(const Model& model, Data& data, const Co
 }
 
 const Matrix3x& jacobian_center_of_mass_from_kinematics(const Model& model, Data& data) {
+  using detail::V3;
   const int nb = model.n_bodies;
   // Subtree first moments s_i = sum_{k in subtree(i)} m_k c_k (world) [kg m].
   for (int i = 0; i < nb; ++i)
-    data.subtree_moment[i].noalias() = model.mass[i] * data.op[i] + data.oR[i] * model.first_moment[i];
-  for (int i = nb - 1; i > 0; --i) data.subtree_moment[model.parent[i]] += data.subtree_moment[i];
+    detail::store(data.subtree_moment[i], model.mass[i] * detail::load(data.op[i]) +
+                                              detail::mul(data.oR[i], detail::load(model.first_moment[i])));
+  for (int i = nb - 1; i > 0; --i) {
+    Vector3& sp = data.subtree_moment[model.parent[i]];
+    detail::store(sp, detail::load(sp) + detail::load(data.subtree_moment[i]));
+  }
   const double inv_mass = 1.0 / model.total_mass;
   data.com = data.subtree_moment[0] * inv_mass;
   // Joint column i: d com / d q_i = a_i x (s_i - M_i p_i) / M (revolute), a_i M_i / M
   // (prismatic), with a_i the joint axis in the world and M_i the subtree mass.
-  Matrix3x& J = data.Jcom;
+  double* J = data.Jcom.data();  // column-major 3 x kMaxNv
   for (int i = 1; i < nb; ++i) {
-    Vector3 axis;
-    switch (model.joint_type[i]) {
-      case JointType::revolute_x: axis = data.oR[i].col(0); break;
-      case JointType::revolute_y: axis = data.oR[i].col(1); break;
-      case JointType::revolute_z: axis = data.oR[i].col(2); break;
-      default: axis.noalias() = data.oR[i] * model.joint_axis[i]; break;
-    }
-    if (model.joint_type[i] == JointType::prismatic) {
-      J.col(5 + i) = axis * (model.subtree_mass[i] * inv_mass);
+    const int k = model.elementary_axis[i];
+    V3 axis;
+    if (k >= 0) {
+      const double* col = data.oR[i].data() + 3 * k;
+      axis = {col[0], col[1], col[2]};
     } else {
-      J.col(5 + i) = axis.cross(data.subtree_moment[i] - model.subtree_mass[i] * data.op[i]) * inv_mass;
+      axis = detail::mul(data.oR[i], detail::load(model.joint_axis[i]));
     }
+    V3 column;
+    if (model.joint_type[i] == JointType::prismatic) {
+      column = (model.subtree_mass[i] * inv_mass) * axis;
+    } else {
+      const V3 arm = detail::load(data.subtree_moment[i]) - model.subtree_mass[i] * detail::load(data.op[i]);
+      column = inv_mass * detail::cross(axis, arm);
+    }
+    double* out = J + 3 * (5 + i);
+    out[0] = column.x;
+    out[1] = column.y;
+    out[2] = column.z;
   }
   // Base columns: d com = R v_lin + (R w) x (com - p_base).
   const Matrix3& R0 = data.oR[0];
   const Vector3 r = data.com - data.op[0];
-  J.block<3, 3>(0, 0) = R0;
-  for (int k = 0; k < 3; ++k) J.col(3 + k) = R0.col(k).cross(r);
-  return J;
+  data.Jcom.block<3, 3>(0, 0) = R0;
+  for (int k = 0; k < 3; ++k) data.Jcom.col(3 + k) = R0.col(k).cross(r);
+  return data.Jcom;
 }
 
 const Vector6& centroidal_momentum(const Model& model, Data& data, const ConfigVector& q, const TangentVector& v) {

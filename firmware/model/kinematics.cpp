@@ -2,6 +2,7 @@
 
 #include "firmware/model/axis_rotation.hpp"
 #include "firmware/model/fast_trig.hpp"
+#include "firmware/model/scalar3.hpp"
 
 namespace walkreach::model {
 
@@ -61,7 +62,8 @@ void forward_kinematics_from_placements(const Model& model, Data& data, const Co
     const int p = model.parent[i];
     const double c = data.cos_q[i], s = data.sin_q[i];
     const int axis = model.elementary_axis[i];
-    data.op[i].noalias() = data.op[p] + data.oR[p] * (axis >= 0 ? model.placement_translation[i] : data.lip[i]);
+    const detail::V3 r = detail::load(axis >= 0 ? model.placement_translation[i] : data.lip[i]);
+    detail::store(data.op[i], detail::load(data.op[p]) + detail::mul(data.oR[p], r));
     switch (axis) {
       case 0: detail::compose<0>(data.oR[p], c, s, data.oR[i]); break;
       case 1: detail::compose<1>(data.oR[p], c, s, data.oR[i]); break;
