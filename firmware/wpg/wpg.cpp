@@ -644,6 +644,8 @@ bool validate(const WpgConfig& c) {
 
 }  // namespace
 
+Status check_config(const WpgConfig& config) { return validate(config) ? Status::ok : Status::invalid_argument; }
+
 Status init_model(const WpgConfig& config, WpgModel& model) {
   model.valid = false;
   if (!validate(config)) return Status::invalid_argument;

@@ -187,6 +187,8 @@ struct WpgModel {
 // Validates the configuration and precomputes the model. Status::invalid_argument names
 // nothing more specific: the config is checked field by field in wpg.cpp.
 Status init_model(const WpgConfig& config, WpgModel& model);
+// The checks of init_model() alone.
+Status check_config(const WpgConfig& config);
 
 struct WpgInput {
   double vx = 0.0, vy = 0.0;  // [m/s] CoM velocity reference, trunk frame

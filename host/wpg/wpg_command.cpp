@@ -15,6 +15,7 @@
 
 #include "firmware/wpg/preview_control.hpp"
 #include "firmware/wpg/wpg.hpp"
+#include "firmware/wpg/wpg_table.hpp"
 #include "host/cli/command.hpp"
 #include "host/common/table_file.hpp"
 
@@ -48,6 +49,20 @@ bool describe_preview_gains(const tables::TableView& view, std::string& error) {
   return true;
 }
 const bool registered_describer = host::register_table_describer(tables::TableKind::preview_gains, describe_preview_gains);
+
+bool describe_wpg(const tables::TableView& view, std::string& error) {
+  wpg::WpgConfig c;
+  const tables::TableStatus ts = wpg::load_wpg_config(view, c);
+  if (ts != tables::TableStatus::ok) {
+    error = std::string("wpg parameters refused: ") + tables::name(ts);
+    return false;
+  }
+  double p[wpg::kWpgParameterCount];
+  wpg::config_to_parameters(c, p);
+  for (int i = 0; i < wpg::kWpgParameterCount; ++i) std::printf("  %-32s %.9g\n", wpg::kWpgParameterNames[i], p[i]);
+  return true;
+}
+const bool registered_wpg_describer = host::register_table_describer(tables::TableKind::wpg, describe_wpg);
 
 }  // namespace
 
@@ -129,6 +144,26 @@ WALKREACH_COMMAND(wpg_run, "wpg",
     }
   }
   return failures == 0 ? 0 : 2;
+}
+
+WALKREACH_COMMAND(wpg_table, "wpg table",
+                  "--out FILE [--com-height H] [--step-height H] [--model-hash HEX]  write the WPG parameters "
+                  "(table kind wpg)") {
+  cli::Options o(args);
+  o.only({"out", "com-height", "step-height", "model-hash"});
+  wpg::WpgConfig c;
+  c.com_height = o.number("com-height", c.com_height);
+  c.step_height = o.number("step-height", c.step_height);
+  if (wpg::check_config(c) != Status::ok) throw cli::UsageError{"invalid WPG configuration"};
+  const std::uint64_t model_hash = std::strtoull(o.get("model-hash", "0").c_str(), nullptr, 16);
+  std::vector<std::uint8_t> buffer(16 * 1024);
+  std::size_t size = 0;
+  const tables::TableStatus ts = wpg::write_wpg_table(c, model_hash, buffer.data(), buffer.size(), size);
+  if (ts != tables::TableStatus::ok) throw cli::UsageError{std::string("table: ") + tables::name(ts)};
+  buffer.resize(size);
+  host::write_file_atomic(o.get("out"), buffer);
+  std::printf("wpg table: %d parameters -> %s (%zu bytes)\n", wpg::kWpgParameterCount, o.get("out").c_str(), size);
+  return registered_wpg_describer ? 0 : 1;
 }
 
 WALKREACH_COMMAND(wpg_gains, "wpg gains",

@@ -16,6 +16,7 @@
 #include <memory>
 #include <vector>
 
+#include "firmware/wpg/wpg_table.hpp"
 #include "tests/qp/kkt_check.hpp"
 
 namespace walkreach::wpg {
@@ -450,6 +451,42 @@ TEST(Wpg, com_height_is_configurable) {
     EXPECT_NEAR(o.zmp[0], o.com_pos[0] - hg * o.com_acc[0], 1e-12);
   }
   EXPECT_DOUBLE_EQ(o.com_pos[2], 0.75);
+}
+
+}  // namespace
+}  // namespace walkreach::wpg
+
+// ---- table of kind wpg ---------------------------------------------------------------------
+
+namespace walkreach::wpg {
+namespace {
+
+TEST(WpgTable, configuration_round_trips_and_bad_values_are_refused) {
+  WpgConfig c;
+  c.com_height = 0.78;
+  c.step_height = 0.07;
+  c.qp_max_iterations = 150;
+  std::vector<std::uint8_t> buffer(4096);
+  std::size_t size = 0;
+  ASSERT_EQ(write_wpg_table(c, 0xabc, buffer.data(), buffer.size(), size), tables::TableStatus::ok);
+  tables::TableView view;
+  ASSERT_EQ(view.parse(buffer.data(), size, {tables::TableKind::wpg, kWpgTableVersion, true, 0xabc}),
+            tables::TableStatus::ok);
+  WpgConfig loaded;
+  ASSERT_EQ(load_wpg_config(view, loaded), tables::TableStatus::ok);
+  double a[kWpgParameterCount], b[kWpgParameterCount];
+  config_to_parameters(c, a);
+  config_to_parameters(loaded, b);
+  for (int i = 0; i < kWpgParameterCount; ++i) EXPECT_EQ(a[i], b[i]) << kWpgParameterNames[i];
+  // A parameter set that does not make a valid model is refused; the config is unchanged.
+  WpgConfig bad;
+  bad.com_height = -1.0;
+  ASSERT_EQ(write_wpg_table(bad, 0, buffer.data(), buffer.size(), size), tables::TableStatus::ok);
+  ASSERT_EQ(view.parse(buffer.data(), size), tables::TableStatus::ok);
+  WpgConfig kept;
+  kept.com_height = 0.9;
+  EXPECT_EQ(load_wpg_config(view, kept), tables::TableStatus::value_out_of_range);
+  EXPECT_EQ(kept.com_height, 0.9);
 }
 
 }  // namespace
