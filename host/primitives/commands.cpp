@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "firmware/model/model.hpp"
+#include "firmware/model/model_table.hpp"
 #include "firmware/primitives/synthesis.hpp"
 #include "host/cli/command.hpp"
 #include "host/common/table_file.hpp"
@@ -29,6 +31,49 @@ std::uint64_t model_hash_of(const std::string& path) {
     throw host::TableFileError(path + ": not a valid model table: " + tables::name(st) + ": " + tables::describe(st));
   return view.header().model_hash;
 }
+
+// Joint limits from the model table, checking that every HRP-2 joint the primitives use is
+// a joint of the model at the controller's index.
+std::vector<demos::JointLimit> model_limits(const std::string& path) {
+  const auto image = host::read_file(path);
+  tables::TableView view;
+  if (view.parse(image.data(), image.size()) != tables::TableStatus::ok)
+    throw host::TableFileError(path + ": not a valid table");
+  static model::Model robot;
+  model::ModelLoadError err;
+  if (model::load_model(view, robot, &err) != model::ModelStatus::ok)
+    throw host::TableFileError(path + ": model table refused: " + model::name(err.status));
+  std::vector<demos::JointLimit> out;
+  const auto& names = demos::hrp2_joint_names();
+  for (std::size_t j = 0; j < names.size(); ++j) {
+    const int idx = model::find_joint(robot, names[j].c_str());
+    if (idx < 0) throw host::TableFileError(path + ": joint " + names[j] + " of the demonstrations is not a joint of the model");
+    if (idx != static_cast<int>(j))
+      throw host::TableFileError(path + ": joint " + names[j] + " is model joint " + std::to_string(idx) +
+                                 ", the controller order expects " + std::to_string(j));
+    out.push_back({robot.lower_limit[idx], robot.upper_limit[idx], robot.velocity_limit[idx]});
+  }
+  return out;
+}
+
+bool describe_primitives(const tables::TableView& view, std::string& error) {
+  static primitives::PrimitiveModel m;
+  const auto st = primitives::load_primitive_model(view, m);
+  if (st != primitives::PrimitiveStatus::ok) {
+    error = primitives::name(st);
+    return false;
+  }
+  std::printf("  primitives    %d joints%s, sources %d+%d (+ s0), phase table %d, period %.3f s\n", m.nj,
+              m.full_body ? " (full body)" : "", m.sources_action[0], m.sources - m.sources_action[0], m.phase_size,
+              m.period);
+  std::printf("  LWLR memory   action1 %d, action2 %d, action3 %d examples\n", m.lwlr_count[0], m.lwlr_count[1],
+              m.lwlr_count[2]);
+  std::printf("  planner       reach = %.3f + %.3f depth %+.3f L2 [m]; L1 %.3f [%.3f, %.3f], L2 %.3f [%.3f, %.3f]\n",
+              m.planner[0], m.planner[1], m.planner[2], m.planner[4], m.planner[5], m.planner[6], m.planner[7],
+              m.planner[8], m.planner[9]);
+  return true;
+}
+const bool registered_describer = host::register_table_describer(tables::TableKind::primitives, &describe_primitives);
 
 void run_plot(const std::string& script, const std::string& dir) {
   const std::string cmd = "/usr/bin/python3 " + source_path("host/primitives/" + script) + " " + dir;
@@ -60,13 +105,14 @@ WALKREACH_COMMAND(train, "train",
     last = stage;
   };
   std::uint64_t hash = 0;
+  std::vector<demos::JointLimit> limits;
   if (o.has("model")) {
     hash = model_hash_of(o.get("model"));
+    limits = model_limits(o.get("model"));
   } else {
     std::fprintf(stderr, "warning: no --model: the table carries model hash 0; a controller with a model loaded refuses it\n");
+    limits = demos::load_joint_limits(o.get("urdf", source_path("sim/robot/hrp2.urdf")));
   }
-  const std::string urdf = o.get("urdf", source_path("sim/robot/hrp2.urdf"));
-  const auto limits = demos::load_joint_limits(urdf);
   const std::string dir = o.get("demos");
   std::vector<demos::Trial> trials;
   {
@@ -206,7 +252,7 @@ WALKREACH_COMMAND(plan, "plan",
      << ",\n  \"rate_limited_ticks\": " << data.rate_limited_ticks << ",\n  \"position_limited_ticks\": "
      << data.position_limited_ticks << ",\n  \"synthesis_us\": " << us << "\n}\n";
   js.close();
-  std::printf("plan: %d normal steps%s, reach %.3f m, %u ticks (%.1f s), synthesized in %.0f us\n",
+  std::printf("plan: %d normal steps%s, reach %.3f m, %u ticks (%.1f s), synthesized and written in %.0f us\n",
               data.plan.normal_steps, jumped ? (" (" + std::to_string(first_normal) + " before the jump)").c_str() : "",
               data.plan.reach, data.plan.total_ticks, data.plan.total_ticks * 0.005, us);
   run_plot("plot_plan.py", dir);
