@@ -128,6 +128,47 @@ struct Simulation::Impl {
 
   void collide(dGeomID o1, dGeomID o2);
 
+  // State of every dynamic body and the sensor values the servos read, to redo a step.
+  struct BodyState {
+    dReal pos[3], quat[4], lin[3], ang[3];
+  };
+  std::vector<dBodyID> dynamic;          // robot bodies, then the scene's
+  std::vector<BodyState> saved;
+  std::vector<double> saved_q, saved_dq;
+  double saved_time = 0.0;
+  Eigen::Vector3d saved_imu_velocity = Eigen::Vector3d::Zero();
+  std::vector<char> bounded;             // servo rows currently bounded by their torque limit
+
+  void save_state(const SimSensors& s) {
+    for (std::size_t i = 0; i < dynamic.size(); ++i) {
+      BodyState& b = saved[i];
+      const dReal* p = dBodyGetPosition(dynamic[i]);
+      const dReal* q = dBodyGetQuaternion(dynamic[i]);
+      const dReal* l = dBodyGetLinearVel(dynamic[i]);
+      const dReal* a = dBodyGetAngularVel(dynamic[i]);
+      for (int k = 0; k < 3; ++k) b.pos[k] = p[k], b.lin[k] = l[k], b.ang[k] = a[k];
+      for (int k = 0; k < 4; ++k) b.quat[k] = q[k];
+    }
+    std::copy(s.q.begin(), s.q.end(), saved_q.begin());
+    std::copy(s.dq.begin(), s.dq.end(), saved_dq.begin());
+    saved_time = s.time;
+    saved_imu_velocity = imu_prev_velocity;
+  }
+  void restore_state(SimSensors& s, std::vector<Eigen::Isometry3d>& link_poses) {
+    for (std::size_t i = 0; i < dynamic.size(); ++i) {
+      const BodyState& b = saved[i];
+      dBodySetPosition(dynamic[i], b.pos[0], b.pos[1], b.pos[2]);
+      dBodySetQuaternion(dynamic[i], b.quat);
+      dBodySetLinearVel(dynamic[i], b.lin[0], b.lin[1], b.lin[2]);
+      dBodySetAngularVel(dynamic[i], b.ang[0], b.ang[1], b.ang[2]);
+    }
+    std::copy(saved_q.begin(), saved_q.end(), s.q.begin());
+    std::copy(saved_dq.begin(), saved_dq.end(), s.dq.begin());
+    s.time = saved_time;
+    imu_prev_velocity = saved_imu_velocity;
+    for (std::size_t i = 0; i < pre_pose.size(); ++i) link_poses[i] = pre_pose[i];
+  }
+
   void capture_pre_step(const std::vector<Eigen::Isometry3d>& link_poses) {
     for (std::size_t i = 0; i < bodies.size(); ++i) {
       const dReal* c = dBodyGetPosition(bodies[i]);
@@ -538,6 +579,13 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
   m.pre_anchor.assign(robot_.joints.size(), Eigen::Vector3d::Zero());
   m.pre_axis.assign(robot_.joints.size(), Eigen::Vector3d::UnitZ());
   m.capture_pre_step(body_poses_);
+  m.dynamic = m.bodies;
+  if (m.drawer) m.dynamic.push_back(m.drawer);
+  if (m.object) m.dynamic.push_back(m.object);
+  m.saved.resize(m.dynamic.size());
+  m.saved_q.assign(nj, 0.0);
+  m.saved_dq.assign(nj, 0.0);
+  m.bounded.assign(nj, 0);
   q_start_.resize(nj);
   q_goal_.resize(nj);
   for (std::size_t i = 0; i < nj; ++i) q_start_[i] = q_goal_[i] = m.q0[static_cast<std::size_t>(joint_map_[i])];
@@ -627,7 +675,8 @@ void Simulation::update_servos() {
     const double v_motor = D > 0.0 ? (p.kp * (q_ref - q) + p.kd * dq_ref + ja / h * dq) / D : 0.0;
     dJointID j = m.joints[ji];
     const bool passive = !(D > 0.0);  // no gains, no rotor, no friction: a free joint
-    const double fmax = passive ? 0.0 : p.torque_limit;
+    const bool unbounded = config_.unbounded_servo_rows && !m.bounded[i];
+    const double fmax = passive ? 0.0 : (unbounded ? dInfinity : p.torque_limit);
     const double cfm = passive ? config_.joint_cfm : 1.0 / D;
     if (dJointGetType(j) == dJointTypeSlider) {
       dJointSetSliderParam(j, dParamVel, passive ? 0.0 : v_motor);
@@ -673,20 +722,37 @@ bool Simulation::step() {
   if (stopped_) return false;
   Impl& m = *impl_;
   update_grasps();
-  update_servos();
-  if (sensors_.time < push_until_) {
-    dBodyAddForce(m.bodies[0], push_force_.x(), push_force_.y(), push_force_.z());
-  }
   m.contact_count = 0;
   m.capture_pre_step(body_poses_);
+  m.save_state(sensors_);
   dSpaceCollide(m.space, impl_.get(), &near_callback);
-  if (config_.stepper == Stepper::world_step)
-    dWorldStep(m.world, config_.physics_dt);
-  else
-    dWorldQuickStep(m.world, config_.physics_dt);
+  // Servo rows far from their torque limit are unbounded: ODE's LCP solver then factors
+  // them with the joint rows at once instead of pivoting on each (docs/sim.md "Speed").
+  // A row whose torque came out above its limit is bounded and the step is redone from
+  // the saved state, so the limit holds exactly; it is released below 80 % of the limit.
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    update_servos();
+    if (sensors_.time < push_until_) dBodyAddForce(m.bodies[0], push_force_.x(), push_force_.y(), push_force_.z());
+    if (config_.stepper == Stepper::world_step)
+      dWorldStep(m.world, config_.physics_dt);
+    else
+      dWorldQuickStep(m.world, config_.physics_dt);
+    sensors_.time = static_cast<double>(steps_ + 1) * config_.physics_dt;
+    read_sensors();
+    bool redo = false;
+    for (std::size_t i = 0; i < servo_.size(); ++i) {
+      const double ratio = std::fabs(sensors_.tau[i]) / servo_[i].torque_limit;
+      if (!m.bounded[i] && ratio > 1.0) {
+        m.bounded[i] = 1;
+        redo = true;
+      } else if (m.bounded[i] && ratio < 0.8 && attempt == 0) {
+        m.bounded[i] = 0;
+      }
+    }
+    if (!redo || !config_.unbounded_servo_rows) break;
+    m.restore_state(sensors_, body_poses_);
+  }
   ++steps_;
-  sensors_.time = static_cast<double>(steps_) * config_.physics_dt;
-  read_sensors();
   dJointGroupEmpty(m.contact_group);
   if (sensors_.fell && config_.stop_on_fall) stopped_ = true;
   return true;

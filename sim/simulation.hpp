@@ -63,6 +63,7 @@ struct SimConfig {
   double physics_dt = 0.001;              // [s] 1 kHz
   Stepper stepper = Stepper::world_step;
   int quick_iterations = 50;
+  bool unbounded_servo_rows = true;       // servo rows unbounded unless near their limit (exact; faster LCP)
   double quick_sor = 1.3;                 // successive over-relaxation of QuickStep
   double gravity = 9.81;                  // [m/s^2]
   double joint_erp = 0.2;                 // ODE global ERP / CFM for the joints
