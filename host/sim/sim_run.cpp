@@ -299,7 +299,7 @@ RunResult run_simulation(const RunConfig& config) {
   const sim::SimSensors& s = simulation.sensors();
   result.fell = s.fell;
   if (s.fell) result.fall_time_s = s.time;
-  result.ticks = k;
+  result.ticks = k + 1;  // with the start-up tick
   result.simulated_s = s.time;
   result.real_time_factor = result.wall_s > 0.0 ? result.simulated_s / result.wall_s : 0.0;
   if (zmp_count > 0) {
