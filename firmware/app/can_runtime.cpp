@@ -102,7 +102,9 @@ int run_can(const CanRuntimeOptions& options) {
   static hal::SocketCanHal backend(g_config);
 
   static hal::CanSocket node_bus;
-  if (!node_bus.open(options.node_bus)) {
+  // 256 KiB: room for an SDO sub-block (127 frames) and a few ticks of traffic; a flood
+  // beyond that is dropped by the kernel rather than queued in front of the next goal.
+  if (!node_bus.open(options.node_bus, nullptr, 0, 256 * 1024)) {
     std::fprintf(stderr, "walkreach-controller: cannot open node bus %s\n", options.node_bus);
     return 1;
   }
@@ -210,10 +212,12 @@ int run_can(const CanRuntimeOptions& options) {
     }
 
     // The node bus: bounded work per tick; a flood waits in the socket queue.
-    // One recvmmsg of at most 64 frames per tick: 12,800 frames/s are handled, a faster
-    // flood waits in (and is finally dropped by) the kernel queue.
-    CanFrame frames[hal::CanSocket::kBatch];
-    const int received = node_bus.receive_batch(frames, hal::CanSocket::kBatch);
+    // At most two recvmmsg of 64 frames per tick: 25,600 frames/s are handled, a faster
+    // flood is dropped by the kernel queue (256 KiB).
+    CanFrame frames[2 * hal::CanSocket::kBatch];
+    int received = node_bus.receive_batch(frames, hal::CanSocket::kBatch);
+    if (received == hal::CanSocket::kBatch)
+      received += node_bus.receive_batch(frames + received, hal::CanSocket::kBatch);
     for (int n = 0; n < received; ++n) {
       const CanFrame& frame = frames[n];
       const canopen::NodeAction action = node.on_frame(frame, now_us);
@@ -323,9 +327,10 @@ int run_can(const CanRuntimeOptions& options) {
               g_period.percentile(0.5), g_period.percentile(0.99), g_period.percentile(0.999), g_period.max(),
               static_cast<unsigned long long>(g_period.count_above(6000.0)),
               static_cast<unsigned long long>(g_period.count()), capacity::kControlPeriodUs);
-  std::printf("node bus: %u frames received, %u rejected, %u goals accepted, %llu tx dropped\n",
+  std::printf("node bus: %u frames received, %u rejected, %u goals accepted, %llu tx dropped, %u dropped by the kernel "
+              "queue (flood)\n",
               node.frames_received(), node.rejects(), node.goals_accepted(),
-              static_cast<unsigned long long>(node_tx_dropped + node_bus.tx_dropped()));
+              static_cast<unsigned long long>(node_tx_dropped + node_bus.tx_dropped()), node_bus.rx_overflow());
   backend.shutdown();
   for (int b = 0; b < g_config.bus_count; ++b) {
     const hal::BusCounters c = backend.bus_counters(b);

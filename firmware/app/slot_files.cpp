@@ -1,6 +1,7 @@
 #include "firmware/app/slot_files.hpp"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -48,7 +49,16 @@ bool SlotFiles::open(const char* dir) {
     error_ = "state directory does not exist";
     return false;
   }
-  if (sem_init(&job_, 0, 0) != 0 || pthread_create(&worker_, nullptr, &SlotFiles::worker_main, this) != 0) {
+  // The worker runs at normal priority: storage must never compete with the tick.
+  pthread_attr_t attr;
+  pthread_attr_init(&attr);
+  pthread_attr_setinheritsched(&attr, PTHREAD_EXPLICIT_SCHED);
+  pthread_attr_setschedpolicy(&attr, SCHED_OTHER);
+  sched_param normal{};
+  pthread_attr_setschedparam(&attr, &normal);
+  const bool started = sem_init(&job_, 0, 0) == 0 && pthread_create(&worker_, &attr, &SlotFiles::worker_main, this) == 0;
+  pthread_attr_destroy(&attr);
+  if (!started) {
     error_ = "cannot start the storage worker";
     return false;
   }

@@ -15,7 +15,7 @@ namespace walkreach::hal {
 
 CanSocket::~CanSocket() { close(); }
 
-bool CanSocket::open(const char* ifname, const CanFilter* filters, int count) {
+bool CanSocket::open(const char* ifname, const CanFilter* filters, int count, int receive_buffer) {
   close();
   const int s = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
   if (s < 0) return false;
@@ -37,7 +37,7 @@ bool CanSocket::open(const char* ifname, const CanFilter* filters, int count) {
   ::setsockopt(s, SOL_SOCKET, SO_RXQ_OVFL, &one, sizeof one);
   // Room for about a second of traffic: a process descheduled for a while (UML, qemu)
   // must not lose frames. FORCE works as root, the plain call is the fallback.
-  const int rcvbuf = 4 * 1024 * 1024;
+  const int rcvbuf = receive_buffer;
   if (::setsockopt(s, SOL_SOCKET, SO_RCVBUFFORCE, &rcvbuf, sizeof rcvbuf) != 0)
     ::setsockopt(s, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
   sockaddr_can addr{};

@@ -38,7 +38,7 @@ void progress(std::uint32_t done, std::uint32_t total, double started) {
 WALKREACH_COMMAND(can_flash, "flash",
                   "--bus IF --key SECRET_KEY_FILE FILE  sign a table and flash it over CAN into the inactive A/B slot") {
   cli::Options o(args, {"no-progress"});
-  o.only({"bus", "key", "cut-after", "flip-byte", "timeout", "no-progress"});
+  o.only({"bus", "key", "cut-after", "flip-byte", "timeout", "verdict-timeout", "no-progress"});
   if (o.positional().size() != 1) throw cli::UsageError{"give exactly one table FILE"};
   const std::string path = o.positional()[0];
   std::vector<std::uint8_t> table = host::read_file(path);
@@ -109,7 +109,8 @@ WALKREACH_COMMAND(can_flash, "flash",
 
   bus.send(canopen::sdo_expedited_write(canopen::kControllerNodeId, canopen::x1f51_program_control, 1, 1, 1));
   canopen::CanFrame r;
-  const double until = host::now_s() + 10.0;
+  const double verdict_timeout = o.number("verdict-timeout", 30.0);
+  const double until = host::now_s() + verdict_timeout;
   bool confirmed = false;
   while (host::now_s() < until && bus.receive(r, until - host::now_s())) {
     if (r.id == canopen::kControllerSdoTx && !confirmed) {
@@ -137,7 +138,7 @@ WALKREACH_COMMAND(can_flash, "flash",
       return 0;
     }
   }
-  std::printf("flash: no verdict from the controller within 10 s\n");
+  std::printf("flash: no verdict from the controller within %.0f s\n", verdict_timeout);
   return 1;
 }
 
