@@ -1,5 +1,13 @@
 # Model tests (docs/model.md "Tests"). Every test compares with an independent reference:
 # KDL on the same URDF, finite differences, physical invariants.
+# Firmware only (synthetic table): also built for aarch64 and run under qemu.
+walkreach_test(model_firmware_test unit SOURCES model_firmware_test.cpp LIBS wr_model)
+# Zero allocations; the counter interposes malloc, as AddressSanitizer does: not in sanitizer builds.
+if(NOT WALKREACH_SANITIZE)
+  walkreach_test(model_alloc_test unit SOURCES model_alloc_test.cpp ${PROJECT_SOURCE_DIR}/tests/unit/alloc_heap_counter.cpp
+    LIBS wr_model)
+endif()
+
 if(WALKREACH_HOST_TOOLS)
   # kdl_parser's pkg-config / CMake files pull in ROS packages: find the library directly.
   find_package(PkgConfig REQUIRED)

@@ -17,38 +17,6 @@
 namespace walkreach::model::test {
 namespace {
 
-// q(t) for v(t) = v + a t over [0, dt] by RK4 (base: p' = R v_lin, quat' = quat (0, w) / 2).
-ConfigVector integrate(const Model& m, const ConfigVector& q0, const TangentVector& v, const TangentVector& a,
-                       double dt, int steps = 8) {
-  auto deriv = [&](const ConfigVector& q, double t) {
-    ConfigVector d = ConfigVector::Zero();
-    const TangentVector vt = v + a * t;
-    const Eigen::Quaterniond quat(q[6], q[3], q[4], q[5]);
-    d.head<3>() = quat.toRotationMatrix() * vt.head<3>();
-    const Eigen::Quaterniond w(0.0, vt[3], vt[4], vt[5]);
-    const Eigen::Quaterniond qd = quat * w;
-    d[3] = 0.5 * qd.x();
-    d[4] = 0.5 * qd.y();
-    d[5] = 0.5 * qd.z();
-    d[6] = 0.5 * qd.w();
-    d.segment(7, m.n_joints) = vt.segment(6, m.n_joints);
-    return d;
-  };
-  ConfigVector q = q0;
-  const double h = dt / steps;
-  for (int s = 0; s < steps; ++s) {
-    const double t = s * h;
-    const ConfigVector k1 = deriv(q, t);
-    const ConfigVector k2 = deriv(q + 0.5 * h * k1, t + 0.5 * h);
-    const ConfigVector k3 = deriv(q + 0.5 * h * k2, t + 0.5 * h);
-    const ConfigVector k4 = deriv(q + h * k3, t + h);
-    q += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-  }
-  q.segment<4>(3).normalize();
-  return q;
-}
-
-TangentVector velocity_at(const TangentVector& v, const TangentVector& a, double t) { return v + a * t; }
 
 constexpr int kStates = 200;
 constexpr double kStep = 1e-5;       // [s] central differences
