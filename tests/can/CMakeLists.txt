@@ -16,3 +16,7 @@ if(SODIUM_FOUND)
 endif()
 walkreach_test(dbc_test unit SOURCES dbc_test.cpp LIBS wr_canopen)
 target_compile_definitions(dbc_test PRIVATE WALKREACH_DBC_DIR="${PROJECT_SOURCE_DIR}/docs")
+if(NOT WALKREACH_SANITIZE)
+  walkreach_test(can_alloc_test unit SOURCES can_alloc_test.cpp ${PROJECT_SOURCE_DIR}/tests/unit/alloc_heap_counter.cpp
+                 LIBS wr_canopen)
+endif()

@@ -23,8 +23,30 @@ if(TARGET walkreach-controller AND TARGET walkreach-sim)
     set(walkreach_can_cli -)
   endif()
   add_test(NAME vcan_can_closed_loop
-    COMMAND ${walkreach_vcan_harness} --links 5 --timeout 150 --
+    COMMAND ${walkreach_vcan_harness} --links 5 --timeout 240 --
             ${CMAKE_CURRENT_SOURCE_DIR}/can_closed_loop.sh $<TARGET_FILE:walkreach-controller>
             $<TARGET_FILE:walkreach-sim> $<TARGET_FILE:can_flood> ${walkreach_can_cli} ${walkreach_vcan_emulator})
-  set_tests_properties(vcan_can_closed_loop PROPERTIES LABELS vcan TIMEOUT 200 RESOURCE_LOCK uml)
+  set_tests_properties(vcan_can_closed_loop PROPERTIES LABELS vcan TIMEOUT 300 RESOURCE_LOCK uml)
+endif()
+# Flashing needs the host CLI (it signs with libsodium): the host build's own, or in a cross
+# build the host build's walkreach if it exists (toolchain/run-tests.sh builds host first).
+if(TARGET walkreach)
+  set(walkreach_flash_cli $<TARGET_FILE:walkreach>)
+else()
+  find_program(WALKREACH_HOST_CLI walkreach PATHS ${PROJECT_SOURCE_DIR}/build/host/host NO_DEFAULT_PATH)
+  set(walkreach_flash_cli ${WALKREACH_HOST_CLI})
+endif()
+if(TARGET walkreach-controller AND TARGET walkreach-sim AND walkreach_flash_cli)
+  add_test(NAME vcan_can_flash
+    COMMAND ${walkreach_vcan_harness} --links 5 --timeout 300 --
+            ${CMAKE_CURRENT_SOURCE_DIR}/can_flash.sh $<TARGET_FILE:walkreach-controller>
+            $<TARGET_FILE:walkreach-sim> ${walkreach_flash_cli} ${walkreach_vcan_emulator})
+  set_tests_properties(vcan_can_flash PROPERTIES LABELS vcan TIMEOUT 360 RESOURCE_LOCK uml)
+endif()
+if(TARGET walkreach-controller AND TARGET walkreach-sim)
+  add_test(NAME vcan_can_heartbeat
+    COMMAND ${walkreach_vcan_harness} --links 5 --timeout 240 --
+            ${CMAKE_CURRENT_SOURCE_DIR}/can_heartbeat.sh $<TARGET_FILE:walkreach-controller>
+            $<TARGET_FILE:walkreach-sim> ${walkreach_vcan_emulator})
+  set_tests_properties(vcan_can_heartbeat PROPERTIES LABELS vcan TIMEOUT 300 RESOURCE_LOCK uml)
 endif()

@@ -12,7 +12,13 @@ ctrl=$1 sim=$2 flood=$3 cli=$4
 shift 4
 emu=("$@")
 here=$(cd "$(dirname "$0")" && pwd)
-work=$(mktemp -d /tmp/can_closed_loop.XXXXXX)
+# Work files and the host CLI in the guest's tmpfs: UML's kernel is not preemptive, and
+# every hostfs access (a log line, an exec) holds the one virtual CPU from the RT tasks.
+shm=/dev/shm; [ -w /dev/shm ] || shm=/tmp
+work=$(mktemp -d $shm/can_closed_loop.XXXXXX)
+if [ "$cli" != "-" ]; then cp "$cli" "$work/walkreach" && cli="$work/walkreach"; fi
+. "$here/can_rt_setup.sh"
+dropped_before=$(softnet_dropped)
 fail() { echo "FAIL: $*"; echo "--- controller"; cat "$work/ctrl.out"; echo "--- sim"; cat "$work/sim.out"; exit 1; }
 
 candump -L vcan4,190:7FF,290:7FF > "$work/node.log" &   # STATUS and REJECT only: not the flood itself
@@ -20,7 +26,7 @@ dump_pid=$!
 "${emu[@]}" "$sim" --rt-priority 40 --report "$work/sim.json" > "$work/sim.out" 2>&1 &
 sim_pid=$!
 sleep 0.5
-"${emu[@]}" "$ctrl" --hal socketcan --seconds 24 --rt-priority 50 > "$work/ctrl.out" 2>&1 &
+"${emu[@]}" "$ctrl" --hal socketcan --rt-priority 50 --heartbeat-timeout-ms 1000 > "$work/ctrl.out" 2>&1 &
 ctrl_pid=$!
 for _ in $(seq 1 150); do grep -q "backend socketcan" "$work/ctrl.out" && break; sleep 0.1; done
 grep -q "backend socketcan" "$work/ctrl.out" || fail "controller did not start"
@@ -53,9 +59,13 @@ sleep 0.3
 "${emu[@]}" "$flood" vcan4 210 10000 3 goal > "$work/flood.out"
 "${emu[@]}" "$flood" vcan4 0 2000 2 random > "$work/random.out"
 cat "$work/flood.out" "$work/random.out"
+# The node bus queue is small (256 KiB): what the controller could not take was dropped by
+# the kernel, so a goal right after the flood is not queued behind it.
 sleep 1
-# Still alive and answering: one more valid goal after the flood.
 cansend vcan4 210#D0070000C8005000     # goal 80: 2.0 m
+sleep 0.5
+sleep 1
+kill -TERM $ctrl_pid   # the controller runs until told to stop: the test's pace is UML's
 wait $ctrl_pid
 ctrl_status=$?
 sleep 0.5
@@ -64,5 +74,6 @@ kill $dump_pid 2>/dev/null; wait $dump_pid 2>/dev/null
 cat "$work/ctrl.out"
 [ $ctrl_status -eq 0 ] || fail "controller exit $ctrl_status"
 
+echo "network backlog drops during the test: $(( $(softnet_dropped) - dropped_before ))"
 python3 "$here/can_check_closed_loop.py" "$work" "$cli" || fail "checks"
 echo "PASS: CAN closed loop"

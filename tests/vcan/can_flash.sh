@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# Table flashing over CAN, inside User-Mode Linux (--links 5): with the robot standing
+# (controller + walkreach-sim), `walkreach flash` downloads signed tables by SDO block
+# transfer into the inactive A/B slot. Checks: two good tables become active (A then B);
+# a flash cut off halfway, a flipped byte, a wrong signature and a table for another model
+# are refused with the reason while the old table stays active; after a restart the last
+# activated table is active again; the robot never stopped and no frame was lost.
+# Throwaway keys are generated here (walkreach keygen); nothing secret is committed.
+#   can_flash.sh CONTROLLER SIM CLI [EMULATOR ARGS...]
+set -u
+ctrl=$1 sim=$2 cli=$3
+shift 3
+emu=("$@")
+here=$(cd "$(dirname "$0")" && pwd)
+# Work files and the host CLI in the guest's tmpfs: UML's kernel is not preemptive, and
+# every hostfs access (a log line, an exec) holds the one virtual CPU from the RT tasks.
+shm=/dev/shm; [ -w /dev/shm ] || shm=/tmp
+work=$(mktemp -d $shm/can_flash.XXXXXX)
+state=$(mktemp -d /tmp/can_flash_state.XXXXXX)  # on hostfs: real fsync and rename
+cp "$cli" "$work/walkreach" && cli="$work/walkreach"
+model=a1b2c3d4e5f60718
+. "$here/can_rt_setup.sh"
+dropped_before=$(softnet_dropped)
+fail() { echo "FAIL: $*"; for f in "$work"/ctrl*.out "$work/sim.out"; do echo "--- $f"; cat "$f"; done; exit 1; }
+
+"$cli" keygen --out "$work/test" > /dev/null || fail "keygen"
+"$cli" keygen --out "$work/other" > /dev/null || fail "keygen"
+"$cli" can test-table --model-hash $model --bytes 20000 --label v1 --out "$work/v1.tbl" || fail "table"
+"$cli" can test-table --model-hash $model --bytes 100000 --label v2 --out "$work/v2.tbl" || fail "table"
+"$cli" can test-table --model-hash 0123456789abcdef --bytes 20000 --label other-model --out "$work/other.tbl" || fail "table"
+
+start_controller() {  # $1: output file
+  "${emu[@]}" "$ctrl" --hal socketcan --rt-priority 50 --heartbeat-timeout-ms 1000 --state-dir "$state" --public-key "$work/test.pub" \
+    --model-hash $model > "$1" 2>&1 &
+  ctrl_pid=$!
+  for _ in $(seq 1 150); do grep -q "backend socketcan" "$1" && return 0; sleep 0.1; done
+  fail "controller did not start"
+}
+
+candump -L vcan4,190:7FF,490:7FF > "$work/node.log" &
+dump_pid=$!
+"${emu[@]}" "$sim" --rt-priority 40 --report "$work/sim.json" > "$work/sim.out" 2>&1 &
+sim_pid=$!
+sleep 0.5
+start_controller "$work/ctrl1.out"
+sleep 0.5
+
+flash() {  # expected-exit args...
+  local expected=$1; shift
+  "$cli" flash --bus vcan4 --key "$work/test.key" --no-progress "$@" > "$work/flash.out" 2>&1
+  local rc=$?
+  cat "$work/flash.out"
+  [ $rc -eq "$expected" ] || fail "walkreach flash $* exit $rc, expected $expected"
+}
+flash 0 "$work/v1.tbl"
+grep -q "activated in slot A" "$work/flash.out" || fail "v1 not in slot A"
+flash 0 "$work/v2.tbl"
+grep -q "activated in slot B" "$work/flash.out" || fail "v2 not in slot B"
+# progress display (stderr) on one run
+"$cli" flash --bus vcan4 --key "$work/test.key" --cut-after 300 "$work/v2.tbl" > "$work/cut.out" 2> "$work/progress.err"
+[ $? -eq 3 ] || fail "cut flash did not stop"
+tr '\r' '\n' < "$work/progress.err" | tail -n 2
+sleep 1.5   # the controller's SDO timeout (1 s) aborts the half transfer
+flash 1 --flip-byte 300 "$work/v1.tbl"
+grep -q "table_invalid (table status crc_mismatch)" "$work/flash.out" || fail "flipped byte not reported as crc_mismatch"
+"$cli" flash --bus vcan4 --key "$work/other.key" --no-progress "$work/v1.tbl" > "$work/flash.out" 2>&1
+[ $? -eq 1 ] || fail "wrong signature accepted"
+cat "$work/flash.out"
+grep -q "signature_invalid" "$work/flash.out" || fail "wrong signature not reported"
+flash 1 "$work/other.tbl"
+grep -q "model_mismatch" "$work/flash.out" || fail "other model not reported"
+"$cli" monitor --bus vcan4 --seconds 1.2 --plain > "$work/monitor.out"
+grep "table " "$work/monitor.out" | tail -n 1
+grep -q "table       active  slot B  generation 2" "$work/monitor.out" || fail "monitor does not show slot B generation 2"
+
+kill -TERM $ctrl_pid; wait $ctrl_pid
+# Restart: the last activated table (v2, slot B) must be active again.
+start_controller "$work/ctrl2.out"
+sleep 1
+kill -TERM $ctrl_pid; wait $ctrl_pid
+sleep 0.3
+kill -TERM $sim_pid; wait $sim_pid
+kill $dump_pid 2>/dev/null; wait $dump_pid 2>/dev/null
+echo "--- first run"; cat "$work/ctrl1.out"
+echo "--- after restart"; cat "$work/ctrl2.out"
+echo "network backlog drops during the test: $(( $(softnet_dropped) - dropped_before ))"
+python3 "$here/can_check_flash.py" "$work" || fail "checks"
+echo "PASS: CAN flash"

@@ -1,0 +1,13 @@
+# Sourced by the CAN vcan tests inside User-Mode Linux: real-time set-up of the guest.
+# vcan hands every frame to the receivers through the network backlog (netif_rx), which
+# ksoftirqd drains. With the controller and the virtual drives at SCHED_FIFO, a normal
+# priority ksoftirqd starves, the 1000-packet backlog overflows and frames vanish without
+# any socket counter seeing them. As on an RT robot computer: softirqs above the control
+# loop, and a deep backlog.
+echo 100000 > /proc/sys/net/core/netdev_max_backlog 2>/dev/null || true
+for pid in $(pgrep ksoftirqd 2>/dev/null); do chrt -f -p 80 "$pid" > /dev/null 2>&1 || true; done
+softnet_dropped() {  # frames dropped from the backlog since boot (column 2, hex, per CPU)
+  local total=0
+  while read -r _ dropped _; do total=$((total + 16#$dropped)); done < /proc/net/softnet_stat
+  echo $total
+}
