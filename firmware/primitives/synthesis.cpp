@@ -185,6 +185,15 @@ PrimitiveStatus build(const PrimitiveModel& m, SynthesisData& d, int first, cons
   return PrimitiveStatus::ok;
 }
 
+// Forward pelvis speed of planned action c at phase u in [0, 1]: v = L_prev a(u) + L b(u).
+double pelvis_speed(const PrimitiveModel& m, const Plan& p, int c, double u) {
+  const PlannedAction& act = p.actions[c];
+  const int a = act.action - 1;
+  const double l_prev = c > 0 ? p.actions[c - 1].step_length : act.step_length;
+  return act.step_length * profile(m.pelvis_speed[a], m.pelvis_size, u) +
+         l_prev * profile(m.pelvis_speed_prev[a], m.pelvis_size, u);
+}
+
 void reset_state(const PrimitiveModel& m, SynthesisData& d) {
   for (int j = 0; j < m.sources; ++j) d.osc_x[j] = 1.0, d.osc_y[j] = 0.0;
   d.leader_phase = 0;
@@ -197,6 +206,7 @@ void reset_state(const PrimitiveModel& m, SynthesisData& d) {
   d.v_ref = d.omega_ref = 0;
   d.action_index = 0;
   for (int i = 0; i < capacity::kMaxJoints; ++i) d.offset[i] = 0;
+  d.offset_v = 0;
 }
 
 double residual_scale(const PrimitiveModel& m, const SynthesisData& d, std::uint32_t tick) {
@@ -379,6 +389,8 @@ PrimitiveStatus synthesize_tick(const PrimitiveModel& m, SynthesisData& d) {
   if (c > 0 && d.tick % tpa == 0) {  // action boundary: the old action's end -> blended
     double q_old[capacity::kMaxJoints];
     mix(m, d, c - 1, kTwoPi, u, q_old);
+    const double r_before = residual_scale(m, d, d.tick);
+    d.offset_v = r_before * d.offset_v + pelvis_speed(m, d.plan, c - 1, 1.0) - pelvis_speed(m, d.plan, c, 0.0);
     add_jump(m, d, q_old, q);
   }
   const double r = residual_scale(m, d, d.tick);
@@ -400,12 +412,9 @@ PrimitiveStatus synthesize_tick(const PrimitiveModel& m, SynthesisData& d) {
   d.has_output = true;
   d.action_index = c;
   // Pelvis references (Sec. 3.2: velocities in the horizontal plane and yaw rate).
-  const PlannedAction& act = d.plan.actions[c];
-  const int a = act.action - 1;
+  const int a = d.plan.actions[c].action - 1;
   const double uphase = phi / kTwoPi;
-  const double l_prev = c > 0 ? d.plan.actions[c - 1].step_length : act.step_length;
-  d.v_ref = act.step_length * profile(m.pelvis_speed[a], m.pelvis_size, uphase) +
-            l_prev * profile(m.pelvis_speed_prev[a], m.pelvis_size, uphase);
+  d.v_ref = pelvis_speed(m, d.plan, c, uphase) + (d.offset_active ? r * d.offset_v : 0.0);
   d.omega_ref = profile(m.pelvis_yaw_rate[a], m.pelvis_size, uphase);
   d.pelvis_x += d.v_ref * kDt;
   // Advance the canonical dynamics; the leader's unwrapped phase times s_0.

@@ -57,6 +57,7 @@ struct SynthesisData {
   std::uint32_t tick = 0;   // next tick to synthesize
   // Transition blending: an offset that decays to zero over blend_time (C1 at both ends).
   double offset[capacity::kMaxJoints] = {};
+  double offset_v = 0;  // [m/s] the same for v_ref
   std::uint32_t offset_tick = 0;
   bool offset_active = false;
   bool has_output = false;

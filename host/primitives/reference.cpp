@@ -94,6 +94,18 @@ ReferenceTrajectory reference_synthesis(const PrimitiveModel& m, const Plan& pla
     if (u >= 1) return 0.0;
     return 1.0 - (6 * std::pow(u, 5) - 15 * std::pow(u, 4) + 10 * std::pow(u, 3));
   };
+  double offset_v = 0;
+  // v = L_prev a(u) + L b(u), profiles linear in u on Pp samples
+  auto speed = [&](int c, double u) {
+    const int a = plan.actions[c].action - 1;
+    const double x = std::clamp(u, 0.0, 1.0) * (m.pelvis_size - 1);
+    const int i0 = std::min(static_cast<int>(x), m.pelvis_size - 2);
+    const double fr = x - i0;
+    const double b = (1 - fr) * m.pelvis_speed[a][i0] + fr * m.pelvis_speed[a][i0 + 1];
+    const double pa = (1 - fr) * m.pelvis_speed_prev[a][i0] + fr * m.pelvis_speed_prev[a][i0 + 1];
+    const double l_prev = c > 0 ? plan.actions[c - 1].step_length : plan.actions[c].step_length;
+    return plan.actions[c].step_length * b + l_prev * pa;
+  };
   const int total = plan.count * tpa;
   for (int tick = 0; tick < total; ++tick) {
     const int c = tick / tpa;
@@ -104,6 +116,7 @@ ReferenceTrajectory reference_synthesis(const PrimitiveModel& m, const Plan& pla
       evaluate(c - 1, 2 * kPi, q_old);
       const double r = fade(tick);
       for (int i = 0; i < m.nj; ++i) offset[i] = r * offset[i] + q_old[i] - q[i];
+      offset_v = r * offset_v + speed(c - 1, 1.0) - speed(c, 0.0);
       offset_start = tick;
     }
     const double r = fade(tick);
@@ -113,15 +126,11 @@ ReferenceTrajectory reference_synthesis(const PrimitiveModel& m, const Plan& pla
       q[i] = prev[i] = v;
     }
     out.q.push_back(q);
-    const PlannedAction& act = plan.actions[c];
-    const int a = act.action - 1;
+    const int a = plan.actions[c].action - 1;
     const double x = phi / (2 * kPi) * (m.pelvis_size - 1);
     const int i0 = std::min(static_cast<int>(x), m.pelvis_size - 2);
     const double fr = x - i0;
-    const double sp = (1 - fr) * m.pelvis_speed[a][i0] + fr * m.pelvis_speed[a][i0 + 1];
-    const double spp = (1 - fr) * m.pelvis_speed_prev[a][i0] + fr * m.pelvis_speed_prev[a][i0 + 1];
-    const double l_prev = c > 0 ? plan.actions[c - 1].step_length : act.step_length;
-    out.v_ref.push_back(act.step_length * sp + l_prev * spp);
+    out.v_ref.push_back(speed(c, phi / (2 * kPi)) + r * offset_v);
     out.omega_ref.push_back((1 - fr) * m.pelvis_yaw_rate[a][i0] + fr * m.pelvis_yaw_rate[a][i0 + 1]);
     // RK4
     const double before = std::arg(z[0]);

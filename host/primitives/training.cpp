@@ -122,8 +122,8 @@ Dataset preprocess(const std::vector<demos::Trial>& trials, const TrainOptions& 
           }
         }
         const double h = o.period / N;
-        for (int n = 0; n <= N; ++n) {
-          const int a = std::max(0, n - 1), b = std::min(N, n + 1);
+        for (int n = 0; n <= N; ++n) {  // central differences over +-40 ms (mocap noise)
+          const int a = std::max(0, n - 4), b = std::min(N, n + 4);
           in.speed(n) = (xs[b] - xs[a]) / ((b - a) * h);
           vmax = std::max(vmax, in.speed(n));
         }
