@@ -229,7 +229,8 @@ void add_terminal_rows(const WpgModel& m, WpgData& d, double vx, double vy, int 
         // Standing after the closing step: midpoint of the two feet, forever.
         const FootExpr& base = foot[ic - 1];
         const double yaw = d.foot_yaw[ic - 1 < kPreviewSteps ? ic - 1 : kPreviewSteps];
-        const double half = 0.5 * c.feet_distance * side_of(d.foot_of[ic]);
+        const Foot closing_foot = (ic % 2 == 0) ? d.support : other(d.support);  // feet alternate
+        const double half = 0.5 * c.feet_distance * side_of(closing_foot);
         foot[i] = {base.kx - std::sin(yaw) * half, base.ky + std::cos(yaw) * half, base.w1, base.w2};
         if (i == ic) seg_start[i] = st_i + 0.5 * ds_i;
         seg_end[i] = 1e9;
