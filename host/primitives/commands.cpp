@@ -8,11 +8,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "firmware/model/model.hpp"
-#include "firmware/model/model_table.hpp"
 #include "firmware/primitives/synthesis.hpp"
 #include "host/cli/command.hpp"
 #include "host/common/table_file.hpp"
+#include "host/primitives/model_check.hpp"
 #include "host/primitives/training.hpp"
 
 namespace {
@@ -21,40 +20,7 @@ using namespace walkreach;
 
 std::string source_path(const std::string& rel) { return std::string(WALKREACH_SOURCE_DIR) + "/" + rel; }
 
-std::uint64_t model_hash_of(const std::string& path) {
-  const auto image = host::read_file(path);
-  tables::TableView view;
-  tables::TableExpectation e;
-  e.kind = tables::TableKind::model;
-  const auto st = view.parse(image.data(), image.size(), e);
-  if (st != tables::TableStatus::ok)
-    throw host::TableFileError(path + ": not a valid model table: " + tables::name(st) + ": " + tables::describe(st));
-  return view.header().model_hash;
-}
-
-// Joint limits from the model table, checking that every HRP-2 joint the primitives use is
-// a joint of the model at the controller's index.
-std::vector<demos::JointLimit> model_limits(const std::string& path) {
-  const auto image = host::read_file(path);
-  tables::TableView view;
-  if (view.parse(image.data(), image.size()) != tables::TableStatus::ok)
-    throw host::TableFileError(path + ": not a valid table");
-  static model::Model robot;
-  model::ModelLoadError err;
-  if (model::load_model(view, robot, &err) != model::ModelStatus::ok)
-    throw host::TableFileError(path + ": model table refused: " + model::name(err.status));
-  std::vector<demos::JointLimit> out;
-  const auto& names = demos::hrp2_joint_names();
-  for (std::size_t j = 0; j < names.size(); ++j) {
-    const int idx = model::find_joint(robot, names[j].c_str());
-    if (idx < 0) throw host::TableFileError(path + ": joint " + names[j] + " of the demonstrations is not a joint of the model");
-    if (idx != static_cast<int>(j))
-      throw host::TableFileError(path + ": joint " + names[j] + " is model joint " + std::to_string(idx) +
-                                 ", the controller order expects " + std::to_string(j));
-    out.push_back({robot.lower_limit[idx], robot.upper_limit[idx], robot.velocity_limit[idx]});
-  }
-  return out;
-}
+std::uint64_t model_hash_of(const std::string& path) { return primitives::read_model_table_file(path).hash; }
 
 bool describe_primitives(const tables::TableView& view, std::string& error) {
   static primitives::PrimitiveModel m;
@@ -107,8 +73,9 @@ WALKREACH_COMMAND(train, "train",
   std::uint64_t hash = 0;
   std::vector<demos::JointLimit> limits;
   if (o.has("model")) {
-    hash = model_hash_of(o.get("model"));
-    limits = model_limits(o.get("model"));
+    const auto info = primitives::read_model_table_file(o.get("model"));
+    hash = info.hash;
+    limits = info.limits;
   } else {
     std::fprintf(stderr, "warning: no --model: the table carries model hash 0; a controller with a model loaded refuses it\n");
     limits = demos::load_joint_limits(o.get("urdf", source_path("sim/robot/hrp2.urdf")));

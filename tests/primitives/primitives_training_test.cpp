@@ -14,6 +14,8 @@
 #include "firmware/tables/table.hpp"
 #include "host/demos/demo_format.hpp"
 #include "host/demos/generator.hpp"
+#include "host/model/urdf_model.hpp"
+#include "host/primitives/model_check.hpp"
 #include "host/primitives/reference.hpp"
 #include "host/primitives/training.hpp"
 
@@ -22,19 +24,11 @@ namespace {
 
 constexpr double kDt = 0.005;
 
-// A model table made the way the container makes one (for kind model the model hash is
-// the content hash), standing in for `walkreach model build`.
-std::uint64_t fake_model_hash() {
-  std::vector<std::uint8_t> buf(4096);
-  tables::TableWriter w(buf.data(), buf.size());
-  const double x[3] = {1, 2, 3};
-  w.add_f64(1, x, 3);
-  std::size_t size = 0;
-  w.finish(tables::TableKind::model, 1, 0, "test model", size);
-  tables::TableView v;
-  EXPECT_EQ(v.parse(buf.data(), size), tables::TableStatus::ok);
-  return v.header().model_hash;
+// The model table of the URDF, as `walkreach model build` makes it.
+std::vector<std::uint8_t> model_table(host::RobotDescription robot) {
+  return host::build_model_table(robot, "test model");
 }
+std::string urdf_path() { return std::string(WALKREACH_SOURCE_DIR) + "/sim/robot/hrp2.urdf"; }
 
 struct Trained {
   std::vector<demos::Trial> trials;
@@ -50,8 +44,15 @@ Trained& trained() {
     auto p = std::make_unique<Trained>();
     demos::GeneratorOptions g;
     p->trials = demos::generate_demonstrations(g);
-    p->limits = demos::load_joint_limits(g.urdf);
-    p->hash = fake_model_hash();
+    const ModelInfo info = read_model_table(model_table(host::parse_urdf_file(urdf_path())), "hrp2 model");
+    p->limits = info.limits;
+    p->hash = info.hash;
+    // the URDF limits KDL/urdfdom read are the model table's
+    const auto urdf_limits = demos::load_joint_limits(g.urdf);
+    for (std::size_t j = 0; j < urdf_limits.size(); ++j) {
+      EXPECT_DOUBLE_EQ(urdf_limits[j].lower, info.limits[j].lower);
+      EXPECT_DOUBLE_EQ(urdf_limits[j].velocity, info.limits[j].velocity);
+    }
     TrainOptions o;  // 4+3
     p->result = train(p->trials, p->limits, p->hash, o);
     const auto& img = p->result.table;
@@ -345,6 +346,18 @@ TEST(PrimitivesDemos, bad_demonstrations_name_file_and_line) {
     ADD_FAILURE() << "accepted a single trial";
   } catch (const demos::DemoError& e) {
     EXPECT_NE(std::string(e.what()).find("need at least 3"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PrimitivesDemos, model_whose_joints_do_not_match_is_refused_by_name) {
+  host::RobotDescription robot = host::parse_urdf_file(urdf_path());
+  for (auto& b : robot.bodies)
+    if (b.joint == "HEAD_JOINT1") b.joint = "NECK_PITCH";
+  try {
+    read_model_table(model_table(robot), "renamed.tbl");
+    ADD_FAILURE() << "accepted a model without HEAD_JOINT1";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("renamed.tbl: joint HEAD_JOINT1"), std::string::npos) << e.what();
   }
 }
 
