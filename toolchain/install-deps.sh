@@ -17,7 +17,7 @@ packages=(
   # table signatures (Ed25519)
   libsodium-dev
   # tests and benchmarks
-  googletest libgtest-dev libgmock-dev libbenchmark-dev
+  googletest libgtest-dev libgmock-dev libbenchmark-dev r-cran-quadprog
   # CAN and the User-Mode Linux vcan harness
   can-utils user-mode-linux busybox-static qemu-user-static iproute2
   # cross toolchains: aarch64 Linux target, bare-metal no-heap check

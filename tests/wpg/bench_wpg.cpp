@@ -8,15 +8,27 @@
 // processes on this shared 2-core machine, and the counters give the median and the
 // maximum of those over the sequence in microseconds (max_raw_us: the slowest single run,
 // preemption included). The QPs are recorded once by running the
-// WPG with jrl-walkgen weights (alpha 1, beta 1e-6, gamma 1e-5). No reference QP solver
-// for C/C++ is packaged by Debian 12 (no eiquadprog, quadprog, qpOASES, OSQP; only
-// r-cran-quadprog), so none runs in the same binary.
+// WPG with jrl-walkgen weights (alpha 1, beta 1e-6, gamma 1e-5).
+//
+// Peer in the same run: Debian 12 packages no C/C++ QP solver (no eiquadprog, qpOASES,
+// OSQP); it packages r-cran-quadprog, whose shared object holds the original Fortran
+// Goldfarb-Idnani code of Turlach & Weingessel (qpgen2, the ancestor of eiquadprog). It is
+// loaded with dlopen when installed (toolchain/install-deps.sh) and solves the same QPs
+// in general form:
+//   QpSolveGeneral/walkreach   our solve() on (H, g, A, b): Cholesky + D = A L^-T + solve
+//   QpSolveCold/quadprog       qpgen2 from scratch (factorizes H)
+//   QpSolveFactored/quadprog   qpgen2 with R^-1 of H precomputed (ierr = 1)
 #include <benchmark/benchmark.h>
+
+#include <dlfcn.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <vector>
+
+#include <Eigen/Cholesky>
 
 #include "firmware/wpg/wpg.hpp"
 
@@ -69,6 +81,73 @@ const std::vector<std::unique_ptr<Recorded>>& recorded() {
   return qps;
 }
 
+// ---- general-form QPs for the peer comparison --------------------------------------------
+using GeneralQp = qp::DenseQpProblem<kQpVariables, kQpConstraints>;
+struct RecordedGeneral {
+  GeneralQp qp;
+  Eigen::Matrix<double, kQpVariables, 1> x;  // the WPG's solution
+};
+
+const std::vector<std::unique_ptr<RecordedGeneral>>& recorded_general() {
+  static std::vector<std::unique_ptr<RecordedGeneral>> qps;
+  if (!qps.empty()) return qps;
+  static WpgData d;
+  init(model(), d);
+  request_start(d);
+  WpgOutput o;
+  for (int k = 0; k < 2200; ++k) {
+    tick(model(), d, reference(k * 0.005), o);
+    if (k % 8 == 0 && o.qp_status == qp::QpStatus::ok) {
+      auto r = std::make_unique<RecordedGeneral>();
+      assemble_qp(d, r->qp);
+      r->x = d.solution;
+      qps.push_back(std::move(r));
+    }
+  }
+  return qps;
+}
+
+// qpgen2(dmat, dvec, fddmat, n, sol, lagr, crval, amat, bvec, fdamat, q, meq, iact, nact,
+//        iter, work, ierr): min -d'x + 1/2 x'Dx s.t. A'x >= b0 (first meq equalities).
+using Qpgen2 = void (*)(double*, double*, int*, int*, double*, double*, double*, double*, double*, int*, int*,
+                        int*, int*, int*, int*, double*, int*);
+Qpgen2 quadprog() {
+  static Qpgen2 fn = [] {
+    void* h = dlopen("/usr/lib/R/site-library/quadprog/libs/quadprog.so", RTLD_NOW | RTLD_LOCAL);
+    return h ? reinterpret_cast<Qpgen2>(dlsym(h, "qpgen2_")) : nullptr;
+  }();
+  return fn;
+}
+
+struct QuadprogInput {
+  std::vector<double> D, Rinv, d, A, b;
+  int n = 0, q = 0, meq = 0;
+};
+QuadprogInput to_quadprog(const GeneralQp& p) {
+  QuadprogInput in;
+  in.n = p.n;
+  in.q = p.m;
+  in.meq = p.n_eq;
+  in.D.resize(p.n * p.n);
+  in.d.resize(p.n);
+  in.A.resize(p.n * p.m);
+  in.b.resize(p.m);
+  for (int j = 0; j < p.n; ++j) {
+    in.d[j] = -p.g(j);
+    for (int i = 0; i < p.n; ++i) in.D[i + j * p.n] = p.H(i, j);  // column-major
+  }
+  for (int c = 0; c < p.m; ++c) {  // A x <= b  <=>  (-A) x >= -b, one column per row
+    in.b[c] = -p.b(c);
+    for (int i = 0; i < p.n; ++i) in.A[i + c * p.n] = -p.A(c, i);
+  }
+  // R^-1 with H = R'R (R upper triangular), column-major, for ierr = 1.
+  const Eigen::MatrixXd H = p.H.topLeftCorner(p.n, p.n);
+  const Eigen::MatrixXd R = H.llt().matrixU();
+  const Eigen::MatrixXd Rinv = R.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(p.n, p.n));
+  in.Rinv.assign(Rinv.data(), Rinv.data() + p.n * p.n);
+  return in;
+}
+
 void report(benchmark::State& state, std::vector<double> best, double raw_max) {
   std::sort(best.begin(), best.end());
   state.counters["median_us"] = best[best.size() / 2];
@@ -103,6 +182,78 @@ void solve_sequence(benchmark::State& state, bool warm) {
   state.counters["qp_iterations_max"] = iterations_max;
   state.counters["qps"] = static_cast<double>(qps.size());
 }
+
+void QpSolveGeneral(benchmark::State& state) {
+  const auto& qps = recorded_general();
+  static qp::DenseQpSolver<kQpVariables, kQpConstraints> solver;
+  std::vector<double> best(qps.size(), 1e30);
+  double raw_max = 0.0, max_dx = 0.0;
+  size_t i = 0;
+  for (auto _ : state) {
+    const RecordedGeneral& r = *qps[i % qps.size()];
+    const auto t0 = Clock::now();
+    const qp::QpStatus st = solver.solve(r.qp, false);
+    const auto t1 = Clock::now();
+    benchmark::DoNotOptimize(st);
+    const double s = std::chrono::duration<double>(t1 - t0).count();
+    state.SetIterationTime(s);
+    best[i % qps.size()] = std::min(best[i % qps.size()], 1e6 * s);
+    raw_max = std::max(raw_max, 1e6 * s);
+    max_dx = std::max(max_dx, (solver.x().head(r.qp.n) - r.x.head(r.qp.n)).lpNorm<Eigen::Infinity>());
+    ++i;
+  }
+  report(state, best, raw_max);
+  state.counters["max_dx_vs_wpg"] = max_dx;
+}
+
+void quadprog_sequence(benchmark::State& state, bool factored) {
+  Qpgen2 qpgen2 = quadprog();
+  if (!qpgen2) {
+    state.SkipWithError("r-cran-quadprog not installed (toolchain/install-deps.sh)");
+    return;
+  }
+  const auto& qps = recorded_general();
+  std::vector<QuadprogInput> inputs;
+  for (const auto& r : qps) inputs.push_back(to_quadprog(r->qp));
+  std::vector<double> best(qps.size(), 1e30);
+  double raw_max = 0.0, max_dx = 0.0;
+  int failures = 0;
+  size_t i = 0;
+  std::vector<double> D, d, A, b, sol, lagr, work;
+  std::vector<int> iact;
+  for (auto _ : state) {
+    const QuadprogInput& in = inputs[i % inputs.size()];
+    D = factored ? in.Rinv : in.D;  // both are overwritten by qpgen2
+    d = in.d;
+    A = in.A;
+    b = in.b;
+    int n = in.n, q = in.q, meq = in.meq, fdd = in.n, fda = in.n;
+    const int r = std::min(n, q);
+    sol.assign(n, 0.0);
+    lagr.assign(q, 0.0);
+    work.assign(2 * n + r * (r + 5) / 2 + 2 * q + 1, 0.0);
+    iact.assign(q, 0);
+    int nact = 0, iter[2] = {0, 0}, ierr = factored ? 1 : 0;
+    double crval = 0.0;
+    const auto t0 = Clock::now();
+    qpgen2(D.data(), d.data(), &fdd, &n, sol.data(), lagr.data(), &crval, A.data(), b.data(), &fda, &q, &meq,
+           iact.data(), &nact, iter, work.data(), &ierr);
+    const auto t1 = Clock::now();
+    const double s = std::chrono::duration<double>(t1 - t0).count();
+    state.SetIterationTime(s);
+    best[i % inputs.size()] = std::min(best[i % inputs.size()], 1e6 * s);
+    raw_max = std::max(raw_max, 1e6 * s);
+    if (ierr != 0) ++failures;
+    const auto& ref = qps[i % qps.size()]->x;
+    for (int k = 0; k < n; ++k) max_dx = std::max(max_dx, std::fabs(sol[k] - ref(k)));
+    ++i;
+  }
+  report(state, best, raw_max);
+  state.counters["max_dx_vs_wpg"] = max_dx;
+  state.counters["failures"] = failures;
+}
+void QuadprogCold(benchmark::State& state) { quadprog_sequence(state, false); }
+void QuadprogFactored(benchmark::State& state) { quadprog_sequence(state, true); }
 
 void QpSolve(benchmark::State& state) { solve_sequence(state, true); }
 void QpSolveCold(benchmark::State& state) { solve_sequence(state, false); }
@@ -140,6 +291,9 @@ void WpgTick(benchmark::State& state) {
 
 BENCHMARK(QpSolve)->Name("QpSolve/walkreach")->UseManualTime()->Iterations(5 * 550);
 BENCHMARK(QpSolveCold)->Name("QpSolveCold/walkreach")->UseManualTime()->Iterations(5 * 550);
+BENCHMARK(QpSolveGeneral)->Name("QpSolveGeneral/walkreach")->UseManualTime()->Iterations(5 * 275);
+BENCHMARK(QuadprogCold)->Name("QpSolveCold/quadprog")->UseManualTime()->Iterations(5 * 275);
+BENCHMARK(QuadprogFactored)->Name("QpSolveFactored/quadprog")->UseManualTime()->Iterations(5 * 275);
 BENCHMARK(WpgTick)->Name("WpgTick/walkreach")->UseManualTime()->Iterations(5 * 2200);
 
 BENCHMARK_MAIN();
