@@ -418,7 +418,7 @@ PrimitiveStatus synthesize_tick(const PrimitiveModel& m, SynthesisData& d) {
   d.omega_ref = profile(m.pelvis_yaw_rate[a], m.pelvis_size, uphase);
   d.pelvis_x += d.v_ref * kDt;
   // Advance the canonical dynamics; the leader's unwrapped phase times s_0.
-  const double th_old = std::atan2(d.osc_y[0], d.osc_x[0]);
+  const double th_old = u[0] * (kTwoPi / m.phase_size);  // leader phase in [0, 2 pi), from phase_units
   rk4_step(m, d.osc_x, d.osc_y);
   double dth = std::atan2(d.osc_y[0], d.osc_x[0]) - th_old;
   if (dth < -kPi) dth += kTwoPi;

@@ -3,6 +3,7 @@
 // explained-variance definition, PCA, joint limits from the URDF, the planner's geometry.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -77,6 +78,23 @@ TEST(PrimitivesTraining, thirty_examples_from_ten_trials_with_speed_scaling) {
     EXPECT_GE(tr.meta_number("object_depth_m"), 0.12 - 1e-9);
     EXPECT_LE(tr.meta_number("object_depth_m"), 0.27 + 1e-9);
   }
+  // predictive structure: the shortened step absorbs most of the change in distance
+  std::vector<double> l1, l2;
+  for (const auto& tr : t.trials) {
+    std::string steps = tr.meta.at("step_lengths_m");
+    std::vector<double> v;
+    for (std::size_t p = 0; p != std::string::npos;) {
+      const std::size_t q = steps.find(';', p);
+      v.push_back(std::stod(steps.substr(p, q == std::string::npos ? q : q - p)));
+      p = q == std::string::npos ? q : q + 1;
+    }
+    l2.push_back(v.back());
+    l1.push_back(v.front());
+  }
+  auto spread = [](const std::vector<double>& v) {
+    return *std::max_element(v.begin(), v.end()) - *std::min_element(v.begin(), v.end());
+  };
+  EXPECT_GT(spread(l2), 2.0 * spread(l1));
   // pelvis speed cap (Sec. 3.2)
   for (const auto& in : t.result.data.instances) EXPECT_LE(in.speed.maxCoeff(), 0.5 + 1e-9);
 }
