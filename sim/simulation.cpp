@@ -76,7 +76,15 @@ struct Simulation::Impl {
   dWorldID world = nullptr;
   dSpaceID space = nullptr;
   dJointGroupID contact_group = nullptr;
-  std::vector<dBodyID> bodies;             // robot bodies
+  std::vector<dBodyID> bodies;             // robot bodies (nullptr: carried by owner[i]'s ODE body)
+  // Compound joints (SimConfig::compound_joints): two co-located perpendicular hinges a -> b
+  // become one ODE universal joint between b's child and a's parent; the link between them
+  // is lumped into one of those two, whichever it is invariant under (exact dynamics).
+  std::vector<int> owner;                  // robot body -> robot body whose ODE body carries it
+  std::vector<Body> lumped;                // per robot body: mass, CoM, inertia of its ODE body (link frame)
+  std::vector<int> slot;                   // robot joint -> 0 hinge/slider, 1 universal axis 1, 2 universal axis 2
+  std::vector<int> ode_child, ode_parent;  // robot joint -> robot body of the ODE joint's body1 / body2
+  std::vector<double> q_all, dq_all, tau_all;  // robot joint order
   std::vector<dJointID> joints;            // robot joints (robot_.joints order)
   std::vector<dJointFeedback> joint_fb;
   std::vector<double> q0;                  // joint position at creation (ODE angle 0), robot_.joints order
@@ -171,15 +179,24 @@ struct Simulation::Impl {
 
   void capture_pre_step(const std::vector<Eigen::Isometry3d>& link_poses) {
     for (std::size_t i = 0; i < bodies.size(); ++i) {
+      pre_pose[i] = link_poses[i];
+      if (!bodies[i]) continue;
       const dReal* c = dBodyGetPosition(bodies[i]);
       pre_com[i] = Eigen::Vector3d(c[0], c[1], c[2]);
-      pre_pose[i] = link_poses[i];
     }
     for (std::size_t j = 0; j < joints.size(); ++j) {
-      if (dJointGetType(joints[j]) != dJointTypeHinge) continue;
       dVector3 a, x;
-      dJointGetHingeAnchor(joints[j], a);
-      dJointGetHingeAxis(joints[j], x);
+      const int type = dJointGetType(joints[j]);
+      if (type == dJointTypeHinge) {
+        dJointGetHingeAnchor(joints[j], a);
+        dJointGetHingeAxis(joints[j], x);
+      } else if (type == dJointTypeUniversal) {
+        dJointGetUniversalAnchor(joints[j], a);
+        if (slot[j] == 1) dJointGetUniversalAxis1(joints[j], x);
+        else dJointGetUniversalAxis2(joints[j], x);
+      } else {
+        continue;
+      }
       pre_anchor[j] = Eigen::Vector3d(a[0], a[1], a[2]);
       pre_axis[j] = Eigen::Vector3d(x[0], x[1], x[2]);
     }
@@ -342,6 +359,76 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
     m.imu_in_body = imu.pose;
   }
 
+  // ---- compound joints and lumped bodies ------------------------------------------------------
+  const std::size_t nb = robot_.bodies.size();
+  m.owner.resize(nb);
+  for (std::size_t i = 0; i < nb; ++i) m.owner[i] = static_cast<int>(i);
+  m.lumped = robot_.bodies;
+  m.slot.assign(robot_.joints.size(), 0);
+  m.ode_child.resize(robot_.joints.size());
+  m.ode_parent.resize(robot_.joints.size());
+  for (std::size_t ji = 0; ji < robot_.joints.size(); ++ji) {
+    m.ode_child[ji] = robot_.joints[ji].child_body;
+    m.ode_parent[ji] = robot_.joints[ji].parent_body;
+  }
+  if (config_.compound_joints) {
+    std::vector<int> children(nb, 0);
+    for (std::size_t i = 1; i < nb; ++i) ++children[static_cast<std::size_t>(robot_.bodies[i].parent)];
+    std::vector<int> frames_on(nb, 0);
+    for (const Frame& f : robot_.frames) ++frames_on[static_cast<std::size_t>(f.body)];
+    // rotationally symmetric about `axis` through the link origin: CoM on the axis, the
+    // inertia unchanged by a rotation about it
+    auto invariant = [](const Body& b, const Eigen::Vector3d& axis) {
+      if (b.com.cross(axis).norm() > 1e-9) return false;
+      const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, axis).toRotationMatrix();
+      return (R * b.inertia * R.transpose() - b.inertia).norm() <= 1e-9 * (1.0 + b.inertia.norm());
+    };
+    for (std::size_t jb = 0; jb < robot_.joints.size(); ++jb) {
+      const Joint& b = robot_.joints[jb];
+      const int M = b.parent_body;
+      if (M <= 0 || b.kind == Joint::Kind::prismatic || m.slot[jb] != 0) continue;
+      const int ja = robot_.bodies[static_cast<std::size_t>(M)].joint;
+      const Joint& a = robot_.joints[static_cast<std::size_t>(ja)];
+      if (a.kind == Joint::Kind::prismatic || m.slot[static_cast<std::size_t>(ja)] != 0) continue;
+      if (b.origin.translation().norm() > 1e-12 || !b.origin.linear().isIdentity(1e-12)) continue;  // co-located
+      if (std::fabs(a.axis.dot(b.axis)) > 1e-9) continue;  // perpendicular (both in M's frame)
+      if (children[static_cast<std::size_t>(M)] != 1 || frames_on[static_cast<std::size_t>(M)] != 1) continue;
+      const Body& mb = robot_.bodies[static_cast<std::size_t>(M)];
+      int into = -1;
+      Eigen::Isometry3d m_in_into = Eigen::Isometry3d::Identity();
+      if (invariant(mb, b.axis)) {
+        into = b.child_body;  // M turns with the child about b's axis: indistinguishable
+      } else if (invariant(mb, a.axis)) {
+        into = a.parent_body;  // M turns with the parent about a's axis
+        m_in_into = a.origin;
+      }
+      if (into < 0 || m.owner[static_cast<std::size_t>(into)] != into) continue;
+      // lump M's inertial into `into` (parallel-axis theorem)
+      Body& t = m.lumped[static_cast<std::size_t>(into)];
+      const Eigen::Vector3d c2 = m_in_into * mb.com;
+      const Eigen::Matrix3d I2 = m_in_into.linear() * mb.inertia * m_in_into.linear().transpose();
+      const double m1 = t.mass, m2 = mb.mass, mt = m1 + m2;
+      const Eigen::Vector3d c = (m1 * t.com + m2 * c2) / mt;
+      auto shift = [](double mass, const Eigen::Vector3d& d) {
+        return (mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose())).eval();
+      };
+      t.inertia = t.inertia + shift(m1, t.com - c) + I2 + shift(m2, c2 - c);
+      t.com = c;
+      t.mass = mt;
+      for (Shape sh : mb.shapes) {  // URDF shapes of M ride on `into`
+        sh.pose = m_in_into * sh.pose;
+        t.shapes.push_back(sh);
+      }
+      m.owner[static_cast<std::size_t>(M)] = into;
+      m.lumped[static_cast<std::size_t>(M)].mass = 0.0;
+      m.slot[jb] = 1;                          // axis 1: b's axis, on b's child (body1)
+      m.slot[static_cast<std::size_t>(ja)] = 2;  // axis 2: a's axis, on a's parent (body2)
+      m.ode_child[jb] = m.ode_child[static_cast<std::size_t>(ja)] = b.child_body;
+      m.ode_parent[jb] = m.ode_parent[static_cast<std::size_t>(ja)] = a.parent_body;
+      compound_pairs_.emplace_back(a.name, b.name);
+    }
+  }
+
   // ---- placement: forward kinematics, soles on z = 0 ------------------------------------------
   Eigen::Isometry3d root = Eigen::Isometry3d::Identity();
   root.linear() = Eigen::AngleAxisd(config_.initial_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -377,10 +464,10 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
   m.contact_rec.resize(kMaxContactFeedback);
   m.add_geom(dCreatePlane(m.space, 0, 0, 1, 0), GeomKind::ground, -1);
 
-  const std::size_t nb = robot_.bodies.size();
-  m.bodies.resize(nb);
+  m.bodies.assign(nb, nullptr);
   for (std::size_t i = 0; i < nb; ++i) {
-    const Body& b = robot_.bodies[i];
+    if (m.owner[i] != static_cast<int>(i)) continue;  // lumped: after its owner exists
+    const Body& b = m.lumped[i];
     dBodyID body = dBodyCreate(m.world);
     dMass mass;
     dMassSetZero(&mass);
@@ -394,6 +481,8 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
     to_ode(link.linear(), r);
     dBodySetRotation(body, r);
     m.bodies[i] = body;
+    for (std::size_t k = 0; k < nb; ++k)
+      if (m.owner[k] == static_cast<int>(i) && k != i) m.bodies[k] = nullptr;
     mass_ += b.mass;
 
     // collision shapes: the sole box for the feet, URDF shapes or the equivalent box otherwise
@@ -412,7 +501,16 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
       shapes = b.shapes;
     } else {
       Shape s;
-      if (equivalent_box(b, s)) shapes.push_back(s);
+      if (equivalent_box(robot_.bodies[i], s)) shapes.push_back(s);
+    }
+    // equivalent boxes of lumped links without URDF shapes (approximate: they turn with the owner)
+    for (std::size_t k = 0; k < nb; ++k) {
+      if (k == i || m.owner[k] != static_cast<int>(i) || !robot_.bodies[k].shapes.empty()) continue;
+      Shape s;
+      if (!equivalent_box(robot_.bodies[k], s)) continue;
+      const Joint& jk = robot_.joints[static_cast<std::size_t>(robot_.bodies[k].joint)];
+      if (jk.parent_body == static_cast<int>(i)) s.pose = jk.origin * s.pose;  // lumped into the parent
+      shapes.push_back(s);
     }
     for (const Shape& s : shapes) {
       dGeomID g = nullptr;
@@ -439,10 +537,43 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
     const Eigen::Isometry3d jf = body_poses_[static_cast<std::size_t>(j.parent_body)] * j.origin;
     const Eigen::Vector3d anchor = jf.translation();
     const Eigen::Vector3d axis = jf.linear() * j.axis;
-    dBodyID child = m.bodies[static_cast<std::size_t>(j.child_body)];
-    dBodyID parent = m.bodies[static_cast<std::size_t>(j.parent_body)];
+    dBodyID child = m.bodies[static_cast<std::size_t>(m.ode_child[ji])];
+    dBodyID parent = m.bodies[static_cast<std::size_t>(m.ode_parent[ji])];
     dJointID joint;
     const double q0 = m.q0[ji];
+    if (m.slot[ji] == 2) continue;  // created with its partner (slot 1), which comes later
+    if (m.slot[ji] == 1) {
+      // universal: body1 = b's child with axis 1 = b's axis; body2 = a's parent with axis 2 = a's axis
+      const std::size_t ja = static_cast<std::size_t>(robot_.bodies[static_cast<std::size_t>(j.parent_body)].joint);
+      const Joint& a = robot_.joints[ja];
+      const Eigen::Vector3d axis_a =
+          (body_poses_[static_cast<std::size_t>(a.parent_body)] * a.origin).linear() * a.axis;
+      joint = dJointCreateUniversal(m.world, nullptr);
+      dJointAttach(joint, child, parent);
+      dJointSetUniversalAnchor(joint, anchor.x(), anchor.y(), anchor.z());
+      // Setting one axis while the other still has its default direction can make them
+      // parallel for a moment; ODE then reports a zero vector. Silence that, set both.
+      dMessageFunction* handler = dGetMessageHandler();
+      dSetMessageHandler([](int, const char*, va_list) {});
+      dJointSetUniversalAxis1(joint, axis.x(), axis.y(), axis.z());
+      dJointSetUniversalAxis2(joint, axis_a.x(), axis_a.y(), axis_a.z());
+      dJointSetUniversalAxis1(joint, axis.x(), axis.y(), axis.z());
+      dSetMessageHandler(handler);
+      // angle 1 = q_b - q0_b, angle 2 = q_a - q0_a (both: the child against the parent; checked
+      // against hinges in sim_builder_test)
+      if (j.kind == Joint::Kind::revolute && j.upper > j.lower) {
+        dJointSetUniversalParam(joint, dParamLoStop, std::max(j.lower - q0, -M_PI));
+        dJointSetUniversalParam(joint, dParamHiStop, std::min(j.upper - q0, M_PI));
+      }
+      if (a.kind == Joint::Kind::revolute && a.upper > a.lower) {
+        const double qa0 = m.q0[ja];
+        dJointSetUniversalParam(joint, dParamLoStop2, std::max(a.lower - qa0, -M_PI));
+        dJointSetUniversalParam(joint, dParamHiStop2, std::min(a.upper - qa0, M_PI));
+      }
+      dJointSetFeedback(joint, &m.joint_fb[ji]);
+      m.joints[ji] = m.joints[ja] = joint;
+      continue;
+    }
     if (j.kind == Joint::Kind::prismatic) {
       joint = dJointCreateSlider(m.world, nullptr);
       dJointAttach(joint, child, parent);
@@ -575,11 +706,16 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
   sensors_.q_ref.assign(nj, 0.0);
   m.friction_torque.assign(nj, 0.0);
   m.pre_com.resize(nb);
+  m.q_all.assign(robot_.joints.size(), 0.0);
+  m.dq_all.assign(robot_.joints.size(), 0.0);
+  m.tau_all.assign(robot_.joints.size(), 0.0);
   m.pre_pose.resize(nb);
   m.pre_anchor.assign(robot_.joints.size(), Eigen::Vector3d::Zero());
   m.pre_axis.assign(robot_.joints.size(), Eigen::Vector3d::UnitZ());
   m.capture_pre_step(body_poses_);
-  m.dynamic = m.bodies;
+  m.dynamic.clear();
+  for (dBodyID b : m.bodies)
+    if (b) m.dynamic.push_back(b);
   if (m.drawer) m.dynamic.push_back(m.drawer);
   if (m.object) m.dynamic.push_back(m.object);
   m.saved.resize(m.dynamic.size());
@@ -594,7 +730,7 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
     const Eigen::Isometry3d imu_pose = body_poses_[static_cast<std::size_t>(m.imu_body)] * m.imu_in_body;
     const Eigen::Vector3d p = imu_pose.translation();
     dVector3 v;
-    dBodyGetPointVel(m.bodies[static_cast<std::size_t>(m.imu_body)], p.x(), p.y(), p.z(), v);
+    dBodyGetPointVel(m.bodies[static_cast<std::size_t>(m.owner[static_cast<std::size_t>(m.imu_body)])], p.x(), p.y(), p.z(), v);
     m.imu_prev_velocity = v3(v);
   }
 }
@@ -678,7 +814,15 @@ void Simulation::update_servos() {
     const bool unbounded = config_.unbounded_servo_rows && !m.bounded[i];
     const double fmax = passive ? 0.0 : (unbounded ? dInfinity : p.torque_limit);
     const double cfm = passive ? config_.joint_cfm : 1.0 / D;
-    if (dJointGetType(j) == dJointTypeSlider) {
+    if (m.slot[ji] == 1) {  // universal axis 1 (b's axis): like a hinge on the child
+      dJointSetUniversalParam(j, dParamVel, passive ? 0.0 : v_motor);
+      dJointSetUniversalParam(j, dParamFMax, fmax);
+      dJointSetUniversalParam(j, dParamCFM, cfm);
+    } else if (m.slot[ji] == 2) {  // universal axis 2 (a's axis)
+      dJointSetUniversalParam(j, dParamVel2, passive ? 0.0 : v_motor);
+      dJointSetUniversalParam(j, dParamFMax2, fmax);
+      dJointSetUniversalParam(j, dParamCFM2, cfm);
+    } else if (dJointGetType(j) == dJointTypeSlider) {
       dJointSetSliderParam(j, dParamVel, passive ? 0.0 : v_motor);
       dJointSetSliderParam(j, dParamFMax, fmax);
       dJointSetSliderParam(j, dParamCFM, cfm);
@@ -690,6 +834,16 @@ void Simulation::update_servos() {
       if (friction != 0.0) dJointAddHingeTorque(j, friction);
     }
     m.friction_torque[i] = friction;
+  }
+  // explicit Coulomb torques of universal joints: both axes in one call (torque on body1 = child)
+  for (std::size_t i = 0; i < joint_map_.size(); ++i) {
+    const std::size_t ji = static_cast<std::size_t>(joint_map_[i]);
+    if (m.slot[ji] != 1) continue;
+    const std::size_t ja = static_cast<std::size_t>(robot_.bodies[static_cast<std::size_t>(robot_.joints[ji].parent_body)].joint);
+    double fa = 0.0;
+    for (std::size_t k = 0; k < joint_map_.size(); ++k)
+      if (static_cast<std::size_t>(joint_map_[k]) == ja) fa = m.friction_torque[k];
+    if (m.friction_torque[i] != 0.0 || fa != 0.0) dJointAddUniversalTorques(m.joints[ji], m.friction_torque[i], fa);
   }
 }
 
@@ -707,7 +861,7 @@ void Simulation::update_grasps() {
       else if ((hand - m.scene.object_position).norm() < config_.grasp_radius) target = m.object;
       if (target) {
         m.grasp_joint[k] = dJointCreateFixed(m.world, nullptr);
-        dJointAttach(m.grasp_joint[k], m.bodies[static_cast<std::size_t>(m.hand_body[k])], target);
+        dJointAttach(m.grasp_joint[k], m.bodies[static_cast<std::size_t>(m.owner[static_cast<std::size_t>(m.hand_body[k])])], target);
         dJointSetFixed(m.grasp_joint[k]);
       }
     } else if (!closed && m.grasp_joint[k]) {
@@ -761,15 +915,65 @@ bool Simulation::step() {
 void Simulation::read_sensors() {
   Impl& m = *impl_;
   const std::size_t nb = robot_.bodies.size();
-  // link frames from the ODE bodies (ODE position = CoM)
+  // joints first (lumped links take their pose from them)
+  const double t_now = sensors_.time;
+  const double s = ramp_duration_ > 0.0 ? std::clamp((t_now - ramp_start_) / ramp_duration_, 0.0, 1.0) : 1.0;
+  for (std::size_t ji = 0; ji < robot_.joints.size(); ++ji) {
+    dJointID j = m.joints[ji];
+    double q = 0.0, dq = 0.0, tau = 0.0;
+    const dJointFeedback* fb = dJointGetFeedback(j);
+    const Eigen::Vector3d f1 = v3(fb->f1), t1 = v3(fb->t1);
+    if (dJointGetType(j) == dJointTypeSlider) {
+      q = dJointGetSliderPosition(j);
+      dq = dJointGetSliderPositionRate(j);
+      const Joint& rj = robot_.joints[ji];
+      const Eigen::Vector3d axis = (m.pre_pose[static_cast<std::size_t>(rj.parent_body)] * rj.origin).linear() * rj.axis;
+      tau = f1.dot(axis);
+    } else {
+      if (m.slot[ji] == 1) {
+        q = dJointGetUniversalAngle1(j), dq = dJointGetUniversalAngle1Rate(j);
+      } else if (m.slot[ji] == 2) {
+        q = dJointGetUniversalAngle2(j), dq = dJointGetUniversalAngle2Rate(j);
+      } else {
+        q = dJointGetHingeAngle(j), dq = dJointGetHingeAngleRate(j);
+      }
+      // servo torque on the child about the joint axis, from the joint feedback: moment of
+      // the constraint wrench on body1 about the anchor, projected on the axis (= the motor
+      // row force; for a universal joint the other axis' motor and the cross row are
+      // perpendicular to it). Pre-step geometry: the forces were computed on it.
+      const Eigen::Vector3d& c1 = m.pre_com[static_cast<std::size_t>(m.ode_child[ji])];
+      const Eigen::Vector3d moment = t1 - (m.pre_anchor[ji] - c1).cross(f1);
+      tau = moment.dot(m.pre_axis[ji]);
+    }
+    m.q_all[ji] = m.q0[ji] + q;
+    m.dq_all[ji] = dq;
+    m.tau_all[ji] = tau;
+  }
+  for (std::size_t i = 0; i < joint_map_.size(); ++i) {
+    const std::size_t ji = static_cast<std::size_t>(joint_map_[i]);
+    sensors_.q_ref[i] = q_start_[i] + s * (q_goal_[i] - q_start_[i]);
+    sensors_.q[i] = m.q_all[ji];
+    sensors_.dq[i] = m.dq_all[ji];
+    sensors_.tau[i] = m.tau_all[ji];
+  }
+
+  // link frames from the ODE bodies (ODE position = CoM of the lumped body); lumped links
+  // from their parent and joint
   Eigen::Vector3d com = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < nb; ++i) {
+    if (!m.bodies[i]) {
+      const Body& b = robot_.bodies[i];
+      const Joint& jb = robot_.joints[static_cast<std::size_t>(b.joint)];
+      body_poses_[i] = body_poses_[static_cast<std::size_t>(b.parent)] * jb.origin *
+                       joint_motion(jb, m.q_all[static_cast<std::size_t>(b.joint)]);
+      continue;
+    }
     Eigen::Isometry3d link = Eigen::Isometry3d::Identity();
     link.linear() = rotation_of(m.bodies[i]);
     const Eigen::Vector3d c = v3(dBodyGetPosition(m.bodies[i]));
-    link.translation() = c - link.linear() * robot_.bodies[i].com;
+    link.translation() = c - link.linear() * m.lumped[i].com;
     body_poses_[i] = link;
-    com += robot_.bodies[i].mass * c;
+    com += m.lumped[i].mass * c;
   }
   sensors_.com = com / mass_;
   sensors_.root_pose = body_poses_[0];
@@ -779,32 +983,6 @@ void Simulation::read_sensors() {
     dBodyGetPointVel(m.bodies[0], o.x(), o.y(), o.z(), v);
     sensors_.root_linear_velocity = v3(v);
     sensors_.root_angular_velocity = v3(dBodyGetAngularVel(m.bodies[0]));
-  }
-
-  // joints
-  const double t_now = sensors_.time;
-  const double s = ramp_duration_ > 0.0 ? std::clamp((t_now - ramp_start_) / ramp_duration_, 0.0, 1.0) : 1.0;
-  for (std::size_t i = 0; i < joint_map_.size(); ++i) {
-    const std::size_t ji = static_cast<std::size_t>(joint_map_[i]);
-    dJointID j = m.joints[ji];
-    const Joint& rj = robot_.joints[ji];
-    sensors_.q_ref[i] = q_start_[i] + s * (q_goal_[i] - q_start_[i]);
-    if (dJointGetType(j) == dJointTypeSlider) {
-      sensors_.q[i] = m.q0[ji] + dJointGetSliderPosition(j);
-      sensors_.dq[i] = dJointGetSliderPositionRate(j);
-      const Eigen::Vector3d axis = (body_poses_[static_cast<std::size_t>(rj.parent_body)] * rj.origin).linear() * rj.axis;
-      sensors_.tau[i] = v3(m.joint_fb[ji].f1).dot(axis);
-    } else {
-      sensors_.q[i] = m.q0[ji] + dJointGetHingeAngle(j);
-      sensors_.dq[i] = dJointGetHingeAngleRate(j);
-      // servo torque on the child about the hinge axis, from the joint feedback: moment of
-      // the constraint wrench about the anchor, projected on the axis (= the motor row force)
-      // (pre-step geometry: the forces were computed on it)
-      const Eigen::Vector3d& c1 = m.pre_com[static_cast<std::size_t>(rj.child_body)];
-      const Eigen::Vector3d f1 = v3(m.joint_fb[ji].f1), t1 = v3(m.joint_fb[ji].t1);
-      const Eigen::Vector3d moment = t1 - (m.pre_anchor[ji] - c1).cross(f1);
-      sensors_.tau[i] = moment.dot(m.pre_axis[ji]);
-    }
   }
 
   // ground contacts: per-foot wrench about the sole frame origin, whole-robot centre of pressure
@@ -842,25 +1020,27 @@ void Simulation::read_sensors() {
     if (m.ft_joint[k] < 0) continue;
     const std::size_t ji = static_cast<std::size_t>(m.ft_joint[k]);
     const Joint& rj = robot_.joints[ji];
-    const dJointFeedback& fb = m.joint_fb[ji];
+    const dJointFeedback& fb = *dJointGetFeedback(m.joints[ji]);
     const Eigen::Isometry3d sensor = m.pre_pose[static_cast<std::size_t>(m.ft_body[k])] * m.ft_in_body[k];
     const Eigen::Vector3d ps = sensor.translation();
-    const Eigen::Vector3d& c2 = m.pre_com[static_cast<std::size_t>(rj.parent_body)];
+    const Eigen::Vector3d& c2 = m.pre_com[static_cast<std::size_t>(m.ode_parent[ji])];
+    (void)rj;
     const Eigen::Vector3d f = v3(fb.f2);
     Eigen::Vector3d n = v3(fb.t2) - (ps - c2).cross(f);
     // explicit Coulomb torque of that joint's servo acts on the shank too (dJointAddHingeTorque: -tau axis on body2)
     for (std::size_t i = 0; i < joint_map_.size(); ++i)
-      if (static_cast<std::size_t>(joint_map_[i]) == ji && m.friction_torque[i] != 0.0)
-        n -= m.friction_torque[i] * m.pre_axis[ji];
+      if (m.joints[static_cast<std::size_t>(joint_map_[i])] == m.joints[ji] && m.friction_torque[i] != 0.0)
+        n -= m.friction_torque[i] * m.pre_axis[static_cast<std::size_t>(joint_map_[i])];
     sensors_.ft[k].force = sensor.linear().transpose() * f;
     sensors_.ft[k].torque = sensor.linear().transpose() * n;
 
     // Measured ZMP (Kajita et al., "Introduction to humanoid robotics", Sec. 3.3, eqs. 3.26-3.30):
     // the ground reaction on the foot from the sensor wrench, the weight of the foot below the
     // sensor compensated statically; then the centre of pressure on z = 0, feet combined.
-    const Body& foot = robot_.bodies[static_cast<std::size_t>(m.ft_body[k])];
+    const std::size_t foot_owner = static_cast<std::size_t>(m.owner[static_cast<std::size_t>(m.ft_body[k])]);
+    const Body& foot = m.lumped[foot_owner];  // everything the F/T joint carries below it
     const Eigen::Vector3d weight(0, 0, -config_.gravity * foot.mass);
-    const Eigen::Vector3d foot_com = m.pre_pose[static_cast<std::size_t>(m.ft_body[k])] * foot.com;
+    const Eigen::Vector3d foot_com = m.pre_pose[foot_owner] * foot.com;
     const Eigen::Vector3d grf = f - weight;
     const Eigen::Vector3d grm = n - (foot_com - ps).cross(weight);  // about ps
     if (grf.z() > 1.0) {  // [N] contact threshold
@@ -875,7 +1055,7 @@ void Simulation::read_sensors() {
 
   // IMU: orientation, angular velocity and specific force in the IMU frame
   {
-    dBodyID b = m.bodies[static_cast<std::size_t>(m.imu_body)];
+    dBodyID b = m.bodies[static_cast<std::size_t>(m.owner[static_cast<std::size_t>(m.imu_body)])];
     const Eigen::Isometry3d imu = body_poses_[static_cast<std::size_t>(m.imu_body)] * m.imu_in_body;
     const Eigen::Vector3d p = imu.translation();
     dVector3 v;

@@ -64,6 +64,10 @@ struct SimConfig {
   Stepper stepper = Stepper::world_step;
   int quick_iterations = 50;
   bool unbounded_servo_rows = true;       // servo rows unbounded unless near their limit (exact; faster LCP)
+  // Two co-located perpendicular hinges whose middle link is rotationally symmetric about
+  // one of them become one universal joint (6 constraint rows instead of 12; exact
+  // dynamics). docs/sim.md "Speed".
+  bool compound_joints = true;
   double quick_sor = 1.3;                 // successive over-relaxation of QuickStep
   double gravity = 9.81;                  // [m/s^2]
   double joint_erp = 0.2;                 // ODE global ERP / CFM for the joints
@@ -171,6 +175,8 @@ class Simulation {
   const Scene& scene() const;
   // Excluded self-collision pairs (overlapping in the initial posture), body names.
   const std::vector<std::pair<std::string, std::string>>& excluded_pairs() const { return excluded_pairs_; }
+  // Joint pairs simulated as one universal joint (SimConfig::compound_joints).
+  const std::vector<std::pair<std::string, std::string>>& compound_pairs() const { return compound_pairs_; }
 
   struct Impl;
 
@@ -190,6 +196,7 @@ class Simulation {
   SimSensors sensors_;
   std::vector<Eigen::Isometry3d> body_poses_;
   std::vector<std::pair<std::string, std::string>> excluded_pairs_;
+  std::vector<std::pair<std::string, std::string>> compound_pairs_;
   double mass_ = 0.0;
   std::uint64_t steps_ = 0;
   bool stopped_ = false;

@@ -27,8 +27,9 @@ double thread_cpu_s() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-void run(benchmark::State& state, Stepper stepper, int iterations) {
+void run(benchmark::State& state, Stepper stepper, int iterations, bool compound = false) {
   SimConfig config = hrp2_config();
+  config.compound_joints = compound;
   config.stepper = stepper;
   config.quick_iterations = iterations;
   const double seconds = 4.0;
@@ -74,9 +75,11 @@ void run(benchmark::State& state, Stepper stepper, int iterations) {
 }
 
 void BM_WorldStep(benchmark::State& state) { run(state, Stepper::world_step, 0); }
+void BM_WorldStepCompound(benchmark::State& state) { run(state, Stepper::world_step, 0, true); }
 void BM_QuickStep(benchmark::State& state) { run(state, Stepper::quick_step, static_cast<int>(state.range(0))); }
 
 BENCHMARK(BM_WorldStep)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WorldStepCompound)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_QuickStep)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -57,3 +57,42 @@ TEST(SimZmpModel, measured_zmp_matches_firmware_multibody_zmp_while_swaying) {
 
 }  // namespace
 }  // namespace walkreach::sim
+
+namespace walkreach::sim {
+namespace {
+
+// Compound joints (two co-located hinges as one universal joint, the symmetric middle link
+// lumped) change the constraint rows, not the mechanics: the same sway gives the same
+// joint trajectories and contact forces as 30 separate hinges.
+TEST(SimZmpModel, compound_joints_give_the_same_motion_as_separate_hinges) {
+  std::vector<double> q_ref;
+  std::vector<std::vector<double>> q[2];
+  std::vector<double> fz[2];
+  for (int variant = 0; variant < 2; ++variant) {
+    SimConfig config = hrp2_config();
+    config.compound_joints = variant == 1;
+    Simulation sim(config);
+    if (variant == 1) EXPECT_EQ(sim.compound_pairs().size(), 8u);
+    for (int k = 0; k < 2000; ++k) {
+      const double t = k * config.physics_dt;
+      if (k % 5 == 0) {
+        testing::sway_posture(t, 0.06, 1.0, 0.3, q_ref);
+        sim.set_targets(q_ref.data(), 5 * config.physics_dt);
+      }
+      ASSERT_TRUE(sim.step());
+      q[variant].push_back(sim.sensors().q);
+      fz[variant].push_back(sim.sensors().contact[0].force.z());
+    }
+  }
+  double dq_max = 0.0, dfz_max = 0.0;
+  for (std::size_t k = 0; k < q[0].size(); ++k) {
+    for (std::size_t i = 0; i < q[0][k].size(); ++i) dq_max = std::max(dq_max, std::fabs(q[0][k][i] - q[1][k][i]));
+    dfz_max = std::max(dfz_max, std::fabs(fz[0][k] - fz[1][k]));
+  }
+  std::printf("compound vs hinges over 2 s of sway: max |dq| %.2e rad, max |dFz right| %.3f N\n", dq_max, dfz_max);
+  EXPECT_LT(dq_max, 1e-4);
+  EXPECT_LT(dfz_max, 2.0);
+}
+
+}  // namespace
+}  // namespace walkreach::sim
