@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -131,6 +132,21 @@ TEST(PrimitivesTraining, anechoic_beats_pca_at_equal_source_count) {
           sst += std::pow(x[e](i, k) - mean(i), 2);
         }
     EXPECT_NEAR(1 - sse / sst, dm.Q[a], 1e-12);
+  }
+}
+
+// Fig. 4 at the other source counts of the issue (demixing only).
+TEST(PrimitivesTraining, anechoic_beats_pca_at_3_plus_2_and_5_plus_4) {
+  const Dataset& ds = trained().result.data;
+  for (auto [k1, k2] : {std::pair{3, 2}, std::pair{5, 4}}) {
+    TrainOptions o;
+    o.k1 = k1;
+    o.k2 = k2;
+    const Demixing dm = demix(ds, o);
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_GT(dm.Q[a], dm.Q_pca[a]) << k1 << "+" << k2 << " action " << a + 1;
+      EXPECT_NEAR(dm.Q_pca[a], pca_q(ds, a + 1, 1 + (a == 0 ? k1 : k1 + k2)), 1e-12);
+    }
   }
 }
 
