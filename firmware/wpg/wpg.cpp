@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+// Matrix-matrix products use lazyProduct (coefficient-based): Eigen's blocked GEMM kernel
+// keeps a heap fallback for its workspace, a link error on the heap-less bare-metal target.
 namespace walkreach::wpg {
 namespace {
 
@@ -375,11 +377,11 @@ void build_qp(const WpgModel& m, WpgData& d, double vx, double vy, double omega)
   constexpr int J = kJerks;
   d.H.setZero();
   d.H.topLeftCorner<J, J>() = m.Qjj;
-  const Eigen::Matrix<double, J, kPreviewSteps> cross = -m.bPzuT * d.zweight;
+  const Eigen::Matrix<double, J, kPreviewSteps> cross = -m.bPzuT.lazyProduct(d.zweight);
   d.H.block<J, kPreviewSteps>(0, J) = cross;
   d.H.block<kPreviewSteps, J>(J, 0) = cross.transpose();
   d.H.block<kPreviewSteps, kPreviewSteps>(J, J) =
-      beta * d.zweight.transpose() * d.zweight + eps * Eigen::Matrix<double, kPreviewSteps, kPreviewSteps>::Identity();
+      beta * d.zweight.transpose().lazyProduct(d.zweight) + eps * Eigen::Matrix<double, kPreviewSteps, kPreviewSteps>::Identity();
   // Standing samples (after the closing step, or not walking): the windowed velocity
   // leaves an oscillation of the window's period free, so the instantaneous velocity is
   // driven to zero there as well (Herdt eq. 11 with V_ref = 0).
@@ -682,10 +684,12 @@ Status init_model(const WpgConfig& config, WpgModel& model) {
   Eigen::Matrix<double, kJerks, kJerks> jerk_weight = Eigen::Matrix<double, kJerks, kJerks>::Zero();
   for (int k = 0; k < kJerks; ++k) jerk_weight(k, k) = durations[k] / c.sample_period;  // int jerk^2 dt / T
   const double W = model.window;
-  model.Qjj = c.alpha / (W * W) * model.Av.transpose() * model.Av + c.beta * Sz.transpose() * Sz + c.gamma * jerk_weight;
+  model.Qjj = c.alpha / (W * W) * model.Av.transpose().lazyProduct(model.Av) + c.beta * Sz.transpose().lazyProduct(Sz) +
+              c.gamma * jerk_weight;
   model.aAvT = c.alpha / W * model.Av.transpose();
   model.bPzuT = c.beta * Sz.transpose();
-  model.Gs = c.alpha / (W * W) * model.Av.transpose() * model.Avs + c.beta * Sz.transpose() * P.Pzs.bottomRows<kHorizon>();
+  model.Gs = c.alpha / (W * W) * model.Av.transpose().lazyProduct(model.Avs) +
+             c.beta * Sz.transpose().lazyProduct(P.Pzs.bottomRows<kHorizon>());
   model.A_tick = lipm_a(dt);
   model.B_tick = lipm_b(dt);
   model.step_period = c.single_support + c.double_support;
