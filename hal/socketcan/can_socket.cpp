@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 
 namespace walkreach::hal {
@@ -105,6 +106,9 @@ bool CanSocket::receive(canopen::CanFrame& f) {
 
 namespace {
 
+// WALKREACH_CAN_NO_MMSG=1: one system call per frame (diagnosis of emulators).
+const bool g_no_mmsg = std::getenv("WALKREACH_CAN_NO_MMSG") != nullptr;
+
 void to_raw(const canopen::CanFrame& f, can_frame& raw) {
   raw = can_frame{};
   raw.can_id = f.id & CAN_SFF_MASK;
@@ -127,6 +131,11 @@ void from_raw(const can_frame& raw, canopen::CanFrame& f) {
 
 int CanSocket::send_batch(const canopen::CanFrame* frames, int count) {
   if (fd_ < 0 || count <= 0) return 0;
+  if (g_no_mmsg) {
+    int sent = 0;
+    for (int i = 0; i < count; ++i) sent += send(frames[i]) ? 1 : 0;
+    return sent;
+  }
   if (count > kBatch) count = kBatch;
   can_frame raw[kBatch];
   iovec iov[kBatch];
@@ -147,6 +156,11 @@ int CanSocket::send_batch(const canopen::CanFrame* frames, int count) {
 
 int CanSocket::receive_batch(canopen::CanFrame* frames, int max) {
   if (fd_ < 0 || max <= 0) return 0;
+  if (g_no_mmsg) {
+    int n = 0;
+    while (n < max && receive(frames[n])) ++n;
+    return n;
+  }
   if (max > kBatch) max = kBatch;
   can_frame raw[kBatch];
   iovec iov[kBatch];

@@ -4,6 +4,7 @@
 #include <time.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "firmware/canopen/bus_load.hpp"
@@ -291,7 +292,15 @@ HalStatus SocketCanHal::activate() {
   for (int j = 0; j < config_.joint_count; ++j) drives_[j].target = drives_[j].actual;
   const HalStatus s = run_state_machine(Cia402Goal::operation_enabled, config_.enable_timeout_us);
   if (s != HalStatus::ok) {
-    last_error_ = "a drive did not reach operation enabled";
+    static char message[160];
+    int j = 0;
+    while (j + 1 < config_.joint_count && drives_[j].diag.state == Cia402State::operation_enabled) ++j;
+    std::snprintf(message, sizeof message,
+                  "a drive did not reach operation enabled (node %u: %s, statusword 0x%04x, controlword 0x%04x, "
+                  "%u TPDOs)",
+                  drives_[j].node, canopen::name(drives_[j].diag.state), drives_[j].diag.statusword,
+                  drives_[j].diag.controlword, drives_[j].diag.tpdo_received);
+    last_error_ = message;
     return s;
   }
   holding_ = false;

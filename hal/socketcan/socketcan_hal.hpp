@@ -38,8 +38,8 @@ struct SocketCanConfig {
   std::uint32_t period_us = capacity::kControlPeriodUs;
   std::uint16_t heartbeat_producer_ms = 100;       // written to each drive's 0x1017
   std::uint32_t heartbeat_consumer_us = 400000;    // 4 producer periods: tolerates late ticks
-  std::uint32_t boot_timeout_us = 5000000;
-  std::uint32_t enable_timeout_us = 2000000;
+  std::uint32_t boot_timeout_us = 10000000;       // generous: qemu-aarch64 in UML starts slowly
+  std::uint32_t enable_timeout_us = 5000000;
   std::uint32_t late_threshold_us = 1000;          // a wake this late counts as a late tick
   bool configure_drives_by_sdo = true;             // 0x6060 and 0x1017 at configure()
 };

@@ -14,7 +14,16 @@ set_tests_properties(vcan_smoke PROPERTIES LABELS vcan TIMEOUT 180 RESOURCE_LOCK
 # Further vcan tests (CAN node, virtual drives): appended below.
 
 # ---- CAN node and CiA 402 drives (docs/can.md) -------------------------------------------
-if(TARGET walkreach-controller AND TARGET walkreach-sim)
+# Cross builds: the controller under qemu-aarch64 inside UML is functionally right (drives
+# enabled, nothing lost, no fault) but needs ~150 ms per tick (every system call crosses
+# qemu and UML's ptrace), so the period cannot be kept: opt in with WALKREACH_VCAN_QEMU_CAN.
+option(WALKREACH_VCAN_QEMU_CAN "Run the CAN vcan tests under qemu in cross builds" OFF)
+if(CMAKE_CROSSCOMPILING AND NOT WALKREACH_VCAN_QEMU_CAN)
+  set(walkreach_can_vcan OFF)
+else()
+  set(walkreach_can_vcan ON)
+endif()
+if(walkreach_can_vcan AND TARGET walkreach-controller AND TARGET walkreach-sim)
   add_executable(can_flood can_flood.cpp)
   target_link_libraries(can_flood PRIVATE wr_hal_socketcan)
   if(TARGET walkreach)
@@ -36,14 +45,14 @@ else()
   find_program(WALKREACH_HOST_CLI walkreach PATHS ${PROJECT_SOURCE_DIR}/build/host/host NO_DEFAULT_PATH)
   set(walkreach_flash_cli ${WALKREACH_HOST_CLI})
 endif()
-if(TARGET walkreach-controller AND TARGET walkreach-sim AND walkreach_flash_cli)
+if(walkreach_can_vcan AND TARGET walkreach-controller AND TARGET walkreach-sim AND walkreach_flash_cli)
   add_test(NAME vcan_can_flash
     COMMAND ${walkreach_vcan_harness} --links 5 --timeout 300 --
             ${CMAKE_CURRENT_SOURCE_DIR}/can_flash.sh $<TARGET_FILE:walkreach-controller>
             $<TARGET_FILE:walkreach-sim> ${walkreach_flash_cli} ${walkreach_vcan_emulator})
   set_tests_properties(vcan_can_flash PROPERTIES LABELS vcan TIMEOUT 360 RESOURCE_LOCK uml)
 endif()
-if(TARGET walkreach-controller AND TARGET walkreach-sim)
+if(walkreach_can_vcan AND TARGET walkreach-controller AND TARGET walkreach-sim)
   add_test(NAME vcan_can_heartbeat
     COMMAND ${walkreach_vcan_harness} --links 5 --timeout 240 --
             ${CMAKE_CURRENT_SOURCE_DIR}/can_heartbeat.sh $<TARGET_FILE:walkreach-controller>
