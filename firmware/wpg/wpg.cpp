@@ -810,7 +810,17 @@ WpgStatus tick(const WpgModel& m, WpgData& d, const WpgInput& input, WpgOutput& 
   build_qp(m, d, vx, vy, omega);
   fill_least_distance(d);
   warm_start(d);
-  const qp::QpStatus qs = d.solver.solve_least_distance(true);
+  // Warm start from the previous active set; in the rare case it cycles (degenerate,
+  // ill-conditioned rows: 1 tick in 240,000 of random walking), the same QP is solved
+  // again from an empty active set. Both attempts are bounded.
+  d.solver.settings().max_iterations = c.qp_max_iterations / 2 > 0 ? c.qp_max_iterations / 2 : 1;
+  qp::QpStatus qs = d.solver.solve_least_distance(true);
+  int qp_iterations = d.solver.iterations();
+  if (qs == qp::QpStatus::iteration_limit || qs == qp::QpStatus::ill_conditioned) {
+    d.solver.settings().max_iterations = c.qp_max_iterations;
+    qs = d.solver.solve_least_distance(false);
+    qp_iterations += d.solver.iterations();
+  }
   d.last_qp_status = qs;
   double jx = 0.0, jy = 0.0;
   constexpr int n = kAxisVariables;
@@ -956,7 +966,7 @@ WpgStatus tick(const WpgModel& m, WpgData& d, const WpgInput& input, WpgOutput& 
     out.planned[i].yaw = d.target_yaw[i];
   }
   out.qp_status = qs;
-  out.qp_iterations = d.solver.iterations();
+  out.qp_iterations = qp_iterations;
   out.velocity_scale = d.velocity_scale;
   return status;
 }

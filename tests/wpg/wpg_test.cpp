@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <random>
 #include <vector>
 
 #include "firmware/wpg/wpg_table.hpp"
@@ -322,6 +323,40 @@ TEST(Wpg, abrupt_velocity_changes_keep_zmp_inside_and_qps_kkt_optimal) {
               run.kkt_checked, run.worst_kkt.stationarity, run.worst_kkt.primal, run.worst_kkt.dual,
               run.worst_kkt.complementarity);
   EXPECT_LE(run.worst_kkt.worst(), 1e-8);
+}
+
+// Random references (forward 0..0.5 m/s, lateral +-0.08 m/s, yaw rate +-0.4 rad/s),
+// changed every second, then a stop.
+std::mt19937 g_rng(4);
+double g_random[3] = {0.2, 0.0, 0.0};
+WpgInput random_reference(double t) {
+  static double last_change = -1.0;
+  if (t < 1e-9) last_change = -1.0;
+  if (t - last_change >= 1.0 - 1e-9) {
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    g_random[0] = 0.25 + 0.25 * u(g_rng);
+    g_random[1] = 0.08 * u(g_rng);
+    g_random[2] = 0.4 * u(g_rng);
+    last_change = t;
+  }
+  return {g_random[0], g_random[1], g_random[2]};
+}
+
+TEST(Wpg, random_reference_changes_keep_every_qp_feasible) {
+#ifdef NDEBUG
+  const int runs = 4;
+  const double duration = 40.0;
+#else
+  const int runs = 1;  // debug-asan: keep the test short
+  const double duration = 15.0;
+#endif
+  for (int r = 0; r < runs; ++r) {
+    const ScenarioRun run = simulate(default_model(), {random_reference, duration, duration - 4.0, 1});
+    char what[64];
+    std::snprintf(what, sizeof what, "random references, run %d", r);
+    expect_safe(run, what);
+    EXPECT_EQ(run.samples.back().out.gait, GaitState::standing) << what;
+  }
 }
 
 WpgInput walk_then_stop(double) { return {0.3, 0.0, 0.1}; }
