@@ -136,6 +136,13 @@ struct Simulation::Impl {
 
   void collide(dGeomID o1, dGeomID o2);
 
+  // Owns the ODE objects, so that a constructor that throws half way leaks nothing.
+  ~Impl() {
+    if (contact_group) dJointGroupDestroy(contact_group);
+    if (space) dSpaceDestroy(space);  // destroys the geoms it holds
+    if (world) dWorldDestroy(world);  // destroys bodies and joints
+  }
+
   // State of every dynamic body and the sensor values the servos read, to redo a step.
   struct BodyState {
     dReal pos[3], quat[4], lin[3], ang[3];
@@ -735,12 +742,7 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
   }
 }
 
-Simulation::~Simulation() {
-  if (!impl_ || !impl_->world) return;
-  dJointGroupDestroy(impl_->contact_group);
-  dSpaceDestroy(impl_->space);  // destroys the geoms it holds
-  dWorldDestroy(impl_->world);  // destroys bodies and joints
-}
+Simulation::~Simulation() = default;
 
 const Scene& Simulation::scene() const { return impl_->scene; }
 
