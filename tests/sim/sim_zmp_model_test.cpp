@@ -72,7 +72,9 @@ TEST(SimZmpModel, compound_joints_give_the_same_motion_as_separate_hinges) {
     SimConfig config = hrp2_config();
     config.compound_joints = variant == 1;
     Simulation sim(config);
-    if (variant == 1) EXPECT_EQ(sim.compound_pairs().size(), 8u);
+    if (variant == 1) {
+      EXPECT_EQ(sim.compound_pairs().size(), 8u);
+    }
     for (int k = 0; k < 2000; ++k) {
       const double t = k * config.physics_dt;
       if (k % 5 == 0) {
