@@ -58,7 +58,10 @@ FlashStatus TableSlots::check_image(const std::uint8_t* image, std::size_t size,
 
 FlashStatus TableSlots::restore(const SlotState& state) {
   state_ = state;
-  const int order[2] = {state.active, state.active == 0 ? 1 : 0};
+  // The recorded active slot first; without a valid record, the newer generation first.
+  int first = state.active;
+  if (first != 0 && first != 1) first = state.generation[1] > state.generation[0] ? 1 : 0;
+  const int order[2] = {first, 1 - first};
   for (int k = 0; k < 2; ++k) {
     const int slot = order[k];
     if (slot < 0 || slot > 1 || state.size[slot] == 0 || state.size[slot] > buffers_.capacity) continue;

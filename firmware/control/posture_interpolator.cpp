@@ -28,6 +28,8 @@ Status PostureInterpolator::start(const double* q_target, double duration_s, con
   }
   elapsed_s_ = 0.0;
   duration_s_ = duration;
+  if (duration_s_ <= 0.0)  // no time asked and no velocity limit: the target holds at once
+    for (int i = 0; i < joint_count_; ++i) q_now_[i] = q_goal_[i];
   return Status::ok;
 }
 

@@ -70,6 +70,8 @@ PrimitiveStatus bind(const tables::TableView& view, PrimitiveModel& m) {
   for (int i = 0; i < m.nj; ++i) {
     m.joint_index[i] = s.u32(static_cast<std::uint32_t>(i));
     if (m.joint_index[i] >= static_cast<std::uint32_t>(capacity::kMaxJoints)) return PrimitiveStatus::value_out_of_range;
+    for (int k = 0; k < i; ++k)  // each joint driven once
+      if (m.joint_index[k] == m.joint_index[i]) return PrimitiveStatus::value_out_of_range;
   }
   WR_TRY(section(view, kSecJointLimits, ElementType::f64, nj * 3, 3, s));
   for (int i = 0; i < m.nj; ++i) {

@@ -32,10 +32,16 @@ double profile(const double* p, int size, double u) {
 }
 
 // Periodic Catmull-Rom interpolation of a guarded phase table at u in [0, P) table units.
+// u is wrapped here, not only its integer part: callers can pass exactly P (a tiny
+// negative atan2 rounded up to 2 pi, or a zero delay) or slightly below 0.
 inline double table_at(const double* t, int size, double u) {
+  if (u >= size) u -= size;
+  if (u < 0.0) u += size;
   int i = static_cast<int>(u);
-  if (i >= size) i -= size;
-  const double f = u - static_cast<double>(i);
+  if (i >= size) i = size - 1;  // u rounded up to size after the wrap
+  if (i < 0) i = 0;
+  double f = u - static_cast<double>(i);
+  if (f > 1.0) f = 1.0;
   const double p0 = t[i], p1 = t[i + 1], p2 = t[i + 2], p3 = t[i + 3];
   return p1 + 0.5 * f * (p2 - p0 + f * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3 + f * (3.0 * (p1 - p2) + p3 - p0)));
 }

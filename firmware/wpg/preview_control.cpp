@@ -158,8 +158,13 @@ PreviewStatus load_preview_table(const tables::TableView& view, PreviewGains& g,
   ts = view.find(kPreviewSectionPreviewGains, tables::ElementType::f64, static_cast<std::uint32_t>(c.preview_samples),
                  preview);
   if (ts != tables::TableStatus::ok) return PreviewStatus::invalid_table;
+  const double iterations = params.f64(6);  // informational; range-checked before the cast
+  if (!(iterations >= 0.0 && iterations <= 1e7)) {
+    ts = tables::TableStatus::value_out_of_range;
+    return PreviewStatus::invalid_table;
+  }
   g.config = c;
-  g.iterations = static_cast<int>(params.f64(6));
+  g.iterations = static_cast<int>(iterations);
   g.gi = state.f64(0);
   for (int i = 0; i < 3; ++i) g.gx[i] = state.f64(1 + i);
   preview.copy_f64(g.gp, static_cast<std::uint32_t>(c.preview_samples));

@@ -4,6 +4,8 @@
 // FLASH frame with the verdict (docs/can.md "Flashing a table").
 #include <sodium.h>
 
+#include <cerrno>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 
@@ -164,8 +166,16 @@ WALKREACH_COMMAND(can_test_table, "can test-table",
                   "--model-hash HEX --out FILE [--bytes N] [--label L]  write a filler table for flashing tests") {
   cli::Options o(args);
   o.only({"model-hash", "out", "bytes", "label"});
-  const std::uint64_t model_hash = std::stoull(o.get("model-hash"), nullptr, 16);
-  const auto bytes = static_cast<std::size_t>(o.number("bytes", 20000));
+  const std::string hash_text = o.get("model-hash");
+  char* end = nullptr;
+  errno = 0;
+  const std::uint64_t model_hash = std::strtoull(hash_text.c_str(), &end, 16);
+  if (hash_text.empty() || *end != '\0' || errno != 0 || hash_text[0] == '-')
+    throw cli::UsageError{"option --model-hash: not a 64-bit hexadecimal number: '" + hash_text + "'"};
+  const double bytes_wanted = o.number("bytes", 20000);
+  if (!(bytes_wanted >= 8 && bytes_wanted <= static_cast<double>(capacity::kMaxTableBytes)))
+    throw cli::UsageError{"option --bytes: must be between 8 and " + std::to_string(capacity::kMaxTableBytes)};
+  const auto bytes = static_cast<std::size_t>(bytes_wanted);
   std::vector<double> values(bytes / 8);
   for (std::size_t i = 0; i < values.size(); ++i) values[i] = 0.001 * static_cast<double>(i);
   host::TableBuilder b;

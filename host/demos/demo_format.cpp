@@ -148,8 +148,14 @@ Trial read_trial_csv(const std::string& path) {
     };
     const double time = number(0);
     if (!t.time.empty() && !(time > t.time.back())) throw fail("time_s does not increase");
-    const int seg = static_cast<int>(number(1));
-    const int act = static_cast<int>(number(2));
+    auto small_integer = [&](std::size_t c) {  // checked before the cast: no UB on 1e12
+      const double v = number(c);
+      if (!(v >= 0.0 && v <= 1e6) || v != std::floor(v))
+        throw fail("column '" + header[c] + "': '" + f[c] + "' is not a small non-negative integer");
+      return static_cast<int>(v);
+    };
+    const int seg = small_integer(1);
+    const int act = small_integer(2);
     if (act < 1 || act > 3) throw fail("action must be 1, 2 or 3");
     if (!t.segment.empty()) {
       if (seg != t.segment.back() && seg != t.segment.back() + 1) throw fail("segment must increase by one");

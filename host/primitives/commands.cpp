@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include "firmware/primitives/synthesis.hpp"
 #include "host/cli/command.hpp"
@@ -176,7 +178,12 @@ WALKREACH_COMMAND(plan, "plan",
   std::ofstream csv(dir + "/trajectory.csv");
   csv << "time_s,action_index,action,v_ref_mps,omega_ref_radps,pelvis_x_m";
   const auto& names = demos::hrp2_joint_names();
-  for (int i = 0; i < model.nj; ++i) csv << "," << names[model.joint_index[i]];
+  for (int i = 0; i < model.nj; ++i) {
+    if (model.joint_index[i] >= names.size())
+      throw std::runtime_error("table drives joint index " + std::to_string(model.joint_index[i]) + ", the model has " +
+                               std::to_string(names.size()) + " joints");
+    csv << "," << names[model.joint_index[i]];
+  }
   csv << "\n";
   const int first_normal = data.plan.normal_steps;
   std::string initial_plan;

@@ -258,6 +258,9 @@ RunResult run_simulation(const RunConfig& config) {
       zmp_err_sq[1] += e.y() * e.y();
       lat_sum += e.y();
       lat_sq += e.y() * e.y();
+      const double y_mm = 1e3 * s.zmp_measured.y();
+      if (zmp_count == 0 || y_mm < result.zmp_measured_y_min_mm) result.zmp_measured_y_min_mm = y_mm;
+      if (zmp_count == 0 || y_mm > result.zmp_measured_y_max_mm) result.zmp_measured_y_max_mm = y_mm;
       ++zmp_count;
     }
     if (config.motion == Motion::stand && t > 2.0 && (config.push.time_s < 0.0 || t < config.push.time_s))

@@ -57,6 +57,8 @@ struct RunResult {
   // WPG provides one) and against the kinematic multibody ZMP (sim/multibody_zmp.hpp)
   double zmp_error_rms_mm[2] = {0.0, 0.0};
   double zmp_lateral_std_mm = 0.0;
+  double zmp_measured_y_min_mm = 0.0;  // lateral excursion of the measured ZMP, world frame
+  double zmp_measured_y_max_mm = 0.0;
   double zmp_multibody_rms_mm = 0.0;
   double force_sum_error_max_pct = 0.0;  // |sum Fz - m g| / m g while static (stand), after 2 s
   double grf_peak_N = 0.0;               // peak normal force on one foot

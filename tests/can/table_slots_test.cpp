@@ -221,6 +221,25 @@ TEST_F(Slots, restart_restores_the_stored_active_slot_and_falls_back_when_it_is_
   EXPECT_EQ(damaged.active_slot(), 0);
 }
 
+TEST_F(Slots, restart_without_an_active_record_tries_both_slots_newest_first) {
+  flash_good(1.5);  // slot A, generation 1
+  flash_good(2.5);  // slot B, generation 2
+  std::vector<std::uint8_t> a2(capacity::kMaxFlashImageBytes), b2(capacity::kMaxFlashImageBytes);
+  std::memcpy(a2.data(), store.slot[0].data(), store.slot[0].size());
+  std::memcpy(b2.data(), store.slot[1].data(), store.slot[1].size());
+  SlotState no_active = store.state;
+  no_active.active = -1;
+  TableSlots restarted;
+  restarted.init(SlotBuffers{{a2.data(), b2.data()}, a2.size()}, pk, kModel, &store);
+  EXPECT_EQ(restarted.restore(no_active), FlashStatus::activated);
+  EXPECT_EQ(restarted.active_slot(), 1);  // the newer table, not only slot A
+  b2[50] ^= 0xFF;
+  TableSlots damaged;
+  damaged.init(SlotBuffers{{a2.data(), b2.data()}, a2.size()}, pk, kModel, &store);
+  EXPECT_EQ(damaged.restore(no_active), FlashStatus::activated);
+  EXPECT_EQ(damaged.active_slot(), 0);
+}
+
 TEST_F(Slots, flash_status_object_reports_status_slot_and_generation) {
   flash_good(1.5);
   CanFrame r;

@@ -108,10 +108,27 @@ TEST(PrimitivesTraining, table_within_capacity_and_budget) {
   EXPECT_EQ(t.model.sources, 7);
 }
 
+// Independent PCA reference: explained variance of the best rank-c approximation of the
+// centred joint-space data = sum of its c largest squared singular values over the sum of
+// all (Eckart-Young), from an SVD rather than the trainer's covariance eigen-decomposition.
+double pca_q_by_svd(const Dataset& ds, int action, int components) {
+  std::vector<const Eigen::MatrixXd*> x;
+  for (const auto& in : ds.instances)
+    if (in.action == action) x.push_back(&in.q);
+  const auto nj = x[0]->rows(), n = x[0]->cols();
+  Eigen::MatrixXd M(nj, static_cast<Eigen::Index>(x.size()) * n);
+  for (std::size_t e = 0; e < x.size(); ++e) M.middleCols(static_cast<Eigen::Index>(e) * n, n) = *x[e];
+  const Eigen::MatrixXd Z = M.colwise() - M.rowwise().mean();
+  const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(Z).singularValues();  // descending
+  const int c = std::min<int>(components, static_cast<int>(sigma.size()));
+  return sigma.head(c).squaredNorm() / sigma.squaredNorm();
+}
+
 TEST(PrimitivesTraining, anechoic_beats_pca_at_equal_source_count) {
   const Demixing& dm = trained().result.demixing;
   for (int a = 0; a < 3; ++a) {
     EXPECT_GT(dm.Q[a], dm.Q_pca[a]) << "action " << a + 1;
+    EXPECT_NEAR(dm.Q_pca[a], pca_q_by_svd(trained().result.data, a + 1, 1 + (a == 0 ? dm.k1 : dm.k1 + dm.k2)), 1e-9);
     // Q recomputed here from its definition, on the model's reconstruction
     std::vector<Eigen::MatrixXd> x, xh;
     const Dataset& ds = trained().result.data;
@@ -145,7 +162,7 @@ TEST(PrimitivesTraining, anechoic_beats_pca_at_3_plus_2_and_5_plus_4) {
     const Demixing dm = demix(ds, o);
     for (int a = 0; a < 3; ++a) {
       EXPECT_GT(dm.Q[a], dm.Q_pca[a]) << k1 << "+" << k2 << " action " << a + 1;
-      EXPECT_NEAR(dm.Q_pca[a], pca_q(ds, a + 1, 1 + (a == 0 ? k1 : k1 + k2)), 1e-12);
+      EXPECT_NEAR(dm.Q_pca[a], pca_q_by_svd(ds, a + 1, 1 + (a == 0 ? k1 : k1 + k2)), 1e-9);
     }
   }
 }

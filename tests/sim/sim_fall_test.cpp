@@ -31,8 +31,10 @@ int run(double seconds, double push_N, bool& fell, hal::HalStatus& last) {
     last = backend.wait_next_tick(now);
     if (last == hal::HalStatus::stopped) break;
     if (push_N > 0.0 && ticks == 200) simulation.push(Eigen::Vector3d(push_N, 0, 0), 0.2);
-    backend.read(now, 5000, sensors);
-    backend.write(now, 5000, command);
+    // the targets really reach the servos: a failing write would leave the robot on its
+    // activation targets and make "standing does not fall" vacuous
+    EXPECT_EQ(backend.read(now, 5000, sensors), hal::HalStatus::ok);
+    EXPECT_EQ(backend.write(now, 5000, command), hal::HalStatus::ok);
   }
   fell = simulation.sensors().fell;
   return ticks;

@@ -42,8 +42,11 @@ TEST(SimMotion, weight_shift_stays_upright_and_zmp_matches_multibody) {
   print("weight shift", r);
   EXPECT_FALSE(r.fell);
   EXPECT_LT(r.zmp_multibody_rms_mm, 5.0);
-  // the ZMP really went from one foot towards the other (|y| about 50 mm each way)
-  EXPECT_GT(r.zmp_error_rms_mm[1] + r.zmp_lateral_std_mm, 0.0);
+  // the weight really went from one foot to the other: the measured ZMP left the middle
+  // (feet at y = +-95 mm) by more than 40 mm on each side
+  std::printf("measured ZMP y range [%.1f, %.1f] mm\n", r.zmp_measured_y_min_mm, r.zmp_measured_y_max_mm);
+  EXPECT_GT(r.zmp_measured_y_max_mm, 40.0);
+  EXPECT_LT(r.zmp_measured_y_min_mm, -40.0);
   EXPECT_LE(r.torque_limit_ratio_max, 1.0 + 1e-9);
 }
 

@@ -67,6 +67,21 @@ TEST(Controller, posture_change_is_minimum_jerk_and_within_velocity_limits) {
   for (int i = 0; i < kJoints; ++i) EXPECT_DOUBLE_EQ(out.q_ref[i], target[i]);
 }
 
+TEST(Controller, instant_posture_change_without_velocity_limits_is_applied) {
+  ControllerConfig unlimited = config();
+  for (int i = 0; i < kJoints; ++i) unlimited.velocity_limit[i] = 0.0;  // 0: unlimited
+  Controller c;
+  ASSERT_EQ(c.configure(unlimited), Status::ok);
+  const auto s = sensors_at(0.0);
+  ASSERT_EQ(c.start(s), Status::ok);
+  const double target[kJoints] = {0.5, -0.5, 0.25, 0.0};
+  ASSERT_EQ(c.request_posture(target, 0.0), Status::ok);
+  hal::JointCommand out;
+  c.tick(s, 0, 5000, out);
+  for (int i = 0; i < kJoints; ++i) EXPECT_DOUBLE_EQ(out.q_ref[i], target[i]);
+  EXPECT_EQ(c.telemetry().state, ControllerState::standing);
+}
+
 TEST(Controller, posture_targets_are_clamped_to_joint_limits) {
   Controller c;
   ASSERT_EQ(c.configure(config()), Status::ok);
