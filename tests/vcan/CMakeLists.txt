@@ -59,3 +59,13 @@ if(walkreach_can_vcan AND TARGET walkreach-controller AND TARGET walkreach-sim)
             $<TARGET_FILE:walkreach-sim> ${walkreach_vcan_emulator})
   set_tests_properties(vcan_can_heartbeat PROPERTIES LABELS vcan TIMEOUT 300 RESOURCE_LOCK uml)
 endif()
+# The firmware over CAN with the ODE-simulated robot behind the drives (walkreach-sim
+# --robot ode, host builds only: the aarch64 walkreach-sim has the servo model only).
+if(walkreach_can_vcan AND TARGET walkreach-controller AND TARGET walkreach-sim AND WALKREACH_HOST_TOOLS
+   AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME vcan_can_ode_closed_loop
+    COMMAND ${walkreach_vcan_harness} --links 5 --timeout 180 --
+            ${CMAKE_CURRENT_SOURCE_DIR}/can_ode_closed_loop.sh $<TARGET_FILE:walkreach-controller>
+            $<TARGET_FILE:walkreach-sim>)
+  set_tests_properties(vcan_can_ode_closed_loop PROPERTIES LABELS vcan TIMEOUT 240 RESOURCE_LOCK uml)
+endif()

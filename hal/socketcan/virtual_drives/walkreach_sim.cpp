@@ -1,11 +1,17 @@
 // walkreach-sim: the simulated HRP-2 as 30 virtual CiA 402 drives on vcan, one process for
 // every bus (docs/can.md "Virtual drives"). Each drive is a CANopen slave: NMT, boot-up and
 // heartbeat producer, expedited SDO server (0x6060, 0x1017), RPDO1 in / TPDO1 out on SYNC,
-// the CiA 402 device state machine (firmware/canopen/cia402.hpp), EMCY on a fault. The
-// joints are first-order, velocity-limited position servos (the same model as hal/mock):
-// the ODE simulator is not used yet (docs/can.md says why).
+// the CiA 402 device state machine (firmware/canopen/cia402.hpp), EMCY on a fault. Two
+// robots behind the drives:
+//   --robot ode    the ODE-simulated HRP-2 (sim/, wr_sim; host builds with
+//                  WALKREACH_HOST_TOOLS only, compile definition WALKREACH_SIM_ODE), stepped
+//                  in lockstep with the SYNC frames: each new SYNC period = 5 physics steps
+//                  of 1 ms; the simulation is the time base. TPDO1 position and torque are
+//                  the simulated servos'; the targets latched at SYNC go to set_targets.
+//   --robot servo  first-order, velocity-limited position servos (the hal/mock model).
+// Default: servo (docs/can.md "Virtual drives": the ODE robot's CPU cost in UML).
 //
-//   walkreach-sim [--buses vcan0,vcan1,vcan2,vcan3] [--initial half-sitting|zero]
+//   walkreach-sim [--buses vcan0,vcan1,vcan2,vcan3] [--robot ode|servo] [--initial half-sitting|zero]
 //                 [--seconds S] [--silence-node N --at S] [--fault-node N --at S]
 //                 [--report FILE] [--rt-priority P]
 // --at counts seconds from the first NMT start (the controller's start-up done).
@@ -31,6 +37,14 @@
 #include "firmware/control/hrp2_postures.hpp"
 #include "hal/socketcan/can_socket.hpp"
 #include "hal/socketcan/socketcan_hal.hpp"
+
+#ifdef WALKREACH_SIM_ODE
+#include <exception>
+#include <memory>
+
+#include "sim/hrp2.hpp"
+#include "sim/simulation.hpp"
+#endif
 
 namespace {
 
@@ -68,6 +82,8 @@ struct VirtualDrive {
   std::int32_t rpdo_target = 0;      // [inc] last RPDO1
   bool rpdo_since_sync = false;
   double q = 0.0, dq = 0.0, q_ref = 0.0, tau = 0.0;
+  double hold_q = 0.0;     // ODE robot: position held while not operation enabled
+  bool holding = true;
   std::uint64_t last_sync_us = 0;
   bool silent = false;
   bool fault_pending = false;
@@ -92,6 +108,55 @@ VirtualDrive g_drives[kJoints];
 std::uint64_t g_started_us = 0;  // first NMT start: fault injection times count from here
 Bus g_buses[4];
 int g_bus_count = 4;
+
+#ifdef WALKREACH_SIM_ODE
+// The ODE robot: one simulation for all 30 drives. Buffers are sized at start: nothing is
+// allocated per SYNC (sim::Simulation::step() allocates nothing either).
+struct OdeRobot {
+  std::unique_ptr<sim::Simulation> sim;
+  int steps_per_period = 5;      // 5 ms SYNC period / 1 ms physics step
+  double period_s = 0.005;
+  double targets[kJoints] = {};  // latched at each drive's SYNC, applied at the next period
+  std::uint64_t periods = 0;     // control periods simulated
+  double min_waist = 1e9, max_tilt = 0.0;
+  std::uint64_t step_us_sum = 0, step_us_max = 0;
+  bool fell_reported = false;
+};
+OdeRobot* g_ode = nullptr;
+
+// One control period: the latched targets, ramped over the period (CSP interpolation), then
+// steps_per_period physics steps. Simulation enabled while any drive is operation enabled;
+// a drive that is not holds the position it had when it left operation enabled.
+void ode_period() {
+  OdeRobot& r = *g_ode;
+  sim::Simulation& s = *r.sim;
+  bool any_enabled = false;
+  for (const VirtualDrive& d : g_drives) any_enabled |= !d.holding;
+  const std::uint64_t t0 = now_us();
+  s.set_enabled(any_enabled);
+  s.set_targets(r.targets, r.period_s);
+  for (int k = 0; k < r.steps_per_period; ++k)
+    if (!s.step()) break;
+  const std::uint64_t dt = now_us() - t0;
+  r.step_us_sum += dt;
+  if (dt > r.step_us_max) r.step_us_max = dt;
+  ++r.periods;
+  const sim::SimSensors& sn = s.sensors();
+  for (int j = 0; j < kJoints; ++j) {
+    const double q = sn.q[static_cast<std::size_t>(j)];
+    g_drives[j].dq = sn.dq[static_cast<std::size_t>(j)];
+    g_drives[j].q = q;
+    g_drives[j].tau = sn.tau[static_cast<std::size_t>(j)];
+  }
+  if (sn.waist_height < r.min_waist) r.min_waist = sn.waist_height;
+  if (sn.trunk_tilt > r.max_tilt) r.max_tilt = sn.trunk_tilt;
+  if (sn.fell && !r.fell_reported) {
+    r.fell_reported = true;
+    std::fprintf(stderr, "walkreach-sim: the simulated robot fell at %.3f s (waist %.3f m, tilt %.3f rad)\n", sn.time,
+                 sn.waist_height, sn.trunk_tilt);
+  }
+}
+#endif
 
 CanFrame g_queue[4][hal::CanSocket::kBatch];
 int g_queued[4] = {};
@@ -161,6 +226,12 @@ void on_sync(int b, std::uint64_t t) {
   }
   ++bus.syncs;
   bus.last_sync_us = t;
+#ifdef WALKREACH_SIM_ODE
+  // Lockstep: the first SYNC of period n (on whichever bus) advances the simulation from
+  // SYNC n-1 to SYNC n with the targets latched at n-1; the other buses' SYNC n find it done.
+  if (g_ode != nullptr)
+    while (g_ode->periods + 1 < bus.syncs) ode_period();
+#endif
   for (VirtualDrive& d : g_drives) {
     if (d.bus != b || d.silent || d.nmt != NmtState::operational) continue;
     // CiA 402 on SYNC: the controlword and target of the last RPDO1 take effect.
@@ -180,6 +251,31 @@ void on_sync(int b, std::uint64_t t) {
     d.previous_controlword = d.controlword;
     if (!d.rpdo_since_sync) ++d.syncs_without_rpdo;
     d.rpdo_since_sync = false;
+#ifdef WALKREACH_SIM_ODE
+    if (g_ode != nullptr) {
+      const bool enabled =
+          d.state == Cia402State::operation_enabled && d.mode == canopen::kModeCyclicSynchronousPosition;
+      if (enabled) {
+        d.q_ref = canopen::counts_to_radians(d.rpdo_target);
+        d.holding = false;
+      } else {
+        if (!d.holding) d.hold_q = d.q;  // left operation enabled: hold here (brakes)
+        d.holding = true;
+        d.q_ref = d.hold_q;
+      }
+      g_ode->targets[&d - g_drives] = d.q_ref;
+      canopen::DriveFeedback fb;
+      fb.x6041_statusword = canopen::encode_statusword(d.state);
+      canopen::radians_to_counts(d.q, fb.x6064_position_actual);
+      double permille = std::round(d.tau / kRatedTorque * 1000.0);
+      if (permille > 32767) permille = 32767;
+      if (permille < -32767) permille = -32767;
+      fb.x6077_torque_actual = static_cast<std::int16_t>(permille);
+      send(d.bus, canopen::encode_tpdo1(d.node, fb));
+      ++d.tpdo_sent;
+      continue;
+    }
+#endif
     double dt = d.last_sync_us ? static_cast<double>(t - d.last_sync_us) * 1e-6 : 0.0;
     if (dt > 0.05) dt = 0.05;
     d.last_sync_us = t;
@@ -260,6 +356,16 @@ void on_frame(int b, const CanFrame& f, std::uint64_t t) {
   }
 }
 
+void send_heartbeats(std::uint64_t t) {
+  for (VirtualDrive& d : g_drives) {
+    if (!d.silent && d.heartbeat_ms > 0 && t >= d.next_heartbeat_us) {
+      send(d.bus, canopen::encode_heartbeat(d.node, d.nmt));
+      d.next_heartbeat_us += d.heartbeat_ms * 1000ull;
+      if (d.next_heartbeat_us < t) d.next_heartbeat_us = t + d.heartbeat_ms * 1000ull;
+    }
+  }
+}
+
 int split_buses(char* list, const char** names) {
   int n = 0;
   for (char* tok = std::strtok(list, ","); tok != nullptr && n < 4; tok = std::strtok(nullptr, ",")) names[n++] = tok;
@@ -291,13 +397,35 @@ void write_report(const char* path, std::uint64_t started_us) {
   std::fprintf(out, "  ],\n  \"rpdo_received\": %llu,\n  \"tpdo_sent\": %llu,\n  \"syncs_without_rpdo\": %llu,\n",
                static_cast<unsigned long long>(rpdo), static_cast<unsigned long long>(tpdo),
                static_cast<unsigned long long>(missing));
+#ifdef WALKREACH_SIM_ODE
+  if (g_ode != nullptr) {
+    const sim::SimSensors& sn = g_ode->sim->sensors();
+    const double periods = static_cast<double>(g_ode->periods);
+    std::fprintf(out,
+                 "  \"robot\": \"ode\",\n  \"ode\": {\"periods\": %llu, \"physics_steps\": %llu, \"sim_time\": %.4f, "
+                 "\"waist_height\": %.5f, \"min_waist_height\": %.5f, \"trunk_tilt\": %.5f, \"max_trunk_tilt\": %.5f, "
+                 "\"fell\": %s, \"vertical_force\": %.2f, \"zmp_measured\": [%.5f, %.5f], "
+                 "\"period_compute_us_mean\": %.1f, \"period_compute_us_max\": %llu},\n",
+                 static_cast<unsigned long long>(g_ode->periods),
+                 static_cast<unsigned long long>(g_ode->sim->step_count()), sn.time, sn.waist_height,
+                 g_ode->periods ? g_ode->min_waist : sn.waist_height, sn.trunk_tilt, g_ode->max_tilt,
+                 sn.fell ? "true" : "false", sn.vertical_force, sn.zmp_measured.x(), sn.zmp_measured.y(),
+                 periods > 0 ? static_cast<double>(g_ode->step_us_sum) / periods : 0.0,
+                 static_cast<unsigned long long>(g_ode->step_us_max));
+  } else {
+    std::fprintf(out, "  \"robot\": \"servo\",\n");
+  }
+#else
+  std::fprintf(out, "  \"robot\": \"servo\",\n");
+#endif
   std::fprintf(out, "  \"joints\": [\n");
   for (int j = 0; j < kJoints; ++j) {
     const VirtualDrive& d = g_drives[j];
     std::fprintf(out,
-                 "    {\"name\": \"%s\", \"node\": %d, \"bus\": %d, \"q\": %.6f, \"state\": \"%s\", \"mode\": %d, "
-                 "\"transitions\": %u}%s\n",
-                 kJointNames[j], d.node, d.bus, d.q, canopen::name(d.state), d.mode, d.transitions,
+                 "    {\"name\": \"%s\", \"node\": %d, \"bus\": %d, \"q\": %.6f, \"target\": %.6f, \"rpdo_target\": %.6f, \"tau\": %.3f, "
+                 "\"state\": \"%s\", \"mode\": %d, \"transitions\": %u}%s\n",
+                 kJointNames[j], d.node, d.bus, d.q, d.q_ref,
+                 canopen::counts_to_radians(d.rpdo_target), d.tau, canopen::name(d.state), d.mode, d.transitions,
                  j + 1 < kJoints ? "," : "");
   }
   std::fprintf(out, "  ]\n}\n");
@@ -306,7 +434,8 @@ void write_report(const char* path, std::uint64_t started_us) {
 
 int usage() {
   std::fprintf(stderr,
-               "usage: walkreach-sim [--buses IF0,IF1,IF2,IF3] [--initial half-sitting|zero] [--seconds S]\n"
+               "usage: walkreach-sim [--buses IF0,IF1,IF2,IF3] [--robot ode|servo] [--initial half-sitting|zero]\n"
+               "                     [--seconds S]\n"
                "                     [--silence-node N --at S] [--fault-node N --at S] [--report FILE]\n"
                "                     [--rt-priority P]\n");
   return 2;
@@ -319,6 +448,7 @@ int main(int argc, char** argv) {
   const char* names[4] = {};
   const char* report = nullptr;
   bool zero = false;
+  bool ode = false;  // --robot servo by default (docs/can.md "Virtual drives" says why)
   double seconds = 0.0;
   int rt_priority = 0;
   int silence_node = 0, fault_node = 0;
@@ -327,7 +457,12 @@ int main(int argc, char** argv) {
     const bool has = i + 1 < argc;
     if (!std::strcmp(argv[i], "--buses") && has) std::snprintf(bus_list, sizeof bus_list, "%s", argv[++i]);
     else if (!std::strcmp(argv[i], "--initial") && has) zero = !std::strcmp(argv[++i], "zero");
-    else if (!std::strcmp(argv[i], "--seconds") && has) seconds = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--robot") && has) {
+      const char* r = argv[++i];
+      if (!std::strcmp(r, "servo")) ode = false;
+      else if (!std::strcmp(r, "ode")) ode = true;
+      else return usage();
+    } else if (!std::strcmp(argv[i], "--seconds") && has) seconds = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--report") && has) report = argv[++i];
     else if (!std::strcmp(argv[i], "--rt-priority") && has) rt_priority = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--silence-node") && i + 3 < argc && !std::strcmp(argv[i + 2], "--at"))
@@ -348,6 +483,34 @@ int main(int argc, char** argv) {
     d.q = zero ? 0.0 : control::kHrp2HalfSitting[j];
     d.q_ref = d.q;
   }
+#ifdef WALKREACH_SIM_ODE
+  static OdeRobot ode_robot;
+  if (ode) {
+    try {
+      sim::SimConfig config = sim::hrp2_config();
+      if (zero) config.initial_q.assign(kJoints, 0.0);
+      ode_robot.sim = std::make_unique<sim::Simulation>(config);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "walkreach-sim: ODE robot: %s\n", e.what());
+      return 1;
+    }
+    const double steps = 0.005 / ode_robot.sim->config().physics_dt;
+    ode_robot.steps_per_period = static_cast<int>(std::lround(steps));
+    ode_robot.sim->set_enabled(false);  // power-on: switch on disabled, the servos hold the posture
+    const sim::SimSensors& sn = ode_robot.sim->sensors();
+    for (int j = 0; j < kJoints; ++j) {
+      VirtualDrive& d = g_drives[j];
+      d.q = d.q_ref = d.hold_q = ode_robot.targets[j] = sn.q[static_cast<std::size_t>(j)];
+      d.tau = sn.tau[static_cast<std::size_t>(j)];
+    }
+    g_ode = &ode_robot;
+  }
+#else
+  if (ode) {
+    std::fprintf(stderr, "walkreach-sim: built without the ODE robot (WALKREACH_HOST_TOOLS off): --robot servo\n");
+    return 2;
+  }
+#endif
   const hal::CanFilter filters[] = {
       {canopen::kNmtId, 0x7FF}, {canopen::kSyncId, 0x7FF}, {canopen::kRpdo1Base, 0x780}, {canopen::kSdoRxBase, 0x780}};
   for (int b = 0; b < g_bus_count; ++b) {
@@ -370,8 +533,8 @@ int main(int argc, char** argv) {
     std::uint8_t transition = 0;
     d.state = canopen::device_step(d.state, 0, 0, false, transition);  // 1: initialisation done
   }
-  std::fprintf(stderr, "walkreach-sim: %d virtual CiA 402 drives on %d buses (%s), servo model\n", kJoints,
-               g_bus_count, bus_list);
+  std::fprintf(stderr, "walkreach-sim: %d virtual CiA 402 drives on %d buses (%s), %s\n", kJoints, g_bus_count,
+               bus_list, ode ? "ODE robot (lockstep with SYNC, 5 physics steps per period)" : "servo model");
 
   pollfd fds[4];
   for (int b = 0; b < g_bus_count; ++b) fds[b] = pollfd{g_buses[b].socket.fd(), POLLIN, 0};
@@ -392,12 +555,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "walkreach-sim: node %d (%s) faults at %.2f s\n", d.node, kJointNames[d.node - 1],
                      elapsed);
       }
-      if (!d.silent && d.heartbeat_ms > 0 && t >= d.next_heartbeat_us) {
-        send(d.bus, canopen::encode_heartbeat(d.node, d.nmt));
-        d.next_heartbeat_us += d.heartbeat_ms * 1000ull;
-        if (d.next_heartbeat_us < t) d.next_heartbeat_us = t + d.heartbeat_ms * 1000ull;
-      }
     }
+    send_heartbeats(t);
     flush_all();
     const int ready = poll(fds, static_cast<nfds_t>(g_bus_count), 2);
     if (ready <= 0) continue;
@@ -408,6 +567,8 @@ int main(int argc, char** argv) {
         const int n = g_buses[b].socket.receive_batch(frames, hal::CanSocket::kBatch);
         const std::uint64_t t_rx = now_us();
         for (int i = 0; i < n; ++i) on_frame(b, frames[i], t_rx);
+        // A backlog of SYNCs costs an ODE period each: the heartbeats must not wait for it.
+        send_heartbeats(now_us());
         if (n < hal::CanSocket::kBatch) break;
       }
     }
