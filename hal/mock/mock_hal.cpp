@@ -120,19 +120,8 @@ HalStatus MockHal::write(std::uint64_t now_us, std::uint32_t dt_us, const JointC
   return HalStatus::ok;
 }
 
-bool MockHal::push_goal(const Goal& goal) {
-  if (goal_count_ == kGoalQueue) return false;
-  goals_[(goal_head_ + goal_count_) % kGoalQueue] = goal;
-  ++goal_count_;
-  return true;
-}
+bool MockHal::push_goal(const Goal& goal) { return goals_.push(goal); }
 
-bool MockHal::poll_goal(Goal& out) {
-  if (goal_count_ == 0) return false;
-  out = goals_[goal_head_];
-  goal_head_ = (goal_head_ + 1) % kGoalQueue;
-  --goal_count_;
-  return true;
-}
+bool MockHal::poll_goal(Goal& out) { return goals_.pop(out); }
 
 }  // namespace walkreach::hal

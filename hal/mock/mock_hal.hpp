@@ -7,6 +7,7 @@
 
 #include <cstdint>
 
+#include "hal/goal_queue.hpp"
 #include "hal/hal.hpp"
 
 namespace walkreach::hal {
@@ -54,10 +55,7 @@ class MockHal final : public HardwareInterface {
   std::uint64_t next_deadline_ns_ = 0;
   std::uint64_t last_integrated_us_ = 0;
   std::uint32_t late_ticks_ = 0;
-  static constexpr int kGoalQueue = 8;
-  Goal goals_[kGoalQueue] = {};
-  int goal_head_ = 0;
-  int goal_count_ = 0;
+  GoalQueue goals_;
 };
 
 }  // namespace walkreach::hal

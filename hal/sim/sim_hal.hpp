@@ -12,6 +12,7 @@
 
 #include <cstdint>
 
+#include "hal/goal_queue.hpp"
 #include "hal/hal.hpp"
 #include "sim/simulation.hpp"
 
@@ -54,10 +55,7 @@ class SimHal final : public HardwareInterface {
   std::uint64_t ticks_ = 0;
   StepObserver* observer_ = nullptr;
   double q_buffer_[kMaxJoints] = {};
-  static constexpr int kGoalQueue = 8;
-  Goal goals_[kGoalQueue] = {};
-  int goal_head_ = 0;
-  int goal_count_ = 0;
+  GoalQueue goals_;
 };
 
 }  // namespace walkreach::hal
