@@ -6,7 +6,8 @@
 # the simulated robot; bad input (wrong DLC, unknown id, NaN, out-of-range, a 10,000
 # frames/s flood on the goal id, random frames) rejected with REJECT frames while the
 # 5 ms period is kept; no frame lost; bus load per bus measured under 60 %.
-#   can_closed_loop.sh CONTROLLER SIM FLOOD CLI|- [EMULATOR ARGS...]
+#   can_closed_loop.sh CONTROLLER SIM FLOOD CLI|- [CONTROLLER EMULATOR ARGS...]
+#   (the emulator runs the controller only: SIM and the test tools are host binaries)
 set -u
 ctrl=$1 sim=$2 flood=$3 cli=$4
 shift 4
@@ -23,7 +24,7 @@ fail() { echo "FAIL: $*"; echo "--- controller"; cat "$work/ctrl.out"; echo "---
 
 candump -L vcan4,190:7FF,290:7FF > "$work/node.log" &   # STATUS and REJECT only: not the flood itself
 dump_pid=$!
-"${emu[@]}" "$sim" --rt-priority 40 --report "$work/sim.json" > "$work/sim.out" 2>&1 &
+"$sim" --rt-priority 40 --report "$work/sim.json" > "$work/sim.out" 2>&1 &
 sim_pid=$!
 sleep 0.5
 "${emu[@]}" "$ctrl" --hal socketcan --rt-priority 50 --heartbeat-timeout-ms 1000 > "$work/ctrl.out" 2>&1 &
@@ -56,8 +57,8 @@ sleep 0.1
 cansend vcan4 310#0109                 # posture 9 does not exist
 sleep 0.3
 # 10,000 frames/s of goals for 3 s, then random frames at 2,000 frames/s for 2 s.
-"${emu[@]}" "$flood" vcan4 210 10000 3 goal > "$work/flood.out"
-"${emu[@]}" "$flood" vcan4 0 2000 2 random > "$work/random.out"
+"$flood" vcan4 210 10000 3 goal > "$work/flood.out"
+"$flood" vcan4 0 2000 2 random > "$work/random.out"
 cat "$work/flood.out" "$work/random.out"
 # The node bus queue is small (256 KiB): what the controller could not take was dropped by
 # the kernel, so a goal right after the flood is not queued behind it.

@@ -6,7 +6,8 @@
 # are refused with the reason while the old table stays active; after a restart the last
 # activated table is active again; the robot never stopped and no frame was lost.
 # Throwaway keys are generated here (walkreach keygen); nothing secret is committed.
-#   can_flash.sh CONTROLLER SIM CLI [EMULATOR ARGS...]
+#   can_flash.sh CONTROLLER SIM CLI [CONTROLLER EMULATOR ARGS...]
+#   (the emulator runs the controller only: SIM and the test tools are host binaries)
 set -u
 ctrl=$1 sim=$2 cli=$3
 shift 3
@@ -39,7 +40,7 @@ start_controller() {  # $1: output file
 
 candump -L vcan4,190:7FF,490:7FF > "$work/node.log" &
 dump_pid=$!
-"${emu[@]}" "$sim" --rt-priority 40 --report "$work/sim.json" > "$work/sim.out" 2>&1 &
+"$sim" --rt-priority 40 --report "$work/sim.json" > "$work/sim.out" 2>&1 &
 sim_pid=$!
 sleep 0.5
 start_controller "$work/ctrl1.out"

@@ -5,7 +5,8 @@
 # every other joint held where it was. A second run makes drive 20 (RARM_JOINT3) fault
 # with an EMCY: fault drive_fault, node 20. The resume command (0x310 03 00) then resets the
 # drive fault and clears the stop; with a drive still silent it is refused.
-#   can_heartbeat.sh CONTROLLER SIM [EMULATOR ARGS...]
+#   can_heartbeat.sh CONTROLLER SIM [CONTROLLER EMULATOR ARGS...]
+#   (the emulator runs the controller only: SIM and the test tools are host binaries)
 set -u
 ctrl=$1 sim=$2
 shift 2
@@ -21,7 +22,7 @@ run_case() {  # name sim-args...
   local name=$1; shift
   candump -L vcan4,190:7FF > "$work/$name.node.log" &
   local dump_pid=$!
-  "${emu[@]}" "$sim" --rt-priority 40 --report "$work/$name.sim.json" "$@" > "$work/$name.sim.out" 2>&1 &
+  "$sim" --rt-priority 40 --report "$work/$name.sim.json" "$@" > "$work/$name.sim.out" 2>&1 &
   local sim_pid=$!
   sleep 0.5
   "${emu[@]}" "$ctrl" --hal socketcan --rt-priority 50 --heartbeat-timeout-ms 1000 --seconds 12 \

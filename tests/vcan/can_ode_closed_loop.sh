@@ -6,7 +6,8 @@
 # to reach_ready (cansend vcan4 310#0101) must be executed by the simulated robot (from
 # walkreach-sim's report: simulated joint positions at the reach_ready targets), the robot
 # must not fall (waist height), no frame may be lost, and the median period is 5 ms.
-#   can_ode_closed_loop.sh CONTROLLER SIM [EMULATOR ARGS...]
+#   can_ode_closed_loop.sh CONTROLLER SIM [CONTROLLER EMULATOR ARGS...]
+#   (the emulator runs the controller only: SIM and the test tools are host binaries)
 set -u
 ctrl=$1 sim=$2
 shift 2
@@ -21,7 +22,7 @@ fail() { echo "FAIL: $*"; echo "--- controller"; cat "$work/ctrl.out"; echo "---
 
 candump -L vcan4,190:7FF,290:7FF > "$work/node.log" &   # STATUS and REJECT
 dump_pid=$!
-"${emu[@]}" "$sim" --robot ode --rt-priority 40 --report "$work/sim.json" > "$work/sim.out" 2>&1 &
+"$sim" --robot ode --rt-priority 40 --report "$work/sim.json" > "$work/sim.out" 2>&1 &
 sim_pid=$!
 for _ in $(seq 1 100); do grep -q "virtual CiA 402 drives" "$work/sim.out" && break; sleep 0.1; done
 grep -q "ODE robot" "$work/sim.out" || fail "walkreach-sim did not start with the ODE robot"
