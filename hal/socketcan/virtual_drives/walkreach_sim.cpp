@@ -533,8 +533,9 @@ int main(int argc, char** argv) {
     std::uint8_t transition = 0;
     d.state = canopen::device_step(d.state, 0, 0, false, transition);  // 1: initialisation done
   }
-  std::fprintf(stderr, "walkreach-sim: %d virtual CiA 402 drives on %d buses (%s), %s\n", kJoints, g_bus_count,
-               bus_list, ode ? "ODE robot (lockstep with SYNC, 5 physics steps per period)" : "servo model");
+  std::fprintf(stderr, "walkreach-sim: %d virtual CiA 402 drives on %d buses (", kJoints, g_bus_count);
+  for (int b = 0; b < g_bus_count; ++b) std::fprintf(stderr, "%s%s", b ? "," : "", names[b]);  // strtok split the list
+  std::fprintf(stderr, "), %s\n", ode ? "ODE robot (lockstep with SYNC, 5 physics steps per period)" : "servo model");
 
   pollfd fds[4];
   for (int b = 0; b < g_bus_count; ++b) fds[b] = pollfd{g_buses[b].socket.fd(), POLLIN, 0};
