@@ -64,6 +64,55 @@ bool starts_with_any(const std::string& s, const std::vector<std::string>& prefi
   return false;
 }
 
+// Three co-located hinges j1 -> j2 -> j3 with perpendicular axes as one ODE ball joint and
+// a user-mode angular motor (SimConfig::ball_joints). The child's rotation relative to the
+// frame F of j1 is R = Rot(u1, q1) Rot(u2, q2) Rot(u3, q3). The motor rows are the dual
+// basis b_i of the current hinge axes a_i (b_i . a_j = delta_ij): the relative angular
+// velocity w gives q'_i = b_i . w, and a torque lambda_i b_i on the child is the
+// generalized force lambda_i on joint i alone. ODE normalises motor axes, so the row
+// parameters are scaled by |b_i| (docs/sim.md "Speed").
+struct BallCompound {
+  int joint[3] = {-1, -1, -1};  // robot joints, parent side first
+  int parent = -1, child = -1;  // robot bodies carried by ODE body2 / body1
+  dJointID ball = nullptr, motor = nullptr;
+  Eigen::Matrix3d frame_in_parent = Eigen::Matrix3d::Identity();  // rotation of F in the parent link frame
+  Eigen::Vector3d u[3];         // hinge axes in F at q = 0 (orthonormal)
+  double sign2 = 1.0;           // u2 = sign2 (u1 x u3)
+  dJointFeedback feedback{};
+  // geometry of the current ODE state (world axes)
+  Eigen::Vector3d a[3], b[3];
+  double q[3] = {0, 0, 0}, dq[3] = {0, 0, 0};
+  // at the start of the step (the rows and their forces were built on it)
+  Eigen::Vector3d a_pre[3], b_pre[3];
+};
+
+double signed_angle(const Eigen::Vector3d& from, const Eigen::Vector3d& to, const Eigen::Vector3d& axis) {
+  return std::atan2(axis.dot(from.cross(to)), from.dot(to));
+}
+
+// Joint angles, rates, axes and dual basis of a ball compound from the two ODE bodies.
+void ball_geometry(BallCompound& c, dBodyID parent, dBodyID child) {
+  const Eigen::Matrix3d F = rotation_of(parent) * c.frame_in_parent;
+  const Eigen::Matrix3d R = F.transpose() * rotation_of(child);
+  const Eigen::Vector3d a1 = c.u[0], a3 = R * c.u[2];
+  const Eigen::Vector3d a2 = (c.sign2 * a1.cross(a3)).normalized();
+  c.q[0] = signed_angle(c.u[1], a2, a1);
+  const Eigen::Vector3d u3_before = Eigen::AngleAxisd(c.q[0], a1) * c.u[2];  // a3 with q2 = 0
+  c.q[1] = signed_angle(u3_before, a3, a2);
+  c.q[2] = signed_angle(a2, R * c.u[1], a3);
+  Eigen::Matrix3d A;
+  A.col(0) = F * a1;
+  A.col(1) = F * a2;
+  A.col(2) = F * a3;
+  const Eigen::Matrix3d B = A.inverse().transpose();  // columns: the dual basis
+  const Eigen::Vector3d w = v3(dBodyGetAngularVel(child)) - v3(dBodyGetAngularVel(parent));
+  for (int k = 0; k < 3; ++k) {
+    c.a[k] = A.col(k);
+    c.b[k] = B.col(k);
+    c.dq[k] = c.b[k].dot(w);
+  }
+}
+
 void init_ode_once() {
   static std::once_flag once;
   std::call_once(once, [] { dInitODE2(0); });
@@ -82,7 +131,9 @@ struct Simulation::Impl {
   // is lumped into one of those two, whichever it is invariant under (exact dynamics).
   std::vector<int> owner;                  // robot body -> robot body whose ODE body carries it
   std::vector<Body> lumped;                // per robot body: mass, CoM, inertia of its ODE body (link frame)
-  std::vector<int> slot;                   // robot joint -> 0 hinge/slider, 1 universal axis 1, 2 universal axis 2
+  std::vector<int> slot;                   // robot joint -> 0 hinge/slider, 1 universal axis 1, 2 universal axis 2, 3 ball
+  std::vector<BallCompound> balls;         // SimConfig::ball_joints
+  std::vector<int> ball_of, ball_axis;     // robot joint -> index in balls, axis 0..2 (parent side first)
   std::vector<int> ode_child, ode_parent;  // robot joint -> robot body of the ODE joint's body1 / body2
   std::vector<double> q_all, dq_all, tau_all;  // robot joint order
   std::vector<dJointID> joints;            // robot joints (robot_.joints order)
@@ -191,7 +242,19 @@ struct Simulation::Impl {
       const dReal* c = dBodyGetPosition(bodies[i]);
       pre_com[i] = Eigen::Vector3d(c[0], c[1], c[2]);
     }
+    for (BallCompound& c : balls) {
+      ball_geometry(c, bodies[static_cast<std::size_t>(c.parent)], bodies[static_cast<std::size_t>(c.child)]);
+      dVector3 anchor;
+      dJointGetBallAnchor(c.ball, anchor);
+      for (int k = 0; k < 3; ++k) {
+        c.a_pre[k] = c.a[k];
+        c.b_pre[k] = c.b[k];
+        pre_axis[static_cast<std::size_t>(c.joint[k])] = c.a[k];
+        pre_anchor[static_cast<std::size_t>(c.joint[k])] = v3(anchor);
+      }
+    }
     for (std::size_t j = 0; j < joints.size(); ++j) {
+      if (slot[j] == 3) continue;  // ball compound: above
       dVector3 a, x;
       const int type = dJointGetType(joints[j]);
       if (type == dJointTypeHinge) {
@@ -372,6 +435,8 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
   for (std::size_t i = 0; i < nb; ++i) m.owner[i] = static_cast<int>(i);
   m.lumped = robot_.bodies;
   m.slot.assign(robot_.joints.size(), 0);
+  m.ball_of.assign(robot_.joints.size(), -1);
+  m.ball_axis.assign(robot_.joints.size(), -1);
   m.ode_child.resize(robot_.joints.size());
   m.ode_parent.resize(robot_.joints.size());
   for (std::size_t ji = 0; ji < robot_.joints.size(); ++ji) {
@@ -390,6 +455,89 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
       const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, axis).toRotationMatrix();
       return (R * b.inertia * R.transpose() - b.inertia).norm() <= 1e-9 * (1.0 + b.inertia.norm());
     };
+    // lump link M's inertial (already lumped ones included) into `into` (parallel-axis theorem)
+    auto lump = [&](int M, int into, const Eigen::Isometry3d& m_in_into) {
+      const Body& mb = m.lumped[static_cast<std::size_t>(M)];
+      Body& t = m.lumped[static_cast<std::size_t>(into)];
+      const Eigen::Vector3d c2 = m_in_into * mb.com;
+      const Eigen::Matrix3d I2 = m_in_into.linear() * mb.inertia * m_in_into.linear().transpose();
+      const double m1 = t.mass, m2 = mb.mass, mt = m1 + m2;
+      const Eigen::Vector3d c = (m1 * t.com + m2 * c2) / mt;
+      auto shift = [](double mass, const Eigen::Vector3d& d) {
+        return (mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose())).eval();
+      };
+      t.inertia = t.inertia + shift(m1, t.com - c) + I2 + shift(m2, c2 - c);
+      t.com = c;
+      t.mass = mt;
+      for (Shape sh : robot_.bodies[static_cast<std::size_t>(M)].shapes) {  // URDF shapes of M ride on `into`
+        sh.pose = m_in_into * sh.pose;
+        t.shapes.push_back(sh);
+      }
+      m.owner[static_cast<std::size_t>(M)] = into;
+      m.lumped[static_cast<std::size_t>(M)].mass = 0.0;
+    };
+    auto anisotropy = [](const Body& b, const Eigen::Vector3d& axis) {  // 0: invariant about axis
+      const Eigen::Matrix3d R = Eigen::AngleAxisd(0.5 * M_PI, axis).toRotationMatrix();
+      return (R * b.inertia * R.transpose() - b.inertia).norm();
+    };
+    auto revolute_free = [&](int ji) {
+      const Joint& j = robot_.joints[static_cast<std::size_t>(ji)];
+      return j.kind != Joint::Kind::prismatic && m.slot[static_cast<std::size_t>(ji)] == 0;
+    };
+    auto at_origin = [](const Joint& j) {
+      return j.origin.translation().norm() <= 1e-12 && j.origin.linear().isIdentity(1e-12);
+    };
+    // Ball compounds first (SimConfig::ball_joints): j1 (parent P -> M1), j2 (M1 -> M2),
+    // j3 (M2 -> C), co-located, axes u1 _|_ u2 _|_ u3 _|_ u1 (all in M1's frame at q2 = 0, as j2
+    // and j3 sit at their link origins). M1 turns with P about u1 and is lumped into P; M2
+    // turns with C about u3 and is lumped into C. M2 must be symmetric about u3 (exact); M1
+    // needs its centre of mass on u1, its inertia is kept at the creation orientation.
+    for (std::size_t j3 = 0; config_.ball_joints && j3 < robot_.joints.size(); ++j3) {
+      const Joint& c3 = robot_.joints[j3];
+      const int M2 = c3.parent_body;
+      if (M2 <= 0 || !revolute_free(static_cast<int>(j3)) || !at_origin(c3)) continue;
+      const int j2 = robot_.bodies[static_cast<std::size_t>(M2)].joint;
+      const Joint& c2 = robot_.joints[static_cast<std::size_t>(j2)];
+      const int M1 = c2.parent_body;
+      if (M1 <= 0 || !revolute_free(j2) || !at_origin(c2)) continue;
+      const int j1 = robot_.bodies[static_cast<std::size_t>(M1)].joint;
+      const Joint& c1 = robot_.joints[static_cast<std::size_t>(j1)];
+      if (!revolute_free(j1)) continue;
+      const Eigen::Vector3d u1 = c1.axis.normalized(), u2 = c2.axis.normalized(), u3 = c3.axis.normalized();
+      if (std::fabs(u1.dot(u2)) > 1e-9 || std::fabs(u2.dot(u3)) > 1e-9 || std::fabs(u1.dot(u3)) > 1e-9) continue;
+      if (children[static_cast<std::size_t>(M1)] != 1 || frames_on[static_cast<std::size_t>(M1)] != 1 ||
+          children[static_cast<std::size_t>(M2)] != 1 || frames_on[static_cast<std::size_t>(M2)] != 1)
+        continue;
+      if (!(c2.upper > c2.lower) || std::max(std::fabs(c2.lower), std::fabs(c2.upper)) > config_.ball_max_middle_angle)
+        continue;  // away from gimbal lock over the whole range
+      const int P = c1.parent_body, C = c3.child_body;
+      if (m.owner[static_cast<std::size_t>(P)] != P || m.owner[static_cast<std::size_t>(C)] != C) continue;
+      const Body& b1 = m.lumped[static_cast<std::size_t>(M1)];
+      const Body& b2 = m.lumped[static_cast<std::size_t>(M2)];
+      if (b1.com.cross(u1).norm() > 1e-9 || !invariant(b2, u3)) continue;
+      BallTriple triple;
+      triple.joints[0] = c1.name, triple.joints[1] = c2.name, triple.joints[2] = c3.name;
+      triple.lumping_error = anisotropy(b1, u1);
+      lump(M1, P, c1.origin * joint_motion(c1, m.q0[static_cast<std::size_t>(j1)]));
+      lump(M2, C, Eigen::Isometry3d::Identity());  // same origin; symmetric about u3
+      BallCompound bc;
+      bc.joint[0] = j1, bc.joint[1] = j2, bc.joint[2] = static_cast<int>(j3);
+      bc.parent = P, bc.child = C;
+      bc.frame_in_parent = c1.origin.linear();
+      bc.u[0] = u1, bc.u[1] = u2, bc.u[2] = u3;
+      bc.sign2 = u2.dot(u1.cross(u3)) > 0 ? 1.0 : -1.0;
+      const int index = static_cast<int>(m.balls.size());
+      for (int k = 0; k < 3; ++k) {
+        const std::size_t jk = static_cast<std::size_t>(bc.joint[k]);
+        m.slot[jk] = 3;
+        m.ball_of[jk] = index;
+        m.ball_axis[jk] = k;
+        m.ode_child[jk] = C;
+        m.ode_parent[jk] = P;
+      }
+      m.balls.push_back(bc);
+      compound_balls_.push_back(triple);
+    }
     for (std::size_t jb = 0; jb < robot_.joints.size(); ++jb) {
       const Joint& b = robot_.joints[jb];
       const int M = b.parent_body;
@@ -410,24 +558,7 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
         m_in_into = a.origin;
       }
       if (into < 0 || m.owner[static_cast<std::size_t>(into)] != into) continue;
-      // lump M's inertial into `into` (parallel-axis theorem)
-      Body& t = m.lumped[static_cast<std::size_t>(into)];
-      const Eigen::Vector3d c2 = m_in_into * mb.com;
-      const Eigen::Matrix3d I2 = m_in_into.linear() * mb.inertia * m_in_into.linear().transpose();
-      const double m1 = t.mass, m2 = mb.mass, mt = m1 + m2;
-      const Eigen::Vector3d c = (m1 * t.com + m2 * c2) / mt;
-      auto shift = [](double mass, const Eigen::Vector3d& d) {
-        return (mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose())).eval();
-      };
-      t.inertia = t.inertia + shift(m1, t.com - c) + I2 + shift(m2, c2 - c);
-      t.com = c;
-      t.mass = mt;
-      for (Shape sh : mb.shapes) {  // URDF shapes of M ride on `into`
-        sh.pose = m_in_into * sh.pose;
-        t.shapes.push_back(sh);
-      }
-      m.owner[static_cast<std::size_t>(M)] = into;
-      m.lumped[static_cast<std::size_t>(M)].mass = 0.0;
+      lump(M, into, m_in_into);
       m.slot[jb] = 1;                          // axis 1: b's axis, on b's child (body1)
       m.slot[static_cast<std::size_t>(ja)] = 2;  // axis 2: a's axis, on a's parent (body2)
       m.ode_child[jb] = m.ode_child[static_cast<std::size_t>(ja)] = b.child_body;
@@ -549,6 +680,32 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
     dJointID joint;
     const double q0 = m.q0[ji];
     if (m.slot[ji] == 2) continue;  // created with its partner (slot 1), which comes later
+    if (m.slot[ji] == 3) {  // ball compound: created at its first joint (the parent side)
+      BallCompound& bc = m.balls[static_cast<std::size_t>(m.ball_of[ji])];
+      if (bc.joint[0] != static_cast<int>(ji)) continue;
+      dBodyID c = m.bodies[static_cast<std::size_t>(bc.child)], p = m.bodies[static_cast<std::size_t>(bc.parent)];
+      bc.ball = dJointCreateBall(m.world, nullptr);
+      dJointAttach(bc.ball, c, p);
+      dJointSetBallAnchor(bc.ball, anchor.x(), anchor.y(), anchor.z());
+      bc.motor = dJointCreateAMotor(m.world, nullptr);
+      dJointAttach(bc.motor, c, p);  // body1 = child: rates and torques of the child
+      dJointSetAMotorMode(bc.motor, dAMotorUser);
+      dJointSetAMotorNumAxes(bc.motor, 3);
+      dJointSetFeedback(bc.motor, &bc.feedback);
+      ball_geometry(bc, p, c);
+      for (int k = 0; k < 3; ++k) {
+        const std::size_t jk = static_cast<std::size_t>(bc.joint[k]);
+        if (std::fabs(bc.q[k] - m.q0[jk]) > 1e-9)
+          throw std::runtime_error("ball compound " + robot_.joints[jk].name + ": angle extraction disagrees with the posture");
+        m.joints[jk] = bc.motor;
+        const Joint& rj = robot_.joints[jk];
+        if (rj.kind == Joint::Kind::revolute && rj.upper > rj.lower) {  // stops on the absolute angle
+          dJointSetAMotorParam(bc.motor, dParamHiStop + dParamGroup * k, std::min(rj.upper, M_PI));
+          dJointSetAMotorParam(bc.motor, dParamLoStop + dParamGroup * k, std::max(rj.lower, -M_PI));
+        }
+      }
+      continue;
+    }
     if (m.slot[ji] == 1) {
       // universal: body1 = b's child with axis 1 = b's axis; body2 = a's parent with axis 2 = a's axis
       const std::size_t ja = static_cast<std::size_t>(robot_.bodies[static_cast<std::size_t>(j.parent_body)].joint);
@@ -816,7 +973,18 @@ void Simulation::update_servos() {
     const bool unbounded = config_.unbounded_servo_rows && !m.bounded[i];
     const double fmax = passive ? 0.0 : (unbounded ? dInfinity : p.torque_limit);
     const double cfm = passive ? config_.joint_cfm : 1.0 / D;
-    if (m.slot[ji] == 1) {  // universal axis 1 (b's axis): like a hinge on the child
+    if (m.slot[ji] == 3) {  // ball compound axis k: the row along b_k, scaled by |b_k| (BallCompound)
+      const BallCompound& bc = m.balls[static_cast<std::size_t>(m.ball_of[ji])];
+      const int k = m.ball_axis[ji];
+      const Eigen::Vector3d& b = bc.b_pre[k];
+      const double nb = b.norm();
+      const int group = dParamGroup * k;
+      dJointSetAMotorAxis(bc.motor, k, 0, b.x(), b.y(), b.z());
+      dJointSetAMotorAngle(bc.motor, k, bc.q[k]);
+      dJointSetAMotorParam(bc.motor, dParamVel + group, passive ? 0.0 : v_motor / nb);
+      dJointSetAMotorParam(bc.motor, dParamFMax + group, fmax * nb);
+      dJointSetAMotorParam(bc.motor, dParamCFM + group, cfm / (nb * nb));
+    } else if (m.slot[ji] == 1) {  // universal axis 1 (b's axis): like a hinge on the child
       dJointSetUniversalParam(j, dParamVel, passive ? 0.0 : v_motor);
       dJointSetUniversalParam(j, dParamFMax, fmax);
       dJointSetUniversalParam(j, dParamCFM, cfm);
@@ -846,6 +1014,18 @@ void Simulation::update_servos() {
     for (std::size_t k = 0; k < joint_map_.size(); ++k)
       if (static_cast<std::size_t>(joint_map_[k]) == ja) fa = m.friction_torque[k];
     if (m.friction_torque[i] != 0.0 || fa != 0.0) dJointAddUniversalTorques(m.joints[ji], m.friction_torque[i], fa);
+  }
+  // ... and of ball compounds: the generalized torque tau_k is the torque tau_k b_k on the child
+  for (const BallCompound& bc : m.balls) {
+    double t[3] = {0, 0, 0};
+    bool any = false;
+    for (std::size_t i = 0; i < joint_map_.size(); ++i)
+      for (int k = 0; k < 3; ++k)
+        if (joint_map_[i] == bc.joint[k] && m.friction_torque[i] != 0.0) {
+          t[k] = m.friction_torque[i] * bc.b_pre[k].norm();
+          any = true;
+        }
+    if (any) dJointAddAMotorTorques(bc.motor, t[0], t[1], t[2]);
   }
 }
 
@@ -920,8 +1100,20 @@ void Simulation::read_sensors() {
   // joints first (lumped links take their pose from them)
   const double t_now = sensors_.time;
   const double s = ramp_duration_ > 0.0 ? std::clamp((t_now - ramp_start_) / ramp_duration_, 0.0, 1.0) : 1.0;
+  for (BallCompound& bc : m.balls)
+    ball_geometry(bc, m.bodies[static_cast<std::size_t>(bc.parent)], m.bodies[static_cast<std::size_t>(bc.child)]);
   for (std::size_t ji = 0; ji < robot_.joints.size(); ++ji) {
     dJointID j = m.joints[ji];
+    if (m.slot[ji] == 3) {
+      // ball compound: absolute angles; the servo torque is the generalized force a_k . t1
+      // of the motor rows on the child (their force is along the dual basis, pre-step axes)
+      const BallCompound& bc = m.balls[static_cast<std::size_t>(m.ball_of[ji])];
+      const int k = m.ball_axis[ji];
+      m.q_all[ji] = bc.q[k];
+      m.dq_all[ji] = bc.dq[k];
+      m.tau_all[ji] = bc.a_pre[k].dot(v3(bc.feedback.t1));
+      continue;
+    }
     double q = 0.0, dq = 0.0, tau = 0.0;
     const dJointFeedback* fb = dJointGetFeedback(j);
     const Eigen::Vector3d f1 = v3(fb->f1), t1 = v3(fb->t1);

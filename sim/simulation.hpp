@@ -68,6 +68,15 @@ struct SimConfig {
   // one of them become one universal joint (6 constraint rows instead of 12; exact
   // dynamics). docs/sim.md "Speed".
   bool compound_joints = true;
+  // Three co-located hinges with mutually perpendicular axes (hip yaw-roll-pitch) become one
+  // ODE ball joint with a 3-axis angular motor whose rows are the dual basis of the hinge
+  // axes, so each row is one joint's rate and force (6 rows instead of 12). The first middle
+  // link is lumped into the parent and the second into the child; exact where they are
+  // symmetric about the axis they turn on, else approximate (the lumped inertia keeps the
+  // orientation of the creation posture). Only where the middle joint's range stays within
+  // ball_max_middle_angle (gimbal lock at 90 deg). Needs compound_joints. docs/sim.md "Speed".
+  bool ball_joints = true;
+  double ball_max_middle_angle = 1.05;   // [rad]
   double quick_sor = 1.3;                 // successive over-relaxation of QuickStep
   double gravity = 9.81;                  // [m/s^2]
   double joint_erp = 0.2;                 // ODE global ERP / CFM for the joints
@@ -177,6 +186,14 @@ class Simulation {
   const std::vector<std::pair<std::string, std::string>>& excluded_pairs() const { return excluded_pairs_; }
   // Joint pairs simulated as one universal joint (SimConfig::compound_joints).
   const std::vector<std::pair<std::string, std::string>>& compound_pairs() const { return compound_pairs_; }
+  // Joint triples simulated as one ball joint with an angular motor (SimConfig::ball_joints),
+  // parent side first; ball_lumping_error: per triple, |R I R^T - I| of the middle links at a
+  // quarter turn about their axis [kg m^2] (0: exact).
+  struct BallTriple {
+    std::string joints[3];
+    double lumping_error = 0.0;
+  };
+  const std::vector<BallTriple>& compound_balls() const { return compound_balls_; }
 
   struct Impl;
 
@@ -197,6 +214,7 @@ class Simulation {
   std::vector<Eigen::Isometry3d> body_poses_;
   std::vector<std::pair<std::string, std::string>> excluded_pairs_;
   std::vector<std::pair<std::string, std::string>> compound_pairs_;
+  std::vector<BallTriple> compound_balls_;
   double mass_ = 0.0;
   std::uint64_t steps_ = 0;
   bool stopped_ = false;

@@ -6,8 +6,9 @@
 //   force_err_pct         |sum of vertical contact forces - m g| / m g, max over 0.5..1 s standing
 //   cop_vs_ft_rms_mm      contact centre of pressure vs F/T ZMP (internal consistency)
 // Motion: 1 s standing, then a lateral sway (0.06 rad hip/ankle roll, 0.5 Hz) with a squat.
-// BM_WorldStep is the default model (compound joints, docs/sim.md "Speed"); BM_WorldStepHinges
-// the same with 30 separate hinges.
+// BM_WorldStep is the default model (compound joints: ball hips and universal pairs,
+// docs/sim.md "Speed"), 5 repetitions (median reported); BM_WorldStepPairs the same with
+// universal pairs only (exact), BM_WorldStepHinges with 30 separate hinges.
 #include <benchmark/benchmark.h>
 
 #include <time.h>
@@ -29,9 +30,10 @@ double thread_cpu_s() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-void run(benchmark::State& state, Stepper stepper, int iterations, bool compound = true) {
+void run(benchmark::State& state, Stepper stepper, int iterations, bool compound = true, bool balls = true) {
   SimConfig config = hrp2_config();
   config.compound_joints = compound;
+  config.ball_joints = balls;
   config.stepper = stepper;
   config.quick_iterations = iterations;
   const double seconds = 4.0;
@@ -78,10 +80,12 @@ void run(benchmark::State& state, Stepper stepper, int iterations, bool compound
 
 // the default model (compound joints) and the model with 30 separate hinges
 void BM_WorldStep(benchmark::State& state) { run(state, Stepper::world_step, 0); }
+void BM_WorldStepPairs(benchmark::State& state) { run(state, Stepper::world_step, 0, true, false); }
 void BM_WorldStepHinges(benchmark::State& state) { run(state, Stepper::world_step, 0, false); }
 void BM_QuickStep(benchmark::State& state) { run(state, Stepper::quick_step, static_cast<int>(state.range(0))); }
 
-BENCHMARK(BM_WorldStep)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WorldStep)->UseManualTime()->Iterations(1)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WorldStepPairs)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WorldStepHinges)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_QuickStep)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
 

@@ -71,6 +71,7 @@ TEST(SimZmpModel, compound_joints_give_the_same_motion_as_separate_hinges) {
   for (int variant = 0; variant < 2; ++variant) {
     SimConfig config = hrp2_config();
     config.compound_joints = variant == 1;
+    config.ball_joints = false;  // universal pairs only, which are exact (ball compounds: below)
     Simulation sim(config);
     if (variant == 1) {
       EXPECT_EQ(sim.compound_pairs().size(), 8u);
@@ -94,6 +95,78 @@ TEST(SimZmpModel, compound_joints_give_the_same_motion_as_separate_hinges) {
   std::printf("compound vs hinges over 2 s of sway: max |dq| %.2e rad, max |dFz right| %.3f N\n", dq_max, dfz_max);
   EXPECT_LT(dq_max, 1e-4);
   EXPECT_LT(dfz_max, 2.0);
+}
+
+// Sway with a squat and the pelvis turning on the hips (hip yaw of both legs, +-0.15 rad at
+// 0.5 Hz): the motion that exercises the approximation of the ball compounds (the hip yaw
+// link lumped into the waist at its creation orientation).
+void sway_and_turn(double t, std::vector<double>& q) {
+  testing::sway_posture(t, 0.05, 0.5, 0.3, q);
+  const double yaw = 0.15 * std::fmin(1.0, 0.5 * t) * std::sin(2.0 * M_PI * 0.5 * t);
+  q[0] += yaw;  // RLEG_JOINT0
+  q[6] += yaw;  // LLEG_JOINT0
+}
+
+// The default model (ball hips, universal pairs elsewhere) against 30 separate hinges and
+// against the firmware's multibody ZMP, on a motion with hip yaw.
+TEST(SimZmpModel, ball_hips_follow_separate_hinges_and_the_multibody_zmp_while_turning) {
+  std::vector<double> q_ref;
+  std::vector<std::vector<double>> q[2];
+  std::vector<double> fz[2];
+  std::vector<Eigen::Vector2d> zmp[2];
+  double zmp_model_sq[2] = {0.0, 0.0};
+  int zmp_model_n[2] = {0, 0};
+  for (int variant = 0; variant < 2; ++variant) {
+    SimConfig config = hrp2_config();
+    config.compound_joints = variant == 1;
+    Simulation sim(config);
+    testing::ModelZmp reference(config.urdf_path, sim);
+    if (variant == 1) {
+      ASSERT_EQ(sim.compound_balls().size(), 2u);  // the hips; the shoulders' roll range reaches gimbal lock
+      for (const Simulation::BallTriple& b : sim.compound_balls())
+        EXPECT_TRUE(b.joints[0] == "RLEG_JOINT0" || b.joints[0] == "LLEG_JOINT0") << b.joints[0];
+      EXPECT_EQ(sim.compound_pairs().size(), 6u);
+      for (const Simulation::BallTriple& b : sim.compound_balls())
+        std::printf("ball compound %s %s %s: lumping error %.2e kg m^2\n", b.joints[0].c_str(), b.joints[1].c_str(),
+                    b.joints[2].c_str(), b.lumping_error);
+    }
+    const double h = config.physics_dt;
+    for (int k = 0; k < 4000; ++k) {
+      const double t = k * h;
+      if (k % 5 == 0) {
+        sway_and_turn(t, q_ref);
+        sim.set_targets(q_ref.data(), 5 * h);
+      }
+      ASSERT_TRUE(sim.step());
+      const SimSensors& s = sim.sensors();
+      ASSERT_FALSE(s.fell);
+      q[variant].push_back(s.q);
+      fz[variant].push_back(s.contact[0].force.z());
+      zmp[variant].push_back(s.zmp_measured);
+      Eigen::Vector3d model;
+      ASSERT_TRUE(reference.after_step(s, h, model));
+      if (t > 0.5) {
+        zmp_model_sq[variant] += (s.zmp_measured - model.head<2>()).squaredNorm();
+        ++zmp_model_n[variant];
+      }
+    }
+  }
+  double dq_max = 0.0, dfz_sq = 0.0, dzmp_sq = 0.0;
+  for (std::size_t k = 0; k < q[0].size(); ++k) {
+    for (std::size_t i = 0; i < q[0][k].size(); ++i) dq_max = std::max(dq_max, std::fabs(q[0][k][i] - q[1][k][i]));
+    dfz_sq += (fz[0][k] - fz[1][k]) * (fz[0][k] - fz[1][k]);
+    dzmp_sq += (zmp[0][k] - zmp[1][k]).squaredNorm();
+  }
+  const double n = static_cast<double>(q[0].size());
+  const double rms_hinges = std::sqrt(zmp_model_sq[0] / zmp_model_n[0]);
+  const double rms_ball = std::sqrt(zmp_model_sq[1] / zmp_model_n[1]);
+  std::printf("ball hips vs 30 hinges over 4 s of sway and turn: max |dq| %.2e rad, rms dFz right %.3f N, "
+              "rms dZMP %.4f mm; measured vs multibody ZMP rms: hinges %.4f mm, default %.4f mm\n",
+              dq_max, std::sqrt(dfz_sq / n), 1e3 * std::sqrt(dzmp_sq / n), 1e3 * rms_hinges, 1e3 * rms_ball);
+  EXPECT_LT(dq_max, 1e-3);
+  EXPECT_LT(std::sqrt(dfz_sq / n), 1.0);      // [N], of ~290 N per foot
+  EXPECT_LT(std::sqrt(dzmp_sq / n), 0.5e-3);  // [m]
+  EXPECT_LT(rms_ball, 0.005);                 // the budget, 5 mm RMS
 }
 
 }  // namespace
