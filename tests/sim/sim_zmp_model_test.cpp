@@ -169,5 +169,71 @@ TEST(SimZmpModel, ball_hips_follow_separate_hinges_and_the_multibody_zmp_while_t
   EXPECT_LT(rms_ball, 0.005);                 // the budget, 5 mm RMS
 }
 
+// The ball compounds' joint angles are an exact inverse of the URDF chain: from the waist
+// pose and the three hip angles, forward kinematics reproduces the thigh that ODE
+// integrated. Their rates agree with the central difference of the angles as well as the
+// rates of 30 separate hinges do (the difference is the discretization: the targets ramp
+// piecewise linearly over each 5 ms tick).
+struct HipChainCheck {
+  double rot_err = 0.0, pos_err = 0.0, rate_err = 0.0, rate_max = 0.0;
+};
+
+HipChainCheck check_hip_chain(bool compound) {
+  SimConfig config = hrp2_config();
+  config.compound_joints = compound;
+  Simulation sim(config);
+  const RobotDescription& robot = sim.robot();
+  const double h = config.physics_dt;
+  std::vector<double> q_ref, q_all;
+  std::vector<std::vector<double>> q, dq;
+  HipChainCheck r;
+  for (int k = 0; k < 2000; ++k) {
+    if (k % 5 == 0) {
+      sway_and_turn(k * h, q_ref);
+      sim.set_targets(q_ref.data(), 5 * h);
+    }
+    if (!sim.step()) break;
+    sim.robot_joint_positions(q_all);
+    for (const Simulation::BallTriple& b : sim.compound_balls()) {
+      const Joint* j[3];
+      int index[3];
+      for (int i = 0; i < 3; ++i) {
+        index[i] = robot.find_joint(b.joints[i]);
+        j[i] = &robot.joints[static_cast<std::size_t>(index[i])];
+      }
+      Eigen::Isometry3d pose = sim.body_poses()[static_cast<std::size_t>(j[0]->parent_body)];
+      for (int i = 0; i < 3; ++i) pose = pose * j[i]->origin * joint_motion(*j[i], q_all[static_cast<std::size_t>(index[i])]);
+      const Eigen::Isometry3d& child = sim.body_poses()[static_cast<std::size_t>(j[2]->child_body)];
+      r.rot_err = std::max(r.rot_err, Eigen::AngleAxisd(pose.linear().transpose() * child.linear()).angle());
+      r.pos_err = std::max(r.pos_err, (pose.translation() - child.translation()).norm());
+    }
+    q.push_back(sim.sensors().q);
+    dq.push_back(sim.sensors().dq);
+  }
+  for (std::size_t k = 1; k + 1 < q.size(); ++k)
+    for (std::size_t i : {0u, 1u, 2u, 6u, 7u, 8u}) {  // the hip joints, HAL order
+      const double fd = (q[k + 1][i] - q[k - 1][i]) / (2 * h);
+      r.rate_err = std::max(r.rate_err, std::fabs(fd - dq[k][i]));
+      r.rate_max = std::max(r.rate_max, std::fabs(dq[k][i]));
+    }
+  return r;
+}
+
+TEST(SimZmpModel, ball_compound_angles_and_rates_invert_the_hip_chain) {
+  {
+    SimConfig config = hrp2_config();
+    Simulation sim(config);
+    ASSERT_EQ(sim.compound_balls().size(), 2u);
+  }
+  const HipChainCheck ball = check_hip_chain(true), hinges = check_hip_chain(false);
+  std::printf("ball hips: FK of the extracted angles vs the ODE thigh %.2e rad, %.2e m; rates vs central "
+              "difference %.2e rad/s (30 hinges: %.2e rad/s; peak rate %.3f rad/s)\n",
+              ball.rot_err, ball.pos_err, ball.rate_err, hinges.rate_err, ball.rate_max);
+  EXPECT_LT(ball.rot_err, 1e-9);
+  EXPECT_LT(ball.pos_err, 1e-5);  // the ball joint's constraint drift
+  EXPECT_GT(ball.rate_max, 0.1);  // the hips do move
+  EXPECT_LT(ball.rate_err, 1.1 * hinges.rate_err + 1e-4);
+}
+
 }  // namespace
 }  // namespace walkreach::sim
