@@ -84,6 +84,7 @@ struct BallCompound {
   double q[3] = {0, 0, 0}, dq[3] = {0, 0, 0};
   // at the start of the step (the rows and their forces were built on it)
   Eigen::Vector3d a_pre[3], b_pre[3];
+  double q_pre[3] = {0, 0, 0};
 };
 
 double signed_angle(const Eigen::Vector3d& from, const Eigen::Vector3d& to, const Eigen::Vector3d& axis) {
@@ -249,6 +250,7 @@ struct Simulation::Impl {
       for (int k = 0; k < 3; ++k) {
         c.a_pre[k] = c.a[k];
         c.b_pre[k] = c.b[k];
+        c.q_pre[k] = c.q[k];
         pre_axis[static_cast<std::size_t>(c.joint[k])] = c.a[k];
         pre_anchor[static_cast<std::size_t>(c.joint[k])] = v3(anchor);
       }
@@ -953,9 +955,21 @@ void Simulation::update_servos() {
   for (std::size_t i = 0; i < joint_map_.size(); ++i) {
     const ServoParams& p = servo_[i];
     const std::size_t ji = static_cast<std::size_t>(joint_map_[i]);
-    const double q_ref = q_start_[i] + s * (q_goal_[i] - q_start_[i]);       // target at t + h
-    const double dq_ref = ramping ? (q_goal_[i] - q_start_[i]) / ramp_duration_ : 0.0;
+    double q_ref = q_start_[i] + s * (q_goal_[i] - q_start_[i]);       // target at t + h
+    double dq_ref = ramping ? (q_goal_[i] - q_start_[i]) / ramp_duration_ : 0.0;
     const double q = sensors_.q[i], dq = sensors_.dq[i];
+    // The drive's software position limits (CiA 402 0x607D): the target is clamped to the
+    // URDF range, so a servo never pushes into its joint stop at rest.
+    const Joint& rj = robot_.joints[ji];
+    const bool limited = rj.kind != Joint::Kind::continuous && rj.upper > rj.lower;
+    if (limited && (q_ref < rj.lower || q_ref > rj.upper)) {
+      q_ref = std::clamp(q_ref, rj.lower, rj.upper);
+      dq_ref = 0.0;
+    }
+    // At a stop ODE applies the motor's force limit as a constant torque into the stop, so
+    // the row must be bounded there (an unbounded row would apply an infinite torque).
+    const double band = 0.01 + 2.0 * std::fabs(dq) * h;  // [rad] or [m]
+    const bool near_stop = limited && (q <= rj.lower + band || q >= rj.upper - band);
     // Implicit PD (Tan, Liu, Turk, "Stable proportional-derivative controllers", IEEE CGA 2011)
     // with reflected rotor inertia J_a, through ODE's motor row: J v+ = v_motor - CFM * tau,
     // i.e. tau = D (v_motor - dq+), D = 1 / CFM:
@@ -970,7 +984,7 @@ void Simulation::update_servos() {
     const double v_motor = D > 0.0 ? (p.kp * (q_ref - q) + p.kd * dq_ref + ja / h * dq) / D : 0.0;
     dJointID j = m.joints[ji];
     const bool passive = !(D > 0.0);  // no gains, no rotor, no friction: a free joint
-    const bool unbounded = config_.unbounded_servo_rows && !m.bounded[i];
+    const bool unbounded = config_.unbounded_servo_rows && !m.bounded[i] && !near_stop;
     const double fmax = passive ? 0.0 : (unbounded ? dInfinity : p.torque_limit);
     const double cfm = passive ? config_.joint_cfm : 1.0 / D;
     if (m.slot[ji] == 3) {  // ball compound axis k: the row along b_k, scaled by |b_k| (BallCompound)
@@ -980,7 +994,7 @@ void Simulation::update_servos() {
       const double nb = b.norm();
       const int group = dParamGroup * k;
       dJointSetAMotorAxis(bc.motor, k, 0, b.x(), b.y(), b.z());
-      dJointSetAMotorAngle(bc.motor, k, bc.q[k]);
+      dJointSetAMotorAngle(bc.motor, k, bc.q_pre[k]);  // for the stops (a redone step: the saved state's)
       dJointSetAMotorParam(bc.motor, dParamVel + group, passive ? 0.0 : v_motor / nb);
       dJointSetAMotorParam(bc.motor, dParamFMax + group, fmax * nb);
       dJointSetAMotorParam(bc.motor, dParamCFM + group, cfm / (nb * nb));

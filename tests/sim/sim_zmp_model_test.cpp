@@ -235,5 +235,39 @@ TEST(SimZmpModel, ball_compound_angles_and_rates_invert_the_hip_chain) {
   EXPECT_LT(ball.rate_err, 1.1 * hinges.rate_err + 1e-4);
 }
 
+// The URDF position limits hold on the ball-compound hips as they do on hinges: the robot
+// hanging (fixed root), one right-hip axis at a time commanded 0.3 rad past its lower limit
+// (yaw and roll outwards, pitch forwards: away from the other leg). The drive clamps the
+// target to the range (software position limits) and the joint stop holds the overshoot.
+TEST(SimZmpModel, ball_compound_hips_stop_at_the_urdf_limits) {
+  for (std::size_t axis = 0; axis < 3; ++axis) {  // RLEG_JOINT0..2, HAL order
+    double final_q[2] = {0.0, 0.0}, limit = 0.0;
+    for (int variant = 0; variant < 2; ++variant) {
+      SimConfig config = hrp2_config();
+      config.fixed_root = true;
+      config.compound_joints = variant == 1;
+      Simulation sim(config);
+      const RobotDescription& robot = sim.robot();
+      limit = robot.joints[static_cast<std::size_t>(robot.find_joint(config.joint_names[axis]))].lower;
+      std::vector<double> q_ref(control::kHrp2HalfSitting, control::kHrp2HalfSitting + control::kHrp2JointCount);
+      q_ref[axis] = limit - 0.3;
+      sim.set_targets(q_ref.data(), 0.5);
+      double overshoot = 0.0;
+      for (int k = 0; k < 1500; ++k) {
+        ASSERT_TRUE(sim.step());
+        ASSERT_TRUE(std::isfinite(sim.sensors().q[axis]));
+        overshoot = std::max(overshoot, limit - sim.sensors().q[axis]);
+      }
+      final_q[variant] = sim.sensors().q[axis];
+      std::printf("%s, %s commanded 0.3 rad past its limit %.4f: overshoot %.4f rad, final %.4f rad\n",
+                  variant ? "ball hips" : "30 hinges", config.joint_names[axis].c_str(), limit, overshoot,
+                  final_q[variant]);
+      EXPECT_LT(overshoot, 0.02);                  // ODE's soft stop
+      EXPECT_NEAR(final_q[variant], limit, 0.03);  // at the limit, less the servo's sag under gravity
+    }
+    EXPECT_NEAR(final_q[1], final_q[0], 2e-3);
+  }
+}
+
 }  // namespace
 }  // namespace walkreach::sim
