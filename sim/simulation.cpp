@@ -243,8 +243,7 @@ struct Simulation::Impl {
       const dReal* c = dBodyGetPosition(bodies[i]);
       pre_com[i] = Eigen::Vector3d(c[0], c[1], c[2]);
     }
-    for (BallCompound& c : balls) {
-      ball_geometry(c, bodies[static_cast<std::size_t>(c.parent)], bodies[static_cast<std::size_t>(c.child)]);
+    for (BallCompound& c : balls) {  // geometry of the current state: from read_sensors (or creation)
       dVector3 anchor;
       dJointGetBallAnchor(c.ball, anchor);
       for (int k = 0; k < 3; ++k) {
