@@ -147,7 +147,7 @@ struct Simulation::Impl {
   std::vector<ContactRecord> contact_rec;
   int contact_count = 0;
   std::uint64_t contact_feedback_overflow = 0;
-  std::vector<double> friction_torque;     // explicit Coulomb torque applied this step, joint order
+  std::vector<double> friction_torque;     // explicit Coulomb torque applied this step, robot joint order
   // Geometry at the start of the step: ODE computes the constraint forces (joint and contact
   // feedback) on it, so moments of those forces are taken about these points.
   std::vector<Eigen::Vector3d> pre_com;       // body CoM [m], world
@@ -869,7 +869,7 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
   sensors_.dq.assign(nj, 0.0);
   sensors_.tau.assign(nj, 0.0);
   sensors_.q_ref.assign(nj, 0.0);
-  m.friction_torque.assign(nj, 0.0);
+  m.friction_torque.assign(robot_.joints.size(), 0.0);
   m.pre_com.resize(nb);
   m.q_all.assign(robot_.joints.size(), 0.0);
   m.dq_all.assign(robot_.joints.size(), 0.0);
@@ -1016,29 +1016,20 @@ void Simulation::update_servos() {
       dJointSetHingeParam(j, dParamCFM, cfm);
       if (friction != 0.0) dJointAddHingeTorque(j, friction);
     }
-    m.friction_torque[i] = friction;
+    m.friction_torque[ji] = friction;
   }
   // explicit Coulomb torques of universal joints: both axes in one call (torque on body1 = child)
-  for (std::size_t i = 0; i < joint_map_.size(); ++i) {
-    const std::size_t ji = static_cast<std::size_t>(joint_map_[i]);
+  for (std::size_t ji = 0; ji < robot_.joints.size(); ++ji) {
     if (m.slot[ji] != 1) continue;
     const std::size_t ja = static_cast<std::size_t>(robot_.bodies[static_cast<std::size_t>(robot_.joints[ji].parent_body)].joint);
-    double fa = 0.0;
-    for (std::size_t k = 0; k < joint_map_.size(); ++k)
-      if (static_cast<std::size_t>(joint_map_[k]) == ja) fa = m.friction_torque[k];
-    if (m.friction_torque[i] != 0.0 || fa != 0.0) dJointAddUniversalTorques(m.joints[ji], m.friction_torque[i], fa);
+    const double fb = m.friction_torque[ji], fa = m.friction_torque[ja];
+    if (fb != 0.0 || fa != 0.0) dJointAddUniversalTorques(m.joints[ji], fb, fa);
   }
   // ... and of ball compounds: the generalized torque tau_k is the torque tau_k b_k on the child
   for (const BallCompound& bc : m.balls) {
-    double t[3] = {0, 0, 0};
-    bool any = false;
-    for (std::size_t i = 0; i < joint_map_.size(); ++i)
-      for (int k = 0; k < 3; ++k)
-        if (joint_map_[i] == bc.joint[k] && m.friction_torque[i] != 0.0) {
-          t[k] = m.friction_torque[i] * bc.b_pre[k].norm();
-          any = true;
-        }
-    if (any) dJointAddAMotorTorques(bc.motor, t[0], t[1], t[2]);
+    double t[3];
+    for (int k = 0; k < 3; ++k) t[k] = m.friction_torque[static_cast<std::size_t>(bc.joint[k])] * bc.b_pre[k].norm();
+    if (t[0] != 0.0 || t[1] != 0.0 || t[2] != 0.0) dJointAddAMotorTorques(bc.motor, t[0], t[1], t[2]);
   }
 }
 
@@ -1235,9 +1226,8 @@ void Simulation::read_sensors() {
     const Eigen::Vector3d f = v3(fb.f2);
     Eigen::Vector3d n = v3(fb.t2) - (ps - c2).cross(f);
     // explicit Coulomb torque of that joint's servo acts on the shank too (dJointAddHingeTorque: -tau axis on body2)
-    for (std::size_t i = 0; i < joint_map_.size(); ++i)
-      if (m.joints[static_cast<std::size_t>(joint_map_[i])] == m.joints[ji] && m.friction_torque[i] != 0.0)
-        n -= m.friction_torque[i] * m.pre_axis[static_cast<std::size_t>(joint_map_[i])];
+    for (std::size_t jk = 0; jk < robot_.joints.size(); ++jk)
+      if (m.joints[jk] == m.joints[ji] && m.friction_torque[jk] != 0.0) n -= m.friction_torque[jk] * m.pre_axis[jk];
     sensors_.ft[k].force = sensor.linear().transpose() * f;
     sensors_.ft[k].torque = sensor.linear().transpose() * n;
 

@@ -17,38 +17,36 @@ set_tests_properties(vcan_smoke PROPERTIES LABELS vcan TIMEOUT 180 RESOURCE_LOCK
 # Cross builds run the aarch64 controller under qemu-aarch64 inside UML, against the host
 # build's walkreach-sim and can_flood: the virtual drives and the flood stand in for the
 # robot's hardware and the test bench, so they run natively and leave the guest's one CPU
-# to the firmware under test. toolchain/run-tests.sh builds host first.
+# to the firmware under test. The host CLI (`walkreach goal`, `walkreach flash`; it signs
+# with libsodium) is this build's, or in a cross build the host build's.
+# toolchain/run-tests.sh builds host first.
 if(CMAKE_CROSSCOMPILING)
   find_program(WALKREACH_HOST_SIM walkreach-sim PATHS ${PROJECT_SOURCE_DIR}/build/host/hal/socketcan/virtual_drives
                NO_DEFAULT_PATH)
   find_program(WALKREACH_HOST_FLOOD can_flood PATHS ${PROJECT_SOURCE_DIR}/build/host/tests/vcan NO_DEFAULT_PATH)
+  find_program(WALKREACH_HOST_CLI walkreach PATHS ${PROJECT_SOURCE_DIR}/build/host/host NO_DEFAULT_PATH)
   set(walkreach_vcan_sim ${WALKREACH_HOST_SIM})
   set(walkreach_vcan_flood ${WALKREACH_HOST_FLOOD})
+  set(walkreach_host_cli ${WALKREACH_HOST_CLI})
   if(NOT WALKREACH_HOST_SIM OR NOT WALKREACH_HOST_FLOOD)
     message(STATUS "walkreach: CAN vcan tests need the host build's walkreach-sim and can_flood (build host first)")
   endif()
-elseif(TARGET walkreach-sim)
-  set(walkreach_vcan_sim $<TARGET_FILE:walkreach-sim>)
-  set(walkreach_vcan_flood $<TARGET_FILE:can_flood>)
-endif()
-if(walkreach_vcan_sim AND walkreach_vcan_flood)
-  set(walkreach_can_vcan ON)
 else()
-  set(walkreach_can_vcan OFF)
+  if(TARGET wr_hal_socketcan)
+    add_executable(can_flood can_flood.cpp)
+    target_link_libraries(can_flood PRIVATE wr_hal_socketcan)
+    set(walkreach_vcan_flood $<TARGET_FILE:can_flood>)
+  endif()
+  if(TARGET walkreach-sim)
+    set(walkreach_vcan_sim $<TARGET_FILE:walkreach-sim>)
+  endif()
+  if(TARGET walkreach)
+    set(walkreach_host_cli $<TARGET_FILE:walkreach>)
+  endif()
 endif()
-# The host CLI (`walkreach goal`, `walkreach flash`; it signs with libsodium): this build's,
-# or in a cross build the host build's if it exists (toolchain/run-tests.sh builds host first).
-if(TARGET walkreach)
-  set(walkreach_host_cli $<TARGET_FILE:walkreach>)
-else()
-  find_program(WALKREACH_HOST_CLI walkreach PATHS ${PROJECT_SOURCE_DIR}/build/host/host NO_DEFAULT_PATH)
-  set(walkreach_host_cli ${WALKREACH_HOST_CLI})
-endif()
-if(TARGET wr_hal_socketcan)
-  add_executable(can_flood can_flood.cpp)
-  target_link_libraries(can_flood PRIVATE wr_hal_socketcan)
-endif()
-if(walkreach_can_vcan AND TARGET walkreach-controller)
+
+if(walkreach_vcan_sim AND walkreach_vcan_flood AND TARGET walkreach-controller)
+  set(walkreach_ctrl $<TARGET_FILE:walkreach-controller>)
   if(walkreach_host_cli)
     set(walkreach_can_cli ${walkreach_host_cli})
   else()
@@ -56,30 +54,28 @@ if(walkreach_can_vcan AND TARGET walkreach-controller)
   endif()
   add_test(NAME vcan_can_closed_loop
     COMMAND ${walkreach_vcan_harness} --links 5 --timeout 240 --
-            ${CMAKE_CURRENT_SOURCE_DIR}/can_closed_loop.sh $<TARGET_FILE:walkreach-controller>
+            ${CMAKE_CURRENT_SOURCE_DIR}/can_closed_loop.sh ${walkreach_ctrl}
             ${walkreach_vcan_sim} ${walkreach_vcan_flood} ${walkreach_can_cli} ${walkreach_vcan_emulator})
   set_tests_properties(vcan_can_closed_loop PROPERTIES LABELS vcan TIMEOUT 300 RESOURCE_LOCK uml)
-endif()
-if(walkreach_can_vcan AND TARGET walkreach-controller AND walkreach_host_cli)
-  add_test(NAME vcan_can_flash
-    COMMAND ${walkreach_vcan_harness} --links 5 --timeout 300 --
-            ${CMAKE_CURRENT_SOURCE_DIR}/can_flash.sh $<TARGET_FILE:walkreach-controller>
-            ${walkreach_vcan_sim} ${walkreach_host_cli} ${walkreach_vcan_emulator})
-  set_tests_properties(vcan_can_flash PROPERTIES LABELS vcan TIMEOUT 360 RESOURCE_LOCK uml)
-endif()
-if(walkreach_can_vcan AND TARGET walkreach-controller)
+  if(walkreach_host_cli)
+    add_test(NAME vcan_can_flash
+      COMMAND ${walkreach_vcan_harness} --links 5 --timeout 300 --
+              ${CMAKE_CURRENT_SOURCE_DIR}/can_flash.sh ${walkreach_ctrl}
+              ${walkreach_vcan_sim} ${walkreach_host_cli} ${walkreach_vcan_emulator})
+    set_tests_properties(vcan_can_flash PROPERTIES LABELS vcan TIMEOUT 360 RESOURCE_LOCK uml)
+  endif()
   add_test(NAME vcan_can_heartbeat
     COMMAND ${walkreach_vcan_harness} --links 5 --timeout 240 --
-            ${CMAKE_CURRENT_SOURCE_DIR}/can_heartbeat.sh $<TARGET_FILE:walkreach-controller>
+            ${CMAKE_CURRENT_SOURCE_DIR}/can_heartbeat.sh ${walkreach_ctrl}
             ${walkreach_vcan_sim} ${walkreach_vcan_emulator})
   set_tests_properties(vcan_can_heartbeat PROPERTIES LABELS vcan TIMEOUT 300 RESOURCE_LOCK uml)
-endif()
-# The firmware over CAN with the ODE-simulated robot behind the drives (walkreach-sim
-# --robot ode: the host walkreach-sim is built with the simulator).
-if(walkreach_can_vcan AND TARGET walkreach-controller AND (WALKREACH_HOST_TOOLS OR CMAKE_CROSSCOMPILING))
-  add_test(NAME vcan_can_ode_closed_loop
-    COMMAND ${walkreach_vcan_harness} --links 5 --timeout 180 --
-            ${CMAKE_CURRENT_SOURCE_DIR}/can_ode_closed_loop.sh $<TARGET_FILE:walkreach-controller>
-            ${walkreach_vcan_sim} ${walkreach_vcan_emulator})
-  set_tests_properties(vcan_can_ode_closed_loop PROPERTIES LABELS vcan TIMEOUT 240 RESOURCE_LOCK uml)
+  # The firmware over CAN with the ODE-simulated robot behind the drives (walkreach-sim
+  # --robot ode: the host walkreach-sim is built with the simulator).
+  if(WALKREACH_HOST_TOOLS OR CMAKE_CROSSCOMPILING)
+    add_test(NAME vcan_can_ode_closed_loop
+      COMMAND ${walkreach_vcan_harness} --links 5 --timeout 180 --
+              ${CMAKE_CURRENT_SOURCE_DIR}/can_ode_closed_loop.sh ${walkreach_ctrl}
+              ${walkreach_vcan_sim} ${walkreach_vcan_emulator})
+    set_tests_properties(vcan_can_ode_closed_loop PROPERTIES LABELS vcan TIMEOUT 240 RESOURCE_LOCK uml)
+  endif()
 endif()

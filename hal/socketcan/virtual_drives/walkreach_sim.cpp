@@ -24,6 +24,7 @@
 #include <time.h>
 
 #include <cerrno>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -218,6 +219,17 @@ void on_sdo(VirtualDrive& d, const CanFrame& f) {
   sdo_reply(d, 0x80, index, sub, 0x06020000);  // object does not exist
 }
 
+// TPDO1 after a SYNC: statusword, position actual, torque actual [per mille of rated].
+void send_tpdo1(VirtualDrive& d) {
+  canopen::DriveFeedback fb;
+  fb.x6041_statusword = canopen::encode_statusword(d.state);
+  canopen::radians_to_counts(d.q, fb.x6064_position_actual);
+  const double permille = std::clamp(std::round(d.tau / kRatedTorque * 1000.0), -32767.0, 32767.0);
+  fb.x6077_torque_actual = static_cast<std::int16_t>(permille);
+  send(d.bus, canopen::encode_tpdo1(d.node, fb));
+  ++d.tpdo_sent;
+}
+
 void on_sync(int b, std::uint64_t t) {
   Bus& bus = g_buses[b];
   if (bus.syncs == 0) {
@@ -264,15 +276,7 @@ void on_sync(int b, std::uint64_t t) {
         d.q_ref = d.hold_q;
       }
       g_ode->targets[&d - g_drives] = d.q_ref;
-      canopen::DriveFeedback fb;
-      fb.x6041_statusword = canopen::encode_statusword(d.state);
-      canopen::radians_to_counts(d.q, fb.x6064_position_actual);
-      double permille = std::round(d.tau / kRatedTorque * 1000.0);
-      if (permille > 32767) permille = 32767;
-      if (permille < -32767) permille = -32767;
-      fb.x6077_torque_actual = static_cast<std::int16_t>(permille);
-      send(d.bus, canopen::encode_tpdo1(d.node, fb));
-      ++d.tpdo_sent;
+      send_tpdo1(d);
       continue;
     }
 #endif
@@ -293,15 +297,7 @@ void on_sync(int b, std::uint64_t t) {
       d.dq = step / dt;
     }
     d.tau = kStiffness * (d.q_ref - d.q);
-    canopen::DriveFeedback fb;
-    fb.x6041_statusword = canopen::encode_statusword(d.state);
-    canopen::radians_to_counts(d.q, fb.x6064_position_actual);
-    double permille = std::round(d.tau / kRatedTorque * 1000.0);
-    if (permille > 32767) permille = 32767;
-    if (permille < -32767) permille = -32767;
-    fb.x6077_torque_actual = static_cast<std::int16_t>(permille);
-    send(d.bus, canopen::encode_tpdo1(d.node, fb));
-    ++d.tpdo_sent;
+    send_tpdo1(d);
   }
 }
 
