@@ -101,6 +101,24 @@ template <int K>
   detail::store(data.n[p], load(data.n[p]) + np);
 }
 
+// RNEA backward pass (shared by rnea and gravity_torques): accumulates the body wrenches
+// f_i, n_i towards the root and projects them on the joint axes; the base wrench is the
+// floating base's generalized force.
+const TangentVector& backward_pass(const Model& model, Data& data) {
+  TangentVector& tau = data.tau;
+  for (int i = model.n_bodies - 1; i > 0; --i) {
+    switch (model.elementary_axis[i]) {
+      case 0: backward_step<0>(model, data, i, tau); break;
+      case 1: backward_step<1>(model, data, i, tau); break;
+      case 2: backward_step<2>(model, data, i, tau); break;
+      default: backward_step<3>(model, data, i, tau); break;
+    }
+  }
+  tau.segment<3>(0) = data.f[0];
+  tau.segment<3>(3) = data.n[0];
+  return tau;
+}
+
 }  // namespace
 
 const TangentVector& rnea(const Model& model, Data& data, const ConfigVector& q, const TangentVector& v,
@@ -128,18 +146,7 @@ const TangentVector& rnea_from_placements(const Model& model, Data& data, const 
       default: forward_step<3>(model, data, i, qd, qdd); break;
     }
   }
-  TangentVector& tau = data.tau;
-  for (int i = nb - 1; i > 0; --i) {
-    switch (model.elementary_axis[i]) {
-      case 0: backward_step<0>(model, data, i, tau); break;
-      case 1: backward_step<1>(model, data, i, tau); break;
-      case 2: backward_step<2>(model, data, i, tau); break;
-      default: backward_step<3>(model, data, i, tau); break;
-    }
-  }
-  tau.segment<3>(0) = data.f[0];
-  tau.segment<3>(3) = data.n[0];
-  return tau;
+  return backward_pass(model, data);
 }
 
 const TangentVector& gravity_torques(const Model& model, Data& data, const ConfigVector& q) {
@@ -166,18 +173,7 @@ const TangentVector& gravity_torques_from_placements(const Model& model, Data& d
     data.f[i] = model.mass[i] * data.a[i];
     data.n[i] = model.first_moment[i].cross(data.a[i]);
   }
-  TangentVector& tau = data.tau;
-  for (int i = nb - 1; i > 0; --i) {
-    switch (model.elementary_axis[i]) {
-      case 0: backward_step<0>(model, data, i, tau); break;
-      case 1: backward_step<1>(model, data, i, tau); break;
-      case 2: backward_step<2>(model, data, i, tau); break;
-      default: backward_step<3>(model, data, i, tau); break;
-    }
-  }
-  tau.segment<3>(0) = data.f[0];
-  tau.segment<3>(3) = data.n[0];
-  return tau;
+  return backward_pass(model, data);
 }
 
 }  // namespace walkreach::model
