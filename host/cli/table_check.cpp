@@ -14,7 +14,7 @@ WALKREACH_COMMAND(table_check, "table check", "FILE  validate a table and print 
   options.only({});
   if (options.positional().size() != 1) throw cli::UsageError{"expected exactly one FILE"};
   const std::string path = options.positional()[0];
-  const std::vector<std::uint8_t> image = host::read_file(path);
+  const std::vector<std::uint8_t> image = host::read_table_file(path);
   tables::TableView view;
   const tables::TableStatus status = view.parse(image.data(), image.size());
   if (status != tables::TableStatus::ok) {

@@ -18,6 +18,16 @@ std::vector<std::uint8_t> read_file(const std::string& path) {
   return bytes;
 }
 
+std::vector<std::uint8_t> read_table_file(const std::string& path) {
+  std::vector<std::uint8_t> bytes = read_file(path);
+  tables::TableView view;
+  if (view.parse(bytes.data(), bytes.size()) == tables::TableStatus::ok && bytes.size() > view.header().total_size)
+    throw TableFileError(path + ": " + std::to_string(bytes.size() - view.header().total_size) +
+                         " bytes follow the table's declared end (" + std::to_string(view.header().total_size) +
+                         " bytes): a table file must hold the table alone");
+  return bytes;
+}
+
 void write_file_atomic(const std::string& path, const std::vector<std::uint8_t>& bytes) {
   const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);

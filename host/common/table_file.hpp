@@ -17,6 +17,11 @@ struct TableFileError : std::runtime_error {
 };
 
 std::vector<std::uint8_t> read_file(const std::string& path);
+// Reads a table file: the whole file must be exactly one table. A slot may carry padding
+// after the table's declared end; a file given to a tool may not, so bytes after the
+// declared total size are refused (TableFileError naming how many). Other defects are
+// left to the parser of the caller (TableView::parse), which names them.
+std::vector<std::uint8_t> read_table_file(const std::string& path);
 // Writes via PATH.tmp + fsync + rename + fsync of the directory.
 void write_file_atomic(const std::string& path, const std::vector<std::uint8_t>& bytes);
 

@@ -146,7 +146,7 @@ WALKREACH_COMMAND(plan, "plan",
   cli::Options o(args);
   o.only({"table", "distance", "depth", "jump-at", "jump-to", "model", "out"});
   const std::string path = o.get("table");
-  const auto image = host::read_file(path);
+  const auto image = host::read_table_file(path);
   std::uint64_t hash = 0;
   if (o.has("model")) {
     hash = model_hash_of(o.get("model"));

@@ -34,6 +34,6 @@ ModelInfo read_model_table(const std::vector<std::uint8_t>& image, const std::st
   return info;
 }
 
-ModelInfo read_model_table_file(const std::string& path) { return read_model_table(host::read_file(path), path); }
+ModelInfo read_model_table_file(const std::string& path) { return read_model_table(host::read_table_file(path), path); }
 
 }  // namespace walkreach::primitives

@@ -37,6 +37,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::memcpy(image + n - kCrcBytes, &crc, 4);
   }
   if (view.parse(image, n) == TableStatus::ok) {
+    // Accepted: the CRC-32 trailer at the declared end matches the bytes before it.
+    const std::uint32_t total = view.header().total_size;
+    if (total < kCrcBytes || total > n) std::abort();
+    std::uint32_t trailer;
+    std::memcpy(&trailer, image + total - kCrcBytes, 4);
+    if (walkreach::crc32(image, total - kCrcBytes) != trailer) std::abort();
     for (int i = 0; i < view.section_count(); ++i) {
       const TableSection& s = view.section(i);
       const std::size_t bytes = element_bytes(s.type) * s.count;

@@ -39,6 +39,10 @@ expect_error truncated "truncated" "$walkreach" table check "$dir/truncated.mode
 cp "$dir/hrp2.model" "$dir/corrupt.model"
 printf '\x55' | dd of="$dir/corrupt.model" bs=1 seek=7000 conv=notrunc status=none
 expect_error corrupted "crc_mismatch" "$walkreach" table check "$dir/corrupt.model"
+# A file is one table: 64 zero bytes after the declared end are refused, with their count.
+cp "$dir/hrp2.model" "$dir/padded.model"
+head -c 64 /dev/zero >>"$dir/padded.model"
+expect_error padded "64 bytes follow the table's declared end" "$walkreach" table check "$dir/padded.model"
 
 [ $fails -eq 0 ] && echo "model_cli_test: all checks passed"
 exit $((fails > 0))

@@ -1,5 +1,6 @@
 // Walking pattern generator (firmware/wpg/wpg.hpp): walking scenarios checked with
-// independent code: the ZMP recomputed from the output CoM by the cart-table formula and
+// independent code: the ZMP recomputed from the output CoM positions and velocities of
+// consecutive ticks (the cart-table model's constant jerk over a tick eliminated) and
 // tested against the support polygon built here from the output foot poses (foot
 // rectangle in single support, convex hull of both soles in double support); steady-state
 // mean velocity in the trunk frame; landing points inside the reachable region; swing
@@ -146,20 +147,35 @@ ScenarioRun simulate(const WpgModel& model, const Scenario& sc) {
     if (s.status != WpgStatus::ok) ++run.failures;
     if (sc.check_kkt && s.out.qp_status == qp::QpStatus::ok) add_kkt(run, data);
     const WpgOutput& o = s.out;
-    // Cart-table ZMP from the output CoM (independent of the WPG's own zmp field).
-    const P2 zmp{o.com_pos[0] - hg * o.com_acc[0], o.com_pos[1] - hg * o.com_acc[1]};
-    run.max_zmp_formula_error =
-        std::max(run.max_zmp_formula_error, std::hypot(zmp.x - o.zmp[0], zmp.y - o.zmp[1]));
-    std::vector<P2> support;
-    if (o.phase == SupportPhase::left_support) sole_corners(o.left, c, support);
-    if (o.phase == SupportPhase::right_support) sole_corners(o.right, c, support);
     if (o.phase == SupportPhase::double_support) {
-      sole_corners(o.left, c, support);
-      sole_corners(o.right, c, support);
       EXPECT_NEAR(o.left.z, 0.0, 1e-12);
       EXPECT_NEAR(o.right.z, 0.0, 1e-12);
     }
-    run.min_zmp_margin = std::min(run.min_zmp_margin, hull_margin(support, zmp));
+    // Cart-table ZMP of the previous tick, recomputed from the CoM positions and velocities
+    // of two consecutive ticks, not from the WPG's com_acc or zmp fields. Over one tick the
+    // cart-table model holds the jerk j constant, so with dp = p(k) - p(k-1), dv likewise:
+    //   dp = v h + a h^2 / 2 + j h^3 / 6,   dv = a h + j h^2 / 2
+    // and eliminating j:  a(k-1) = (6 (dp - v h) - 2 dv h) / h^2  (exact for the model).
+    if (k >= 1) {
+      const WpgOutput& m = run.samples[k - 1].out;   // the tick whose ZMP is checked
+      double zmp_fd[2];
+      for (int axis = 0; axis < 2; ++axis) {
+        const double dp = o.com_pos[axis] - m.com_pos[axis], dv = o.com_vel[axis] - m.com_vel[axis];
+        const double acc = (6.0 * (dp - m.com_vel[axis] * kDt) - 2.0 * dv * kDt) / (kDt * kDt);
+        zmp_fd[axis] = m.com_pos[axis] - hg * acc;
+      }
+      const P2 zmp{zmp_fd[0], zmp_fd[1]};
+      run.max_zmp_formula_error =
+          std::max(run.max_zmp_formula_error, std::hypot(zmp.x - m.zmp[0], zmp.y - m.zmp[1]));
+      std::vector<P2> support;
+      if (m.phase == SupportPhase::left_support) sole_corners(m.left, c, support);
+      if (m.phase == SupportPhase::right_support) sole_corners(m.right, c, support);
+      if (m.phase == SupportPhase::double_support) {
+        sole_corners(m.left, c, support);
+        sole_corners(m.right, c, support);
+      }
+      run.min_zmp_margin = std::min(run.min_zmp_margin, hull_margin(support, zmp));
+    }
     // Swing feet: speed at lift-off (first single-support tick) and at touch-down.
     const FootPose& sw = o.phase == SupportPhase::left_support ? o.right : o.left;
     const FootPose& sw_prev = o.phase == SupportPhase::left_support ? prev.right : prev.left;
@@ -232,16 +248,19 @@ const WpgModel& default_model() {
 
 void expect_safe(const ScenarioRun& run, const char* what) {
   EXPECT_EQ(run.failures, 0) << what;
-  EXPECT_GE(run.min_zmp_margin, 0.0) << what;
-  EXPECT_LE(run.max_zmp_formula_error, 1e-12) << what;
+  // The recomputed ZMP is exact for the cart-table model up to rounding: positions of
+  // about 1 m over h^2 = 2.5e-5 s^2 leave about 1e-10 m.
+  EXPECT_GE(run.min_zmp_margin, -1e-9) << what;
+  EXPECT_LE(run.max_zmp_formula_error, 1e-9) << what;
   EXPECT_LE(run.worst_reach_violation, 1e-6) << what;
   // Mean speed over the last / first tick of a swing that ends / starts at rest (the
   // swing polynomial's end velocity is zero; peak swing speeds are about 1-2 m/s).
   EXPECT_LE(run.max_touchdown_speed, 0.1) << what;
   EXPECT_LE(run.max_liftoff_speed, 0.02) << what;
   EXPECT_LE(run.max_interfoot_yaw, default_model().config.max_interfoot_yaw + 1e-9) << what;
-  std::printf("%-28s landings %3d  min ZMP margin %.1f mm  touch-down %.4f m/s  lift-off %.4f m/s\n", what,
-              run.landings, 1e3 * run.min_zmp_margin, run.max_touchdown_speed, run.max_liftoff_speed);
+  std::printf("%-28s landings %3d  min ZMP margin %.2f mm  ZMP vs recomputed %.2g mm  touch-down %.4f m/s  "
+              "lift-off %.4f m/s\n", what, run.landings, 1e3 * run.min_zmp_margin, 1e3 * run.max_zmp_formula_error,
+              run.max_touchdown_speed, run.max_liftoff_speed);
 }
 
 double g_vx = 0.0, g_vy = 0.0, g_omega = 0.0;
