@@ -43,7 +43,7 @@ WALKREACH_COMMAND(can_flash, "flash",
   o.only({"bus", "key", "cut-after", "flip-byte", "timeout", "verdict-timeout", "no-progress"});
   if (o.positional().size() != 1) throw cli::UsageError{"give exactly one table FILE"};
   const std::string path = o.positional()[0];
-  std::vector<std::uint8_t> table = host::read_file(path);
+  std::vector<std::uint8_t> table = host::read_table_file(path);
   tables::TableView view;
   const tables::TableStatus ts = view.parse(table.data(), table.size());
   if (ts != tables::TableStatus::ok)
