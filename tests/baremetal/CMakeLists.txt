@@ -19,9 +19,9 @@ target_link_libraries(baremetal_negative_alloc PRIVATE walkreach_firmware_flags)
 target_link_options(baremetal_negative_alloc PRIVATE -T${link_script})
 
 add_test(NAME baremetal_core_links_without_heap
-  COMMAND arm-none-eabi-nm --undefined-only $<TARGET_FILE:firmware_core_baremetal>)
-set_tests_properties(baremetal_core_links_without_heap PROPERTIES LABELS unit
-  FAIL_REGULAR_EXPRESSION "sbrk|malloc")
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_core_image.sh ${CMAKE_BINARY_DIR}
+          $<TARGET_FILE:firmware_core_baremetal> arm-none-eabi-nm)
+set_tests_properties(baremetal_core_links_without_heap PROPERTIES LABELS unit)
 add_test(NAME baremetal_link_rejects_heap_use
   COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target baremetal_negative_alloc)
 set_tests_properties(baremetal_link_rejects_heap_use PROPERTIES LABELS unit
