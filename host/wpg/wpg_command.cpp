@@ -13,7 +13,7 @@
 #include <sys/stat.h>
 #include <vector>
 
-#include "firmware/wpg/preview_control.hpp"
+#include "firmware/filter/preview_control.hpp"
 #include "firmware/wpg/wpg.hpp"
 #include "firmware/wpg/wpg_table.hpp"
 #include "host/cli/command.hpp"
@@ -35,13 +35,13 @@ void make_dir(const std::string& dir) {
 }
 
 bool describe_preview_gains(const tables::TableView& view, std::string& error) {
-  auto gains = std::make_unique<wpg::PreviewGains>();
+  auto gains = std::make_unique<filter::PreviewGains>();
   tables::TableStatus ts;
-  if (wpg::load_preview_table(view, *gains, ts) != wpg::PreviewStatus::ok) {
+  if (filter::load_preview_table(view, *gains, ts) != filter::PreviewStatus::ok) {
     error = std::string("preview gains refused: ") + tables::name(ts);
     return false;
   }
-  const wpg::PreviewConfig& c = gains->config;
+  const filter::PreviewConfig& c = gains->config;
   std::printf("  preview gains: dt %.4f s, z_c %.4f m, g %.4f m/s^2, Q_e %g, R %g, N_L %d (%.2f s)\n", c.dt,
               c.com_height, c.gravity, c.qe, c.r, c.preview_samples, c.preview_samples * c.dt);
   std::printf("  G_i %.6g  G_x %.6g %.6g %.6g  G_p(1) %.6g  G_p(N_L) %.6g\n", gains->gi, gains->gx[0], gains->gx[1],
@@ -171,18 +171,18 @@ WALKREACH_COMMAND(wpg_gains, "wpg gains",
                   "write Kajita preview-control gains (table kind preview_gains)") {
   cli::Options o(args);
   o.only({"out", "com-height", "dt", "r", "preview-samples", "model-hash"});
-  wpg::PreviewConfig c;
+  filter::PreviewConfig c;
   c.com_height = o.number("com-height", c.com_height);
   c.dt = o.number("dt", c.dt);
   c.r = o.number("r", c.r);
   c.preview_samples = static_cast<int>(o.number("preview-samples", c.preview_samples));
   const std::uint64_t model_hash = std::strtoull(o.get("model-hash", "0").c_str(), nullptr, 16);
-  auto gains = std::make_unique<wpg::PreviewGains>();
-  const wpg::PreviewStatus st = wpg::compute_preview_gains(c, *gains);
-  if (st != wpg::PreviewStatus::ok) throw cli::UsageError{std::string("preview gains: ") + wpg::name(st)};
+  auto gains = std::make_unique<filter::PreviewGains>();
+  const filter::PreviewStatus st = filter::compute_preview_gains(c, *gains);
+  if (st != filter::PreviewStatus::ok) throw cli::UsageError{std::string("preview gains: ") + filter::name(st)};
   std::vector<std::uint8_t> buffer(64 * 1024);
   std::size_t size = 0;
-  const tables::TableStatus ts = wpg::write_preview_table(*gains, model_hash, buffer.data(), buffer.size(), size);
+  const tables::TableStatus ts = filter::write_preview_table(*gains, model_hash, buffer.data(), buffer.size(), size);
   if (ts != tables::TableStatus::ok) throw cli::UsageError{std::string("table: ") + tables::name(ts)};
   buffer.resize(size);
   host::write_file_atomic(o.get("out"), buffer);

@@ -1,9 +1,7 @@
 # Walking pattern generator: scenarios checked by independent geometry and KKT code.
 walkreach_test(wpg_test unit SOURCES wpg_test.cpp LIBS wr_wpg)
-walkreach_test(preview_control_test unit SOURCES preview_control_test.cpp LIBS wr_wpg)
 # Fast under debug-asan: -O1 keeps asserts and sanitizers.
 target_compile_options(wpg_test PRIVATE $<$<CONFIG:Debug>:-O1>)
-target_compile_options(preview_control_test PRIVATE $<$<CONFIG:Debug>:-O1>)
 
 # Benchmarks: QpSolve/walkreach (warm), QpSolveCold/walkreach, WpgTick/walkreach.
 walkreach_benchmark(bench_wpg SOURCES bench_wpg.cpp LIBS wr_wpg)

@@ -1,11 +1,11 @@
 // Zero heap allocations in the WPG path (DESIGN.md "Fixed allocation, enforced"): model
-// and preview-gain computation, init, and 4000 ticks of walking with start, velocity
-// changes, a stop, a restart and a forced QP fallback, inside the counted window.
+// computation, init, and 4000 ticks of walking with start, velocity
+// changes, a stop, a restart and a forced QP fallback, inside the counted window. (Preview
+// control moved to firmware/filter/: tests/filter/filter_alloc_test.cpp counts it.)
 #include <gtest/gtest.h>
 
 #include <cstdio>
 
-#include "firmware/wpg/preview_control.hpp"
 #include "firmware/wpg/wpg.hpp"
 #include "tests/unit/alloc_heap_counter.hpp"
 
@@ -15,14 +15,10 @@ namespace {
 TEST(WpgAllocation, zero_allocations_over_4000_wpg_ticks) {
   static WpgModel model;
   static WpgData data;
-  static PreviewGains gains;
-  static PreviewAxis axis;
-  static double future[kMaxPreviewSamples] = {};
   WpgOutput out;
   int ok_ticks = 0;
   testing::HeapCounter::begin();
   const bool model_ok = init_model(WpgConfig{}, model) == Status::ok;
-  const bool gains_ok = compute_preview_gains(PreviewConfig{}, gains) == PreviewStatus::ok;
   const bool init_ok = init(model, data) == Status::ok;
   request_start(data);
   for (int k = 0; k < 4000; ++k) {
@@ -31,12 +27,11 @@ TEST(WpgAllocation, zero_allocations_over_4000_wpg_ticks) {
     if (k == 3200) request_start(data);
     if (k == 3800) data.cy(1) += 3.0;  // forced fallback
     if (tick(model, data, in, out) == WpgStatus::ok) ++ok_ticks;
-    preview_step(gains, axis, out.zmp[0], future);
   }
   const std::uint64_t allocations = testing::HeapCounter::end();
   std::printf("heap allocations over 4000 WPG ticks: %llu (%d ok ticks)\n",
               static_cast<unsigned long long>(allocations), ok_ticks);
-  EXPECT_TRUE(model_ok && gains_ok && init_ok);
+  EXPECT_TRUE(model_ok && init_ok);
   EXPECT_GE(ok_ticks, 3790);
   EXPECT_EQ(allocations, 0u);
 }

@@ -23,7 +23,7 @@
 #include "firmware/common/capacity.hpp"
 #include "firmware/tables/table.hpp"
 
-namespace walkreach::wpg {
+namespace walkreach::filter {
 
 inline constexpr int kMaxPreviewSamples = capacity::kPreviewControlSamples;  // N_L capacity
 
@@ -95,4 +95,4 @@ tables::TableStatus write_preview_table(const PreviewGains& gains, std::uint64_t
 // gains are left invalid and `table_status` says why.
 PreviewStatus load_preview_table(const tables::TableView& view, PreviewGains& gains, tables::TableStatus& table_status);
 
-}  // namespace walkreach::wpg
+}  // namespace walkreach::filter

@@ -1,9 +1,9 @@
-// Kajita preview control (firmware/wpg/preview_control.hpp): the gains satisfy the
+// Kajita preview control (firmware/filter/preview_control.hpp): the gains satisfy the
 // discrete Riccati equation (residual evaluated here), and the servo tracks a ZMP step
 // like the analytic cart-table solution: for a ZMP step of height D at t0 with perfect
 // tracking, the bounded solution of x'' = w^2 (x - p), w = sqrt(g / z_c), is
 //   x(t) = D/2 e^{w (t - t0)}  (t < t0),   x(t) = D (1 - 1/2 e^{-w (t - t0)})  (t >= t0).
-#include "firmware/wpg/preview_control.hpp"
+#include "firmware/filter/preview_control.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 #include <memory>
 #include <vector>
 
-namespace walkreach::wpg {
+namespace walkreach::filter {
 namespace {
 
 const PreviewGains& default_gains() {
@@ -151,4 +151,4 @@ TEST(PreviewControl, invalid_configurations_are_refused) {
 }
 
 }  // namespace
-}  // namespace walkreach::wpg
+}  // namespace walkreach::filter

@@ -1,9 +1,9 @@
 // Kajita preview control: see preview_control.hpp.
-#include "firmware/wpg/preview_control.hpp"
+#include "firmware/filter/preview_control.hpp"
 
 #include <cmath>
 
-namespace walkreach::wpg {
+namespace walkreach::filter {
 namespace {
 
 using Mat4 = Eigen::Matrix<double, 4, 4>;
@@ -174,4 +174,4 @@ PreviewStatus load_preview_table(const tables::TableView& view, PreviewGains& g,
   return PreviewStatus::ok;
 }
 
-}  // namespace walkreach::wpg
+}  // namespace walkreach::filter
