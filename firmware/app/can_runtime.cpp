@@ -51,36 +51,6 @@ char g_bus_list[256];
 std::uint8_t g_slot_a[capacity::kMaxFlashImageBytes];
 std::uint8_t g_slot_b[capacity::kMaxFlashImageBytes];
 
-int hex_value(char c) {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  return -1;
-}
-
-// The key as 64 hex digits, or a file whose first 64 hex digits are the key.
-bool load_public_key(const char* arg, std::uint8_t key[32]) {
-  char text[160] = {};
-  std::size_t n = std::strlen(arg);
-  if (n == 64) {
-    std::memcpy(text, arg, 64);
-  } else {
-    FILE* f = std::fopen(arg, "r");
-    if (f == nullptr) return false;
-    n = std::fread(text, 1, sizeof text - 1, f);
-    std::fclose(f);
-  }
-  int digits = 0;
-  for (std::size_t i = 0; i < n && digits < 64; ++i) {
-    const int v = hex_value(text[i]);
-    if (v < 0) continue;
-    if (digits % 2 == 0) key[digits / 2] = static_cast<std::uint8_t>(v << 4);
-    else key[digits / 2] = static_cast<std::uint8_t>(key[digits / 2] | v);
-    ++digits;
-  }
-  return digits == 64;
-}
-
 int split(char* list, const char** names, int max) {
   int n = 0;
   for (char* tok = std::strtok(list, ","); tok != nullptr && n < max; tok = std::strtok(nullptr, ",")) names[n++] = tok;
@@ -151,18 +121,24 @@ int run_can(const CanRuntimeOptions& options) {
   std::uint8_t key[32] = {};
   const bool flashing = options.state_dir != nullptr;
   if (flashing) {
-    if (options.public_key == nullptr || !load_public_key(options.public_key, key)) {
+    if (options.public_key == nullptr) {
       std::fprintf(stderr, "walkreach-controller: --state-dir needs --public-key (64 hex digits or a file)\n");
       return 2;
     }
+    if (!load_public_key_or_report(options.public_key, key)) return 2;  // small order, non-canonical, ...
     if (!files.open(options.state_dir)) {
       std::fprintf(stderr, "walkreach-controller: %s: %s\n", options.state_dir, files.error());
       return 1;
     }
   }
   const canopen::SlotBuffers buffers{{g_slot_a, g_slot_b}, capacity::kMaxFlashImageBytes};
-  slots.init(buffers, key, options.model_hash, flashing ? &files : nullptr);
   if (flashing) {
+    // The slot pair holds the primitive table (docs/can.md "Flashing a table").
+    if (slots.init(buffers, tables::TableKind::primitives, key, options.model_hash, &files) !=
+        canopen::FlashStatus::idle) {
+      std::fprintf(stderr, "walkreach-controller: public key refused: %s\n", canopen::name(slots.key_status()));
+      return 2;
+    }
     slots.restore(files.load(buffers));
     if (slots.active_slot() >= 0)
       std::printf("active table: slot %c, generation %u, crc32 %08x, %u bytes\n", slots.active_slot() == 0 ? 'A' : 'B',

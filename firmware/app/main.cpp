@@ -14,6 +14,7 @@
 #include <ctime>
 
 #include "firmware/app/can_runtime.hpp"
+#include "firmware/app/slot_files.hpp"
 #include "firmware/common/latency_histogram.hpp"
 #include "firmware/control/controller.hpp"
 #include "firmware/control/hrp2_postures.hpp"
@@ -86,6 +87,12 @@ int main(int argc, char** argv) {
     } else {
       return usage();
     }
+  }
+  if (can.public_key != nullptr) {
+    // Checked before any backend starts, whichever it is: a small-order, non-canonical or
+    // off-curve key is refused with the reason (docs/can.md "Signature").
+    std::uint8_t key[32];
+    if (!app::load_public_key_or_report(can.public_key, key)) return 2;
   }
   if (std::strcmp(options.hal, "socketcan") == 0) {
     can.seconds = seconds_given ? options.seconds : 0.0;  // socketcan: runs until SIGTERM by default

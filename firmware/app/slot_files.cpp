@@ -40,7 +40,83 @@ bool read_all(const char* path, std::uint8_t* out, std::size_t size) {
   return done == size;
 }
 
+int hex_value(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+
+// Exactly 64 hex digits in text[0, n), whitespace allowed before and after.
+bool parse_key_hex(const char* text, std::size_t n, std::uint8_t key[32]) {
+  std::size_t i = 0;
+  while (i < n && is_space(text[i])) ++i;
+  int digits = 0;
+  for (; i < n && hex_value(text[i]) >= 0; ++i, ++digits) {
+    if (digits == 64) return false;
+    const int v = hex_value(text[i]);
+    if (digits % 2 == 0) key[digits / 2] = static_cast<std::uint8_t>(v << 4);
+    else key[digits / 2] = static_cast<std::uint8_t>(key[digits / 2] | v);
+  }
+  while (i < n && is_space(text[i])) ++i;
+  return digits == 64 && i == n;
+}
+
 }  // namespace
+
+const char* name(PublicKeyStatus s) {
+  switch (s) {
+    case PublicKeyStatus::ok: return "ok";
+    case PublicKeyStatus::unreadable: return "unreadable";
+    case PublicKeyStatus::not_64_hex_digits: return "not_64_hex_digits";
+    case PublicKeyStatus::non_canonical: return "non_canonical";
+    case PublicKeyStatus::not_on_curve: return "not_on_curve";
+    case PublicKeyStatus::small_order: return "small_order";
+  }
+  return "unknown";
+}
+
+const char* describe(PublicKeyStatus s) {
+  switch (s) {
+    case PublicKeyStatus::ok: return "a usable Ed25519 public key";
+    case PublicKeyStatus::unreadable: return "neither 64 hex digits nor a readable file";
+    case PublicKeyStatus::not_64_hex_digits: return "the file does not hold exactly 64 hex digits";
+    case PublicKeyStatus::non_canonical: return canopen::describe(canopen::PointStatus::non_canonical);
+    case PublicKeyStatus::not_on_curve: return canopen::describe(canopen::PointStatus::not_on_curve);
+    case PublicKeyStatus::small_order: return canopen::describe(canopen::PointStatus::small_order);
+  }
+  return "unknown";
+}
+
+PublicKeyStatus load_public_key(const char* arg, std::uint8_t key[32]) {
+  char text[160] = {};
+  std::size_t n = std::strlen(arg);
+  if (n == 64 && parse_key_hex(arg, n, key)) {
+    // the key itself
+  } else {
+    FILE* f = std::fopen(arg, "r");
+    if (f == nullptr) return PublicKeyStatus::unreadable;
+    n = std::fread(text, 1, sizeof text, f);
+    std::fclose(f);
+    if (n == sizeof text || !parse_key_hex(text, n, key)) return PublicKeyStatus::not_64_hex_digits;
+  }
+  switch (canopen::check_public_key(key)) {
+    case canopen::PointStatus::ok: return PublicKeyStatus::ok;
+    case canopen::PointStatus::non_canonical: return PublicKeyStatus::non_canonical;
+    case canopen::PointStatus::not_on_curve: return PublicKeyStatus::not_on_curve;
+    case canopen::PointStatus::small_order: return PublicKeyStatus::small_order;
+  }
+  return PublicKeyStatus::not_on_curve;
+}
+
+bool load_public_key_or_report(const char* arg, std::uint8_t key[32]) {
+  const PublicKeyStatus s = load_public_key(arg, key);
+  if (s == PublicKeyStatus::ok) return true;
+  std::fprintf(stderr, "walkreach-controller: --public-key %s: refused: %s: %s\n", arg, name(s), describe(s));
+  return false;
+}
 
 bool SlotFiles::open(const char* dir) {
   std::snprintf(dir_, sizeof dir_, "%s", dir);

@@ -4,6 +4,9 @@
 // leaves the old file or the new one, never a mix. The slot file is written before the
 // state that names it. Commits run on a worker thread so a slow disk never holds the 5 ms
 // tick; the tick polls the result.
+//
+// Also the controller's public key (--public-key), which every slot image is verified
+// against: loaded and checked here, at start-up (docs/can.md "Signature").
 #pragma once
 
 #include <pthread.h>
@@ -16,6 +19,25 @@
 #include "firmware/canopen/table_slots.hpp"
 
 namespace walkreach::app {
+
+// Why a --public-key argument is refused. Names are stable.
+enum class PublicKeyStatus : std::uint8_t {
+  ok = 0,
+  unreadable = 1,         // not 64 hex digits and not a readable file
+  not_64_hex_digits = 2,  // the text is not exactly 64 hex digits (whitespace around allowed)
+  non_canonical = 3,      // canopen::PointStatus::non_canonical (y >= p, or x = 0 with the sign bit)
+  not_on_curve = 4,       // canopen::PointStatus::not_on_curve
+  small_order = 5,        // canopen::PointStatus::small_order: forgeable without a secret key
+};
+const char* name(PublicKeyStatus s);
+const char* describe(PublicKeyStatus s);  // one human sentence
+
+// The Ed25519 public key from `arg`: 64 hex digits, or a file holding them (as written by
+// `walkreach keygen`, PREFIX.pub). ok only for a key canopen::check_public_key accepts.
+PublicKeyStatus load_public_key(const char* arg, std::uint8_t key[32]);
+// The same, printing why a key is refused on stderr ("walkreach-controller: --public-key
+// ...: refused: NAME: SENTENCE"). true when the key is usable.
+bool load_public_key_or_report(const char* arg, std::uint8_t key[32]);
 
 class SlotFiles final : public canopen::SlotStore {
  public:

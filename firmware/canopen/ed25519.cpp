@@ -145,15 +145,15 @@ void point_add(Point& r, const Point& p, const Point& q, const std::int64_t* d2)
   fe_mul(r.z, f, g);
 }
 
-// Decodes y with the sign of x in bit 255 (RFC 8032 5.1.3). False when not on the curve
-// or not canonical.
-bool point_decode(Point& p, const std::uint8_t in[32], const std::int64_t* d, const std::int64_t* sqrt_m1) {
+// Decodes y with the sign of x in bit 255 (RFC 8032 5.1.3): non_canonical for y >= p or
+// for x = 0 with the sign bit set, not_on_curve when (y^2 - 1) / (d y^2 + 1) has no root.
+PointStatus point_decode(Point& p, const std::uint8_t in[32], const std::int64_t* d, const std::int64_t* sqrt_m1) {
   Fe y, u, v, v3, x, check, one;
   fe_unpack(y, in);
   std::uint8_t canonical[32];
   fe_pack(canonical, y);
   canonical[31] |= in[31] & 0x80;
-  if (std::memcmp(canonical, in, 32) != 0) return false;  // y >= p
+  if (std::memcmp(canonical, in, 32) != 0) return PointStatus::non_canonical;  // y >= p
   fe_set(one, 1);
   fe_square(u, y);
   fe_mul(v, u, d);
@@ -174,19 +174,50 @@ bool point_decode(Point& p, const std::uint8_t in[32], const std::int64_t* d, co
     Fe minus_u;
     fe_set(minus_u, 0);
     fe_sub(minus_u, minus_u, u);
-    if (!fe_equal(check, minus_u)) return false;
+    if (!fe_equal(check, minus_u)) return PointStatus::not_on_curve;
     fe_mul(x, x, sqrt_m1);
   }
   const int sign = in[31] >> 7;
   Fe zero;
   fe_set(zero, 0);
-  if (fe_equal(x, zero) && sign) return false;
+  if (fe_equal(x, zero) && sign) return PointStatus::non_canonical;
   if (fe_parity(x) != sign) fe_sub(x, zero, x);
   fe_copy(p.x, x);
   fe_copy(p.y, y);
   fe_set(p.z, 1);
   fe_mul(p.t, x, y);
-  return true;
+  return PointStatus::ok;
+}
+
+// [8]P is the identity exactly for the 8 points of the torsion subgroup (the curve's group
+// is of order 8 L, L prime: every other point keeps a component of order L).
+bool has_small_order(const Point& p, const std::int64_t* d2) {
+  Point q = p;
+  for (int i = 0; i < 3; ++i) point_add(q, q, q, d2);
+  Fe zero;
+  fe_set(zero, 0);
+  return fe_equal(q.x, zero) && fe_equal(q.y, q.z);
+}
+
+// Decoding plus the small-order check.
+PointStatus point_check(Point& p, const std::uint8_t in[32], const std::int64_t* d, const std::int64_t* d2,
+                        const std::int64_t* sqrt_m1) {
+  const PointStatus s = point_decode(p, in, d, sqrt_m1);
+  if (s != PointStatus::ok) return s;
+  return has_small_order(p, d2) ? PointStatus::small_order : PointStatus::ok;
+}
+
+// d = -121665 / 121666, 2d, sqrt(-1) = 2^((p - 1) / 4).
+void curve_constants(std::int64_t* d, std::int64_t* d2, std::int64_t* sqrt_m1) {
+  Fe num, den, two;
+  fe_set(num, 0);
+  num[0] = -121665;
+  fe_set(den, 121666);
+  fe_invert(den, den);
+  fe_mul(d, num, den);
+  fe_add(d2, d, d);
+  fe_set(two, 2);
+  fe_pow(sqrt_m1, two, kPminus1over4);
 }
 
 void point_encode(std::uint8_t out[32], const Point& p) {
@@ -238,16 +269,62 @@ void reduce_mod_order(std::uint8_t r[32], const std::uint8_t x[64]) {
   for (int i = 0; i < 32; ++i) r[i] = static_cast<std::uint8_t>(acc[i / 4] >> (8 * (i % 4)));
 }
 
+// The refusal for a point status, `first` the non_canonical value of the key's or R's
+// three (non_canonical, not_on_curve, small_order follow each other).
+static_assert(static_cast<int>(PointStatus::non_canonical) == 1 && static_cast<int>(PointStatus::small_order) == 3 &&
+                  static_cast<int>(VerifyStatus::key_small_order) == static_cast<int>(VerifyStatus::key_non_canonical) + 2 &&
+                  static_cast<int>(VerifyStatus::r_small_order) == static_cast<int>(VerifyStatus::r_non_canonical) + 2,
+              "refusal() maps PointStatus onto VerifyStatus by offset");
+VerifyStatus refusal(PointStatus s, VerifyStatus first) {
+  return static_cast<VerifyStatus>(static_cast<int>(first) + static_cast<int>(s) - 1);
+}
+
 constexpr std::size_t kHashChunk = 16 * 1024;  // bytes hashed per step()
 constexpr int kBitsPerStep = 32;
 
 }  // namespace
+
+const char* name(PointStatus s) {
+  switch (s) {
+    case PointStatus::ok: return "ok";
+    case PointStatus::non_canonical: return "non_canonical";
+    case PointStatus::not_on_curve: return "not_on_curve";
+    case PointStatus::small_order: return "small_order";
+  }
+  return "unknown";
+}
+
+const char* describe(PointStatus s) {
+  switch (s) {
+    case PointStatus::ok: return "a canonical encoding of a curve point of large order";
+    case PointStatus::non_canonical:
+      return "non-canonical encoding (y >= p, or x = 0 with the sign bit set)";
+    case PointStatus::not_on_curve: return "not a point on the curve";
+    case PointStatus::small_order:
+      return "a point of small order (order 1, 2, 4 or 8): signatures under it can be forged without a secret key";
+  }
+  return "unknown";
+}
+
+PointStatus check_public_key(const std::uint8_t key[32]) {
+  Fe d, d2, sqrt_m1;
+  curve_constants(d, d2, sqrt_m1);
+  Point p;
+  return point_check(p, key, d, d2, sqrt_m1);
+}
 
 const char* name(VerifyStatus s) {
   switch (s) {
     case VerifyStatus::pending: return "pending";
     case VerifyStatus::valid: return "valid";
     case VerifyStatus::invalid: return "invalid";
+    case VerifyStatus::s_out_of_range: return "s_out_of_range";
+    case VerifyStatus::key_non_canonical: return "key_non_canonical";
+    case VerifyStatus::key_not_on_curve: return "key_not_on_curve";
+    case VerifyStatus::key_small_order: return "key_small_order";
+    case VerifyStatus::r_non_canonical: return "r_non_canonical";
+    case VerifyStatus::r_not_on_curve: return "r_not_on_curve";
+    case VerifyStatus::r_small_order: return "r_small_order";
   }
   return "unknown";
 }
@@ -267,19 +344,10 @@ void Ed25519Verifier::begin(const std::uint8_t public_key[32], const std::uint8_
 VerifyStatus Ed25519Verifier::step() {
   switch (phase_) {
     case Phase::constants: {
-      // d = -121665 / 121666, 2d, sqrt(-1) = 2^((p - 1) / 4).
-      Fe num, den, two;
-      fe_set(num, 0);
-      num[0] = -121665;
-      fe_set(den, 121666);
-      fe_invert(den, den);
-      fe_mul(d_, num, den);
-      fe_add(d2_, d_, d_);
-      fe_set(two, 2);
-      fe_pow(sqrt_m1_, two, kPminus1over4);
+      curve_constants(d_, d2_, sqrt_m1_);
       if (!less_than(signature_ + 32, kOrder)) {  // S >= L: malleable, refused
         phase_ = Phase::done;
-        return status_ = VerifyStatus::invalid;
+        return status_ = VerifyStatus::s_out_of_range;
       }
       phase_ = Phase::base_point;
       return status_;
@@ -293,7 +361,7 @@ VerifyStatus Ed25519Verifier::step() {
       fe_mul(y, four, five);
       std::uint8_t encoded[32];
       fe_pack(encoded, y);
-      if (!point_decode(base_, encoded, d_, sqrt_m1_)) {
+      if (point_decode(base_, encoded, d_, sqrt_m1_) != PointStatus::ok) {
         phase_ = Phase::done;
         return status_ = VerifyStatus::invalid;
       }
@@ -301,11 +369,18 @@ VerifyStatus Ed25519Verifier::step() {
       return status_;
     }
     case Phase::decode_key: {
+      // The key first, then R; each refused for its encoding, the curve or a small order.
       Point key;
       Point r;
-      if (!point_decode(key, key_, d_, sqrt_m1_) || !point_decode(r, signature_, d_, sqrt_m1_)) {
+      const PointStatus key_status = point_check(key, key_, d_, d2_, sqrt_m1_);
+      if (key_status != PointStatus::ok) {
         phase_ = Phase::done;
-        return status_ = VerifyStatus::invalid;
+        return status_ = refusal(key_status, VerifyStatus::key_non_canonical);
+      }
+      const PointStatus r_status = point_check(r, signature_, d_, d2_, sqrt_m1_);
+      if (r_status != PointStatus::ok) {
+        phase_ = Phase::done;
+        return status_ = refusal(r_status, VerifyStatus::r_non_canonical);
       }
       Fe zero;
       fe_set(zero, 0);

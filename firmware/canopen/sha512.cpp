@@ -88,6 +88,7 @@ void Sha512::block(const std::uint8_t* p) {
 }
 
 void Sha512::update(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return;  // data may be null
   total_ += size;
   if (buffered_ > 0) {
     const std::size_t take = size < 128 - buffered_ ? size : 128 - buffered_;

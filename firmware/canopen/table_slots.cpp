@@ -20,19 +20,25 @@ const char* name(FlashStatus s) {
     case FlashStatus::persist_failed: return "persist_failed";
     case FlashStatus::busy: return "busy";
     case FlashStatus::nothing_to_activate: return "nothing_to_activate";
+    case FlashStatus::kind_mismatch: return "kind_mismatch";
+    case FlashStatus::key_refused: return "key_refused";
   }
   return "unknown";
 }
 
-void TableSlots::init(const SlotBuffers& buffers, const std::uint8_t public_key[32], std::uint64_t model_hash,
-                      SlotStore* store) {
+FlashStatus TableSlots::init(const SlotBuffers& buffers, tables::TableKind kind, const std::uint8_t public_key[32],
+                             std::uint64_t model_hash, SlotStore* store) {
   buffers_ = buffers;
+  kind_ = kind;
   std::memcpy(public_key_, public_key, 32);
+  key_status_ = check_public_key(public_key_);
   model_hash_ = model_hash;
   store_ = store;
   state_ = SlotState{};
-  status_ = FlashStatus::idle;
+  status_ = key_status_ == PointStatus::ok ? FlashStatus::idle : FlashStatus::key_refused;
+  detail_ = tables::TableStatus::ok;
   received_ = 0;
+  return status_;
 }
 
 void TableSlots::set(FlashStatus s, tables::TableStatus detail) {
@@ -45,10 +51,18 @@ FlashStatus TableSlots::check_image(const std::uint8_t* image, std::size_t size,
                                     std::size_t& table_size) {
   detail = tables::TableStatus::ok;
   if (size < tables::kHeaderBytes + tables::kCrcBytes + kEd25519SignatureBytes) return FlashStatus::size_mismatch;
+  if (kind_ == tables::TableKind::any) {  // a slot pair without a kind holds nothing
+    detail = tables::TableStatus::wrong_kind;
+    return FlashStatus::kind_mismatch;
+  }
   tables::TableExpectation expected;
+  expected.kind = kind_;
   expected.check_model_hash = true;
   expected.model_hash = model_hash_;
   detail = candidate_.parse(image, size - kEd25519SignatureBytes, expected);
+  // Shorter than the table it declares plus a signature: an unsigned or cut image.
+  if (detail == tables::TableStatus::truncated) return FlashStatus::size_mismatch;
+  if (detail == tables::TableStatus::wrong_kind) return FlashStatus::kind_mismatch;
   if (detail == tables::TableStatus::model_hash_mismatch) return FlashStatus::model_mismatch;
   if (detail != tables::TableStatus::ok) return FlashStatus::table_invalid;
   table_size = candidate_.header().total_size;
@@ -58,6 +72,11 @@ FlashStatus TableSlots::check_image(const std::uint8_t* image, std::size_t size,
 
 FlashStatus TableSlots::restore(const SlotState& state) {
   state_ = state;
+  if (key_status_ != PointStatus::ok) {  // no signature can be trusted: nothing becomes active
+    state_.active = -1;
+    set(FlashStatus::key_refused);
+    return status_;
+  }
   // The recorded active slot first; without a valid record, the newer generation first.
   int first = state.active;
   if (first != 0 && first != 1) first = state.generation[1] > state.generation[0] ? 1 : 0;
@@ -93,7 +112,7 @@ void TableSlots::process() {
   if (status_ == FlashStatus::verifying) {
     const VerifyStatus v = verifier_.step();
     if (v == VerifyStatus::pending) return;
-    if (v == VerifyStatus::invalid) {
+    if (v != VerifyStatus::valid) {  // VerifyStatus says which check refused it
       state_.size[inactive()] = 0;
       return set(FlashStatus::signature_invalid);
     }
@@ -180,6 +199,11 @@ SdoAbort TableSlots::write(std::uint16_t index, std::uint8_t sub, const std::uin
     if (status_ != FlashStatus::received) {
       if (!busy()) set(FlashStatus::nothing_to_activate);
       return SdoAbort::device_state;
+    }
+    if (key_status_ != PointStatus::ok) {
+      state_.size[inactive()] = 0;
+      set(FlashStatus::key_refused);
+      return SdoAbort::none;  // taken; the FLASH frame and 0x1F57 say why it failed
     }
     tables::TableStatus detail;
     std::size_t table_size = 0;

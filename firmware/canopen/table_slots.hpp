@@ -5,8 +5,10 @@
 //   0x1F57:1 flash status (u32, read): FlashStatus | TableStatus << 8 | slot << 16 | generation << 24.
 // The image is a walkreach table (firmware/tables/table.hpp) followed by a 64-byte Ed25519
 // signature of the table bytes. Before the swap it must parse (magic, version, capacities,
-// CRC-32, content hash, finite numbers), be made for this robot model (model hash) and
-// carry a valid signature by the key the controller stores. Only then is it persisted
+// CRC-32, content hash, finite numbers), be of the kind the slot pair holds (a model table
+// never becomes the primitive table), be made for this robot model (model hash) and carry
+// a valid signature by the key the controller stores (a key of small order or a
+// non-canonical one is refused at init: nothing then ever activates). Only then is it persisted
 // (SlotStore: write, fsync, rename) and made active; any failure, an interrupted or
 // aborted download leaves the active table as it was and reports why.
 #pragma once
@@ -34,13 +36,15 @@ enum class FlashStatus : std::uint8_t {
   persisting = 4,
   activated = 5,          // the new table is active (and stored)
   transfer_aborted = 6,   // SDO abort or timeout: the download was interrupted
-  size_mismatch = 7,      // image size is not table size + signature
+  size_mismatch = 7,      // image size is not table size + signature (an unsigned image; detail: truncated)
   table_invalid = 8,      // parse failed: detail holds the TableStatus
   model_mismatch = 9,     // made for another robot model
   signature_invalid = 10,
   persist_failed = 11,
   busy = 12,              // a download while verifying or persisting
   nothing_to_activate = 13,
+  kind_mismatch = 14,     // the table's kind is not the slot pair's (detail: wrong_kind)
+  key_refused = 15,       // the stored public key is unusable (key_status() says why): nothing activates
 };
 const char* name(FlashStatus s);
 
@@ -70,9 +74,12 @@ struct SlotBuffers {
 
 class TableSlots final : public SdoObjectDictionary {
  public:
-  // `public_key`: the Ed25519 key flashed images must be signed with.
-  void init(const SlotBuffers& buffers, const std::uint8_t public_key[32], std::uint64_t model_hash,
-            SlotStore* store);
+  // `kind`: what this slot pair holds (TableKind::any is no kind: every table is then
+  // refused as kind_mismatch). `public_key`: the Ed25519 key flashed images must be signed
+  // with; checked here (check_public_key): a refused key gives key_refused, and then no
+  // table is ever activated. Returns idle or key_refused.
+  FlashStatus init(const SlotBuffers& buffers, tables::TableKind kind, const std::uint8_t public_key[32],
+                   std::uint64_t model_hash, SlotStore* store);
   // Start-up: the stored state with the slot images already loaded into the buffers. Each
   // slot is verified again (blocking); the active one must pass, else the other is tried.
   FlashStatus restore(const SlotState& state);
@@ -82,6 +89,9 @@ class TableSlots final : public SdoObjectDictionary {
 
   FlashStatus status() const { return status_; }
   tables::TableStatus detail() const { return detail_; }
+  tables::TableKind kind() const { return kind_; }
+  PointStatus key_status() const { return key_status_; }
+  VerifyStatus verify_status() const { return verifier_.status(); }  // of the last verification
   int active_slot() const { return state_.active; }
   const SlotState& state() const { return state_; }
   const tables::TableView* active_table() const { return state_.active >= 0 ? &view_ : nullptr; }
@@ -109,7 +119,9 @@ class TableSlots final : public SdoObjectDictionary {
                           std::size_t& table_size);
 
   SlotBuffers buffers_{};
+  tables::TableKind kind_ = tables::TableKind::any;
   std::uint8_t public_key_[32] = {};
+  PointStatus key_status_ = PointStatus::small_order;  // until init() checked a key
   std::uint64_t model_hash_ = 0;
   SlotStore* store_ = nullptr;
   SlotState state_{};

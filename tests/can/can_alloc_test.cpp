@@ -50,7 +50,8 @@ TEST(CanAllocations, protocol_path_allocates_nothing) {
   const std::uint8_t key[32] = {0xd7, 0x5a, 0x98, 0x01, 0x82, 0xb1, 0x0a, 0xb7, 0xd5, 0x4b, 0xfe,
                                 0xd3, 0xc9, 0x64, 0x07, 0x3a, 0x0e, 0xe1, 0x72, 0xf3, 0xda, 0xa6,
                                 0x23, 0x25, 0xaf, 0x02, 0x1a, 0x68, 0xf7, 0x07, 0x51, 0x1a};
-  slots.init(SlotBuffers{{g_a, g_b}, sizeof g_a}, key, 7, &store);
+  ASSERT_EQ(slots.init(SlotBuffers{{g_a, g_b}, sizeof g_a}, tables::TableKind::primitives, key, 7, &store),
+            FlashStatus::idle);
   server.init(kControllerNodeId, &slots);
   node.configure({}, 0);
 

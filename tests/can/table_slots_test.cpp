@@ -1,8 +1,9 @@
 // A/B slots over SDO: a signed table flashed into the inactive slot becomes active only
 // after CRC, model hash, capacities and the Ed25519 signature (made with libsodium, the
 // host's library; throwaway keys) verified and the store committed; an interrupted
-// download, a flipped byte, a wrong signature or another model leave the old table active
-// and report why; restore() after a restart brings back the stored active slot.
+// download, a flipped byte, a wrong signature, an unsigned image, another model or another
+// kind of table leave the old table active and report why; a small-order key activates
+// nothing; restore() after a restart brings back the stored active slot.
 #include <gtest/gtest.h>
 #include <sodium.h>
 
@@ -34,13 +35,19 @@ struct MemoryStore final : SlotStore {
   Result poll_commit() override { return Result::done; }
 };
 
-std::vector<std::uint8_t> make_table(std::uint64_t model_hash, double value) {
-  std::vector<std::uint8_t> buffer(4096);
+// A table whose section 1 starts with `value`; `filler` more f64 in section 2.
+std::vector<std::uint8_t> make_table(std::uint64_t model_hash, double value,
+                                     tables::TableKind kind = tables::TableKind::primitives, int filler = 0) {
+  std::vector<std::uint8_t> buffer(4096 + 8 * static_cast<std::size_t>(filler));
   tables::TableWriter w(buffer.data(), buffer.size());
   const double values[4] = {value, 2.0, 3.0, 4.0};
   EXPECT_EQ(w.add_f64(1, values, 4), tables::TableStatus::ok);
+  if (filler > 0) {
+    const std::vector<double> more(static_cast<std::size_t>(filler), 0.5);
+    EXPECT_EQ(w.add_f64(2, more.data(), static_cast<std::uint32_t>(filler)), tables::TableStatus::ok);
+  }
   std::size_t size = 0;
-  EXPECT_EQ(w.finish(tables::TableKind::primitives, 1, model_hash, "test", size), tables::TableStatus::ok);
+  EXPECT_EQ(w.finish(kind, 1, model_hash, "test", size), tables::TableStatus::ok);
   buffer.resize(size);
   return buffer;
 }
@@ -63,7 +70,8 @@ struct Slots : ::testing::Test {
   void SetUp() override {
     ASSERT_GE(sodium_init(), 0);
     crypto_sign_keypair(pk, sk);  // throwaway test key pair
-    slots.init(SlotBuffers{{a.data(), b.data()}, a.size()}, pk, kModel, &store);
+    ASSERT_EQ(slots.init(SlotBuffers{{a.data(), b.data()}, a.size()}, tables::TableKind::primitives, pk, kModel, &store),
+              FlashStatus::idle);
     server.init(kNode, &slots);
   }
 
@@ -187,10 +195,98 @@ TEST_F(Slots, table_for_another_model_is_refused) {
 }
 
 TEST_F(Slots, unsigned_table_is_a_size_mismatch) {
-  ASSERT_EQ(download(make_table(kModel, 7.0)), SdoBlockDownload::State::done);
+  flash_good(1.5);
+  // Shorter than header + CRC + signature, and a longer one whose last 64 bytes, taken
+  // for the signature, cut the table it declares.
+  for (int filler : {0, 200}) {
+    const auto unsigned_table = make_table(kModel, 7.0, tables::TableKind::primitives, filler);
+    ASSERT_EQ(download(unsigned_table), SdoBlockDownload::State::done);
+    EXPECT_EQ(command(1), SdoAbort::none);
+    EXPECT_EQ(slots.status(), FlashStatus::size_mismatch) << "filler " << filler << ": " << name(slots.status());
+    EXPECT_EQ(slots.active_slot(), 0);
+    EXPECT_DOUBLE_EQ(active_value(), 1.5);
+  }
+  EXPECT_EQ(store.commits, 1);  // nothing stored
+}
+
+TEST_F(Slots, table_of_another_kind_is_refused_and_the_old_table_stays) {
+  flash_good(1.5);
+  // A model table, signed with the right key, for the right model, into the primitive slot
+  // pair: everything but the kind is right.
+  ASSERT_EQ(download(sign(make_table(kModel, 7.0, tables::TableKind::model), sk)), SdoBlockDownload::State::done);
   EXPECT_EQ(command(1), SdoAbort::none);
-  EXPECT_NE(slots.status(), FlashStatus::verifying);
-  EXPECT_EQ(slots.active_table(), nullptr);
+  finish_verification();
+  EXPECT_EQ(slots.status(), FlashStatus::kind_mismatch);
+  EXPECT_EQ(slots.detail(), tables::TableStatus::wrong_kind);
+  EXPECT_EQ(slots.active_slot(), 0);
+  EXPECT_DOUBLE_EQ(active_value(), 1.5);
+  EXPECT_EQ(store.commits, 1);
+  // The same table in a slot pair that holds model tables is accepted: only the kind differed.
+  std::vector<std::uint8_t> a2(capacity::kMaxFlashImageBytes), b2(capacity::kMaxFlashImageBytes);
+  const auto image = sign(make_table(kModel, 7.0, tables::TableKind::model), sk);
+  std::memcpy(a2.data(), image.data(), image.size());
+  TableSlots model_slots;
+  ASSERT_EQ(model_slots.init(SlotBuffers{{a2.data(), b2.data()}, a2.size()}, tables::TableKind::model, pk, kModel, &store),
+            FlashStatus::idle);
+  SlotState state;
+  state.active = 0;
+  state.generation[0] = 1;
+  state.size[0] = static_cast<std::uint32_t>(image.size());
+  EXPECT_EQ(model_slots.restore(state), FlashStatus::activated);
+  // ... and restore() into the primitive pair refuses it (nothing active).
+  TableSlots primitive_slots;
+  ASSERT_EQ(primitive_slots.init(SlotBuffers{{a2.data(), b2.data()}, a2.size()}, tables::TableKind::primitives, pk, kModel,
+                                 &store),
+            FlashStatus::idle);
+  EXPECT_EQ(primitive_slots.restore(state), FlashStatus::idle);
+  EXPECT_EQ(primitive_slots.active_table(), nullptr);
+}
+
+TEST_F(Slots, slot_pair_without_a_kind_holds_nothing) {
+  TableSlots any;
+  ASSERT_EQ(any.init(SlotBuffers{{a.data(), b.data()}, a.size()}, tables::TableKind::any, pk, kModel, &store),
+            FlashStatus::idle);
+  server.init(kNode, &any);
+  ASSERT_EQ(download(sign(make_table(kModel, 7.0), sk)), SdoBlockDownload::State::done);
+  EXPECT_EQ(command(1), SdoAbort::none);
+  EXPECT_EQ(any.status(), FlashStatus::kind_mismatch);
+  EXPECT_EQ(any.active_table(), nullptr);
+}
+
+// The key is checked at init: the identity (01 00 .. 00) and the all-zero key (a point of
+// order 4) are points of small order; under them anyone can sign. Nothing activates, not
+// even a table "signed" for them, nor a stored slot at restart.
+TEST_F(Slots, small_order_key_is_refused_at_init_and_nothing_activates) {
+  const std::uint8_t identity[32] = {1};
+  const std::uint8_t zero[32] = {};
+  for (const std::uint8_t* key : {identity, zero}) {
+    TableSlots refused;
+    EXPECT_EQ(refused.init(SlotBuffers{{a.data(), b.data()}, a.size()}, tables::TableKind::primitives, key, kModel,
+                           &store),
+              FlashStatus::key_refused);
+    EXPECT_EQ(refused.key_status(), PointStatus::small_order);
+    server.init(kNode, &refused);
+    ASSERT_EQ(download(sign(make_table(kModel, 7.0), sk)), SdoBlockDownload::State::done);
+    EXPECT_EQ(command(1), SdoAbort::none);
+    EXPECT_EQ(refused.status(), FlashStatus::key_refused);
+    EXPECT_EQ(refused.active_table(), nullptr);
+  }
+  server.init(kNode, &slots);
+  // restore() with a stored, correctly signed table: refused too.
+  const auto image = sign(make_table(kModel, 7.0), sk);
+  std::memcpy(a.data(), image.data(), image.size());
+  SlotState state;
+  state.active = 0;
+  state.generation[0] = 1;
+  state.size[0] = static_cast<std::uint32_t>(image.size());
+  TableSlots good;
+  ASSERT_EQ(good.init(SlotBuffers{{a.data(), b.data()}, a.size()}, tables::TableKind::primitives, pk, kModel, &store),
+            FlashStatus::idle);
+  EXPECT_EQ(good.restore(state), FlashStatus::activated);  // the same image under the real key
+  TableSlots refused;
+  refused.init(SlotBuffers{{a.data(), b.data()}, a.size()}, tables::TableKind::primitives, zero, kModel, &store);
+  EXPECT_EQ(refused.restore(state), FlashStatus::key_refused);
+  EXPECT_EQ(refused.active_table(), nullptr);
 }
 
 TEST_F(Slots, failed_commit_keeps_the_old_table) {
@@ -211,12 +307,12 @@ TEST_F(Slots, restart_restores_the_stored_active_slot_and_falls_back_when_it_is_
   std::memcpy(a2.data(), store.slot[0].data(), store.slot[0].size());
   std::memcpy(b2.data(), store.slot[1].data(), store.slot[1].size());
   TableSlots restarted;
-  restarted.init(SlotBuffers{{a2.data(), b2.data()}, a2.size()}, pk, kModel, &store);
+  restarted.init(SlotBuffers{{a2.data(), b2.data()}, a2.size()}, tables::TableKind::primitives, pk, kModel, &store);
   EXPECT_EQ(restarted.restore(store.state), FlashStatus::activated);
   EXPECT_EQ(restarted.active_slot(), 1);
   b2[50] ^= 0xFF;  // the active slot's file got damaged: the other slot is used
   TableSlots damaged;
-  damaged.init(SlotBuffers{{a2.data(), b2.data()}, a2.size()}, pk, kModel, &store);
+  damaged.init(SlotBuffers{{a2.data(), b2.data()}, a2.size()}, tables::TableKind::primitives, pk, kModel, &store);
   EXPECT_EQ(damaged.restore(store.state), FlashStatus::activated);
   EXPECT_EQ(damaged.active_slot(), 0);
 }
@@ -230,12 +326,12 @@ TEST_F(Slots, restart_without_an_active_record_tries_both_slots_newest_first) {
   SlotState no_active = store.state;
   no_active.active = -1;
   TableSlots restarted;
-  restarted.init(SlotBuffers{{a2.data(), b2.data()}, a2.size()}, pk, kModel, &store);
+  restarted.init(SlotBuffers{{a2.data(), b2.data()}, a2.size()}, tables::TableKind::primitives, pk, kModel, &store);
   EXPECT_EQ(restarted.restore(no_active), FlashStatus::activated);
   EXPECT_EQ(restarted.active_slot(), 1);  // the newer table, not only slot A
   b2[50] ^= 0xFF;
   TableSlots damaged;
-  damaged.init(SlotBuffers{{a2.data(), b2.data()}, a2.size()}, pk, kModel, &store);
+  damaged.init(SlotBuffers{{a2.data(), b2.data()}, a2.size()}, tables::TableKind::primitives, pk, kModel, &store);
   EXPECT_EQ(damaged.restore(no_active), FlashStatus::activated);
   EXPECT_EQ(damaged.active_slot(), 0);
 }

@@ -1,7 +1,7 @@
 // libFuzzer target: the SDO server with the controller's A/B table slots behind it (the
 // object dictionary that receives flashed tables) must survive any request sequence: no
 // crash, no write outside the slot buffers (ASan), and never an active table that did not
-// pass verification (no public key matches: nothing may ever become active).
+// pass verification (nothing may ever become active: the fuzzer cannot sign).
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -27,8 +27,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static NullStore store;
   static TableSlots slots;
   static SdoServer server;
-  const std::uint8_t key[32] = {};  // not a valid point: no signature verifies
-  slots.init(SlotBuffers{{g_a, g_b}, sizeof g_a}, key, 0, &store);
+  // RFC 8032 7.1 TEST 1's public key: a valid point of large order, accepted by
+  // check_public_key, so flashed images run the whole verification. Its secret is public,
+  // but the fuzzer cannot compute an Ed25519 signature of a table it builds (the one
+  // published signature under it is of the empty message, which is no table).
+  static const std::uint8_t key[32] = {0xd7, 0x5a, 0x98, 0x01, 0x82, 0xb1, 0x0a, 0xb7, 0xd5, 0x4b, 0xfe,
+                                       0xd3, 0xc9, 0x64, 0x07, 0x3a, 0x0e, 0xe1, 0x72, 0xf3, 0xda, 0xa6,
+                                       0x23, 0x25, 0xaf, 0x02, 0x1a, 0x68, 0xf7, 0x07, 0x51, 0x1a};
+  if (slots.init(SlotBuffers{{g_a, g_b}, sizeof g_a}, tables::TableKind::primitives, key, 0, &store) !=
+      FlashStatus::idle)
+    std::abort();
   server.init(kControllerNodeId, &slots, 1000000);
   std::uint64_t now = 0;
   // Each 10 bytes: time step (1), dlc (1), data (8). Block segments are generated when the
