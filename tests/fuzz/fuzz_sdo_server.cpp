@@ -34,9 +34,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const std::uint8_t key[32] = {0xd7, 0x5a, 0x98, 0x01, 0x82, 0xb1, 0x0a, 0xb7, 0xd5, 0x4b, 0xfe,
                                        0xd3, 0xc9, 0x64, 0x07, 0x3a, 0x0e, 0xe1, 0x72, 0xf3, 0xda, 0xa6,
                                        0x23, 0x25, 0xaf, 0x02, 0x1a, 0x68, 0xf7, 0x07, 0x51, 0x1a};
-  if (slots.init(SlotBuffers{{g_a, g_b}, sizeof g_a}, tables::TableKind::primitives, key, 0, &store) !=
-      FlashStatus::idle)
-    std::abort();
+  // init() checks the key (field exponentiations): once; each input starts from a copy.
+  static TableSlots fresh;
+  static const bool ready =
+      fresh.init(SlotBuffers{{g_a, g_b}, sizeof g_a}, tables::TableKind::primitives, key, 0, &store) == FlashStatus::idle;
+  if (!ready) std::abort();
+  slots = fresh;
   server.init(kControllerNodeId, &slots, 1000000);
   std::uint64_t now = 0;
   // Each 10 bytes: time step (1), dlc (1), data (8). Block segments are generated when the
