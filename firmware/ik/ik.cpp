@@ -40,6 +40,11 @@ constexpr double kRotationTolerance = 1e-6;  // |R^T R - I| of a target rotation
 // eigenvalue of J J^T: keeps J N z = mu (JJ^T + mu)^-1 J z below 1e-12 |J z| away from
 // singularities (docs/ik.md Sec. 4).
 constexpr double kProjectorRegularization = 1e-12;
+constexpr int kClampPasses = 4;     // re-solves of the clamping loop per hand step
+constexpr int kCouplingSweeps = 4;
+constexpr double kRejectRatio = 1.01;   // LM: a hand error squared growing by more is a failed step
+constexpr double kProgressRatio = 0.8;  // a step that leaves more of the squared error made no progress
+constexpr int kStallSteps = 3;          // steps without progress after which a hand task has stalled  // Jacobi sweeps between the two arms per solve (docs/ik.md Sec. 4)
 
 constexpr const char* kLegJointNames[2][kLegJoints] = {
     {"RLEG_JOINT0", "RLEG_JOINT1", "RLEG_JOINT2", "RLEG_JOINT3", "RLEG_JOINT4", "RLEG_JOINT5"},
@@ -199,22 +204,10 @@ Vector3 frame_position(const model::Model& model, const model::Data& md, int fra
   return md.op[b] + md.oR[b] * model.frame_translation[frame];
 }
 
-// Sum of the squared errors of the active hand tasks [m^2].
-double hand_merit(const IkModel& m, const IkData& d, const IkTargets& t) {
-  double merit = 0.0;
-  for (int side = 0; side < 2; ++side)
-    if (hand_active(t, side))
-      merit += (frame_position(*m.model, d.model_data, m.arm[side].hand_frame) - hand_target(t, side)).squaredNorm();
-  return merit;
-}
-
-bool hands_within(const IkModel& m, const IkData& d, const IkTargets& t) {
-  for (int side = 0; side < 2; ++side)
-    if (hand_active(t, side) &&
-        (frame_position(*m.model, d.model_data, m.arm[side].hand_frame) - hand_target(t, side)).norm() >
-            m.config.hand_tolerance)
-      return false;
-  return true;
+// Squared error of a hand task [m^2] (0 if inactive).
+double hand_merit(const IkModel& m, const IkData& d, const IkTargets& t, int side) {
+  if (!hand_active(t, side)) return 0.0;
+  return (frame_position(*m.model, d.model_data, m.arm[side].hand_frame) - hand_target(t, side)).squaredNorm();
 }
 
 // Priority 1 at the current waist: both legs in closed form, clamped into the box; then
@@ -278,12 +271,12 @@ Eigen::Matrix2d com_waist_inverse(const IkModel& m, IkData& d) {
 // space (priority 3), on the Jacobian reduced by the CoM loop (docs/ik.md Sec. 4). Applies
 // the arm step and the waist step that keeps the CoM on target to first order.
 struct HandStep {
-  double task = 0.0;     // [rad] largest joint change of the task part
-  double posture = 0.0;  // [rad] largest joint change of the null-space posture part
+  double task[2] = {HUGE_VAL, HUGE_VAL};  // [rad] largest joint change of the task part, per arm
+  double posture = HUGE_VAL;              // [rad] largest joint change of the null-space posture part
 };
 
 HandStep hand_step(const IkModel& m, IkData& d, const IkTargets& t, const Eigen::Matrix2d& G, const Vector3& com,
-                   bool with_posture, double lm) {
+                   bool with_posture, const double lm[2]) {
   const model::Model& model = *m.model;
   const model::Data& md = d.model_data;
   const IkConfig& cfg = m.config;
@@ -315,60 +308,115 @@ HandStep hand_step(const IkModel& m, IkData& d, const IkTargets& t, const Eigen:
     r.segment<3>(3 * side) = -(frame_position(model, md, A.hand_frame) - hand_target(t, side));
     r.segment<2>(3 * side) += Ge;
   }
-  // Levenberg-Marquardt with Sugihara's damping: lambda^2 = |e|^2 / 2 + bias^2.
-  // lm >= 1 scales it up after a rejected step (solve()).
-  const double lambda2 = lm * (0.5 * r.squaredNorm() + cfg.damping * cfg.damping);
+  // Levenberg-Marquardt with Sugihara's damping, per hand: lambda^2 = |e|^2 / 2 + bias^2,
+  // scaled by lm >= 1 after a rejected step (solve()).
+  Matrix6 damping = Matrix6::Zero();
+  for (int side = 0; side < 2; ++side)
+    damping.block<3, 3>(3 * side, 3 * side).diagonal().setConstant(
+        lm[side] * (0.5 * r.segment<3>(3 * side).squaredNorm() + cfg.damping * cfg.damping));
 
+  // Clamping loop (Baerlocher & Boulic 2004): a joint whose step would leave this tick's box
+  // is held at the bound, and the other joints are re-solved for the rest of the residual,
+  // so the step of one arm accounts for what the other one really does.
+  ArmVector fixed = ArmVector::Zero();  // steps of the joints held at a bound
   ArmVector step = ArmVector::Zero(), null_step = ArmVector::Zero();
-  // Pass 0 with every active joint; pass 1 without the joints at a limit that pass 0
-  // pushes further out (the clamping loop, decided anew at every iteration).
-  for (int pass = 0; pass < 2; ++pass) {
-    HandJacobian Jp = J;
-    ArmVector zp = z;
+  HandJacobian Jp;
+  Matrix6 AA;
+  // Each arm steps for its own hand: through the CoM an arm also moves the other hand, and
+  // one least-squares step over both arms would let an arm trade its own hand's accuracy
+  // for the other hand's when that one cannot converge (velocity limits, an unreachable
+  // target). So arm s solves J_ss d_s = r_s - J_so d_o (J_ss: the diagonal block of the
+  // reduced Jacobian, J_so: the coupling through the CoM, about m_arm / M of it), the two
+  // coupled by a few Jacobi sweeps, which converge by the square of that ratio each: the
+  // Newton step of the pair when both hands can converge. The posture uses the full J.
+  HandJacobian Jd = J;
+  Jd.block<3, kArmTaskJoints>(0, kArmTaskJoints).setZero();
+  Jd.block<3, kArmTaskJoints>(3, 0).setZero();
+  for (int pass = 0; pass < kClampPasses; ++pass) {
+    Jp = Jd;
+    HandJacobian coupling = J - Jd;
     for (int c = 0; c < kArmColumns; ++c) {
       if (!excluded[c]) continue;
       Jp.col(c).setZero();
-      zp[c] = 0.0;
+      coupling.col(c).setZero();
     }
-    Matrix6 AA = Jp * Jp.transpose();
-    int active_rows = 0;
-    double trace = 0.0;
-    for (int side = 0; side < 2; ++side) {
-      if (hand_active(t, side)) {
-        active_rows += 3;
-        trace += AA.block<3, 3>(3 * side, 3 * side).trace();
-      } else {
-        AA.block<3, 3>(3 * side, 3 * side).setIdentity();  // rows of J are zero
+    AA.noalias() = Jp * Jp.transpose();
+    for (int side = 0; side < 2; ++side)
+      if (!hand_active(t, side)) AA.block<3, 3>(3 * side, 3 * side).setIdentity();  // rows of J are zero
+    const Vector6 rp = r - J * fixed;
+    const Eigen::LLT<Matrix6> task(AA + damping);
+    // The coupling acts through the other arm's step as the box will let it be (a step
+    // beyond a bound would make this arm compensate a motion that does not happen).
+    step.setZero();
+    ArmVector boxed = ArmVector::Zero();
+    for (int sweep = 0; sweep < kCouplingSweeps; ++sweep) {
+      step.noalias() = Jp.transpose() * task.solve(rp - coupling * boxed);
+      for (int c = 0; c < kArmColumns; ++c) {
+        if (excluded[c]) continue;
+        const int j = m.arm[c / kArmTaskJoints].joint[c % kArmTaskJoints];
+        const double q = d.q[7 + j];
+        boxed[c] = std::fmin(std::fmax(q + step[c], d.lower[j]), d.upper[j]) - q;
       }
     }
-    const Eigen::LLT<Matrix6> task(AA + lambda2 * Matrix6::Identity());
-    step.noalias() = Jp.transpose() * task.solve(r);
     const double task_largest = step.cwiseAbs().maxCoeff();
     if (task_largest > cfg.max_arm_step) step *= cfg.max_arm_step / task_largest;
-    null_step.setZero();
-    if (with_posture) {
-      // zp - J^T (J J^T + mu)^-1 J zp: the posture in the null space of the reduced task.
-      const double mu = kProjectorRegularization * (active_rows > 0 ? trace / active_rows : 1.0) + 1e-300;
-      const Eigen::LLT<Matrix6> projector(AA + mu * Matrix6::Identity());
-      null_step = zp - Jp.transpose() * projector.solve(Jp * zp);
-      const double largest = null_step.cwiseAbs().maxCoeff();
-      if (largest > cfg.max_posture_step) null_step *= cfg.max_posture_step / largest;
-    }
-    if (pass == 1) break;
     bool any = false;
     for (int side = 0; side < 2; ++side) {
       if (!hand_active(t, side)) continue;
       for (int k = 0; k < kArmTaskJoints; ++k) {
         const int c = kArmTaskJoints * side + k;
+        if (excluded[c]) continue;
         const int j = m.arm[side].joint[k];
-        const double q = d.q[7 + j], move = step[c] + null_step[c];
-        if ((q <= d.lower[j] && move < 0.0) || (q >= d.upper[j] && move > 0.0)) {
+        const double q = d.q[7 + j], wanted = q + step[c];
+        if (wanted < d.lower[j] || wanted > d.upper[j]) {
           excluded[c] = true;
+          fixed[c] = std::fmin(std::fmax(wanted, d.lower[j]), d.upper[j]) - q;
+          step[c] = 0.0;
           any = true;
         }
       }
     }
     if (!any) break;
+  }
+  if (with_posture) {
+    // z - J^T (J J^T + mu)^-1 J z over the free joints: the posture in the null space of
+    // the reduced task, then scaled as a whole into the box so that no clamp breaks that.
+    ArmVector zp = z;
+    int active_rows = 0;
+    double trace = 0.0;
+    Jp = J;
+    for (int c = 0; c < kArmColumns; ++c) {
+      if (excluded[c]) {
+        Jp.col(c).setZero();
+        zp[c] = 0.0;
+      }
+    }
+    AA.noalias() = Jp * Jp.transpose();
+    for (int side = 0; side < 2; ++side) {
+      if (hand_active(t, side)) {
+        active_rows += 3;
+        trace += AA.block<3, 3>(3 * side, 3 * side).trace();
+      } else {
+        AA.block<3, 3>(3 * side, 3 * side).setIdentity();
+      }
+    }
+    const double mu = kProjectorRegularization * (active_rows > 0 ? trace / active_rows : 1.0) + 1e-300;
+    const Eigen::LLT<Matrix6> projector(AA + mu * Matrix6::Identity());
+    null_step = zp - Jp.transpose() * projector.solve(Jp * zp);
+    const double largest = null_step.cwiseAbs().maxCoeff();
+    double scale = largest > cfg.max_posture_step ? cfg.max_posture_step / largest : 1.0;
+    for (int side = 0; side < 2; ++side) {
+      if (!hand_active(t, side)) continue;
+      for (int k = 0; k < kArmTaskJoints; ++k) {
+        const int c = kArmTaskJoints * side + k;
+        if (excluded[c] || null_step[c] == 0.0) continue;
+        const int j = m.arm[side].joint[k];
+        const double after_task = d.q[7 + j] + step[c];
+        const double room = null_step[c] > 0.0 ? d.upper[j] - after_task : d.lower[j] - after_task;
+        scale = std::fmin(scale, std::fmax(room / null_step[c], 0.0));
+      }
+    }
+    null_step *= scale;
   }
 
   ArmVector applied = ArmVector::Zero();
@@ -376,10 +424,9 @@ HandStep hand_step(const IkModel& m, IkData& d, const IkTargets& t, const Eigen:
     if (!hand_active(t, side)) continue;
     for (int k = 0; k < kArmTaskJoints; ++k) {
       const int c = kArmTaskJoints * side + k;
-      if (excluded[c]) continue;
       const int j = m.arm[side].joint[k];
       const double before = d.q[7 + j];
-      const double after = clamp_joint(model, d, j, before + step[c] + null_step[c]);
+      const double after = clamp_joint(model, d, j, before + fixed[c] + step[c] + null_step[c]);
       d.q[7 + j] = after;
       applied[c] = after - before;
     }
@@ -387,7 +434,12 @@ HandStep hand_step(const IkModel& m, IkData& d, const IkTargets& t, const Eigen:
   const Eigen::Vector2d dw = -(Ge + GCa * applied);
   d.q[0] += dw.x();
   d.q[1] += dw.y();
-  return {step.cwiseAbs().maxCoeff(), null_step.cwiseAbs().maxCoeff()};
+  HandStep out;
+  const ArmVector task_step = fixed + step;
+  for (int side = 0; side < 2; ++side)
+    out.task[side] = task_step.segment<kArmTaskJoints>(kArmTaskJoints * side).cwiseAbs().maxCoeff();
+  out.posture = null_step.cwiseAbs().maxCoeff();
+  return out;
 }
 
 // Rank of a condition for the return value (ik.hpp): priority 1 before priority 2.
@@ -568,36 +620,62 @@ IkStatus solve(const IkModel& m, IkData& d, const IkTargets& t, const model::Con
   // Levenberg-Marquardt steps until the hands and the CoM are within tolerance or the
   // task step stalls (an unreachable target).
   if (hands) {
-    HandStep last{HUGE_VAL, HUGE_VAL};
+    HandStep last;
     bool last_had_posture = false;
-    double lm = 1.0;  // Levenberg-Marquardt multiplier of the damping
-    double previous_merit = HUGE_VAL;
+    double lm[2] = {1.0, 1.0};  // Levenberg-Marquardt multipliers of the damping, per hand
+    double previous_merit[2] = {HUGE_VAL, HUGE_VAL};
+    int no_progress[2] = {0, 0};
     int posture_steps = 0;
     for (int it = 0;; ++it) {
       evaluate(m, d, t, waist_R, true, com);
-      double merit = hand_merit(m, d, t);
+      double merit[2] = {hand_merit(m, d, t, kRight), hand_merit(m, d, t, kLeft)};
+      // LM step acceptance: a task step that made a hand clearly worse is undone (the whole
+      // configuration, so that the state stays one that was evaluated) and that hand's
+      // damping raised; an accepted step lowers it. Small increases (the coupling through
+      // the CoM while the other arm moves, a plateau at the velocity limits) are accepted.
       bool retry = false;
-      if (!last_had_posture && merit > previous_merit && previous_merit > tolerance2) {
-        // The task step made the hands worse: undo it and damp more (LM step acceptance).
+      if (!last_had_posture) {
+        for (int side = 0; side < 2; ++side) {
+          if (last.task[side] > cfg.arm_step_tolerance && merit[side] > kRejectRatio * previous_merit[side] &&
+              previous_merit[side] > tolerance2) {
+            lm[side] = std::fmin(lm[side] * 10.0, 1e8);
+            retry = true;
+          }
+        }
+        for (int side = 0; side < 2 && !retry; ++side) lm[side] = std::fmax(lm[side] * 0.1, 1.0);
+        // Progress of each unconverged hand: a failed or a barely useful step counts
+        // against it (a hand held by the limits oscillates between bounds without gain).
+        for (int side = 0; side < 2; ++side) {
+          if (!hand_active(t, side) || previous_merit[side] <= tolerance2 || previous_merit[side] == HUGE_VAL) continue;
+          if (retry || merit[side] > kProgressRatio * previous_merit[side]) {
+            ++no_progress[side];
+          } else {
+            no_progress[side] = 0;
+          }
+        }
+      }
+      if (retry) {
         d.q = d.q_saved;
         evaluate(m, d, t, waist_R, true, com);
-        merit = previous_merit;
-        lm = std::fmin(lm * 10.0, 1e8);
-        retry = true;
-      } else {
-        lm = std::fmax(lm * 0.1, 1.0);
+        merit[kRight] = previous_merit[kRight];
+        merit[kLeft] = previous_merit[kLeft];
       }
       evaluated = true;
       G = com_waist_inverse(m, d);  // exact Newton on the waist: the arms change the legs' CoM share
       have_G = true;
-      const bool hands_met = hands_within(m, d, t);
       const bool posture_on =
           posture_steps < cfg.posture_iterations && last.posture > cfg.arm_step_tolerance && !retry;
-      const bool stalled = !retry && !posture_on && last.task <= cfg.arm_step_tolerance;
-      if ((d.com_error <= cfg.com_tolerance && (hands_met || stalled) && !posture_on) || it >= cfg.max_iterations)
-        break;
+      // A hand is done when within tolerance, or when its arm's last task step was below
+      // arm_step_tolerance (stalled: unreachable, or held by the limits).
+      bool hands_done = true;
+      for (int side = 0; side < 2; ++side)
+        if (hand_active(t, side) && merit[side] > tolerance2 && !(last.task[side] <= cfg.arm_step_tolerance) &&
+            no_progress[side] < kStallSteps)
+          hands_done = false;
+      if ((d.com_error <= cfg.com_tolerance && hands_done && !posture_on) || it >= cfg.max_iterations) break;
       d.q_saved = d.q;
-      previous_merit = merit;
+      previous_merit[kRight] = merit[kRight];
+      previous_merit[kLeft] = merit[kLeft];
       last = hand_step(m, d, t, G, com, posture_on, lm);
       last_had_posture = posture_on;
       if (posture_on) {
@@ -670,6 +748,22 @@ IkStatus solve(const IkModel& m, IkData& d, const IkTargets& t, const model::Con
     if (!hand_active(t, side)) continue;
     d.hand_error[side] = (frame_position(model, md, m.arm[side].hand_frame) - hand_target(t, side)).norm();
     if (d.hand_error[side] > cfg.hand_tolerance) raise(IkStatus::hand_not_converged);
+  }
+  // The arms of the hand tasks: held at a bound of the box at the end (the clamping loop
+  // puts them there exactly, so clamp_joint() does not see every one).
+  for (int side = 0; side < 2; ++side) {
+    if (!hand_active(t, side)) continue;
+    for (int j : m.arm[side].joint) {
+      const std::uint32_t bit = std::uint32_t{1} << j;
+      d.position_clamped &= ~bit;
+      d.velocity_clamped &= ~bit;
+      const double qj = d.q[7 + j];
+      if (qj == model.lower_limit[j] || qj == model.upper_limit[j]) {
+        d.position_clamped |= bit;
+      } else if (dt > 0.0 && (qj == d.lower[j] || qj == d.upper[j])) {
+        d.velocity_clamped |= bit;
+      }
+    }
   }
   // Clamps of the other joints (posture, arms) are events, not failures of priority 1.
   if (d.position_clamped & ~leg_bits) events |= event_bit(IkStatus::joint_limit_clamped);
