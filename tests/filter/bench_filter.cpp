@@ -8,8 +8,9 @@
 // Only the filter's tick is timed (manual time; the WPG tick runs outside the timing).
 // The sequence is deterministic and run 5 times; per tick the fastest run is kept, which
 // removes preemption on this shared 2-core machine; the counters give the median, p99
-// and maximum of those in microseconds (max_raw_us: the slowest single run; first_tick_us:
-// the first tick, which fills the whole window). Published anchor: the paper's WPG + DF
+// and maximum of those in microseconds (max_raw_us: the slowest single run;
+// max_full_window_us: the maximum over the ticks with the window full, one new sample at
+// most; first_tick_us: the first tick; the first 28 ticks fill the window, 5 samples each). Published anchor: the paper's WPG + DF
 // 4 ms per 5 ms tick (Sec. 4, Xeon E3-1241 v3); no peer implementation installs here.
 #include <benchmark/benchmark.h>
 
@@ -42,6 +43,7 @@ void run(benchmark::State& state, const FilterConfig& config) {
   init_model(config, *r.model, *r.ik, fm);
   constexpr int kTicks = 1600;
   std::vector<double> best(kTicks, 1e30);
+  std::vector<int> evaluated(kTicks, 0);
   double raw_max = 0.0, first = 0.0, samples = 0.0;
   int k = kTicks, not_ok = 0;
   wpg::WpgOutput wo;
@@ -61,6 +63,7 @@ void run(benchmark::State& state, const FilterConfig& config) {
     benchmark::DoNotOptimize(out);
     not_ok += st != FilterStatus::ok;
     samples += out.samples_evaluated;
+    evaluated[k] = out.samples_evaluated;
     const double s = std::chrono::duration<double>(t1 - t0).count();
     state.SetIterationTime(s);
     if (k == 0) {
@@ -71,13 +74,20 @@ void run(benchmark::State& state, const FilterConfig& config) {
     }
     ++k;
   }
-  best.erase(best.begin());  // the first tick fills the window: reported apart
+  // Ticks that evaluate at most one new sample (the window full): their maximum apart from
+  // the ticks that fill the window after init (1 + fill_per_tick samples each).
+  double steady_max = 0.0;
+  for (int i = 1; i < kTicks; ++i) {
+    if (evaluated[i] <= 1) steady_max = std::max(steady_max, best[i]);
+  }
+  best.erase(best.begin());  // the first tick: reported apart
   std::sort(best.begin(), best.end());
   state.counters["median_us"] = best[best.size() / 2];
   state.counters["p99_us"] = best[static_cast<std::size_t>(0.99 * (best.size() - 1))];
   state.counters["max_us"] = best.back();
   state.counters["max_raw_us"] = raw_max;
   state.counters["first_tick_us"] = first;
+  if (config.reuse) state.counters["max_full_window_us"] = steady_max;
   state.counters["samples_per_tick"] = samples / static_cast<double>(state.iterations());
   state.counters["not_ok"] = not_ok;
 }
