@@ -40,11 +40,12 @@ constexpr double kRotationTolerance = 1e-6;  // |R^T R - I| of a target rotation
 // eigenvalue of J J^T: keeps J N z = mu (JJ^T + mu)^-1 J z below 1e-12 |J z| away from
 // singularities (docs/ik.md Sec. 4).
 constexpr double kProjectorRegularization = 1e-12;
-constexpr int kClampPasses = 4;     // re-solves of the clamping loop per hand step
-constexpr int kCouplingSweeps = 4;
+constexpr int kClampPasses = 4;         // re-solves of the clamping loop per hand step
+constexpr int kCouplingSweeps = 4;      // Jacobi sweeps between the two arms per step (docs/ik.md Sec. 4)
 constexpr double kRejectRatio = 1.01;   // LM: a hand error squared growing by more is a failed step
 constexpr double kProgressRatio = 0.8;  // a step that leaves more of the squared error made no progress
-constexpr int kStallSteps = 3;          // steps without progress after which a hand task has stalled  // Jacobi sweeps between the two arms per solve (docs/ik.md Sec. 4)
+constexpr int kStallSteps = 3;          // steps without progress after which a hand task has stalled
+constexpr double kIntersectTolerance = 1e-12;  // [m] offset below which two joint axes intersect
 
 constexpr const char* kLegJointNames[2][kLegJoints] = {
     {"RLEG_JOINT0", "RLEG_JOINT1", "RLEG_JOINT2", "RLEG_JOINT3", "RLEG_JOINT4", "RLEG_JOINT5"},
@@ -78,7 +79,7 @@ Matrix3 rot_y(double a) {
   return R;
 }
 
-// Knee-to-ankle vector in the hip-pitch frame plus the thigh: v(q_knee) = t + Ry(q_knee) s.
+// Hip-to-ankle vector in the hip-pitch body frame: v(q_knee) = t + Ry(q_knee) s.
 Vector3 hip_to_ankle(const LegChain& L, double q_knee) {
   return L.thigh + rot_y(q_knee) * L.shank;
 }
@@ -112,8 +113,9 @@ bool init_leg(const model::Model& model, int side, LegChain& L) {
     if (model.elementary_axis[body[k]] != kLegAxes[k]) return false;         // axes, identity placements
   }
   // Intersecting hip axes (roll and pitch at the yaw joint) and ankle axes (roll at pitch).
-  if (!model.placement_translation[body[1]].isZero(0.0) || !model.placement_translation[body[2]].isZero(0.0) ||
-      !model.placement_translation[body[5]].isZero(0.0))
+  if (!model.placement_translation[body[1]].isZero(kIntersectTolerance) ||
+      !model.placement_translation[body[2]].isZero(kIntersectTolerance) ||
+      !model.placement_translation[body[5]].isZero(kIntersectTolerance))
     return false;
   L.sole_frame = model::find_frame(model, kSoleFrames[side]);
   if (L.sole_frame < 0 || model.frame_body[L.sole_frame] != body[5]) return false;
@@ -267,14 +269,14 @@ Eigen::Matrix2d com_waist_inverse(const IkModel& m, IkData& d) {
   return Jw.inverse();
 }
 
-// One step of the hand tasks (priority 2), optionally with the posture in their null
-// space (priority 3), on the Jacobian reduced by the CoM loop (docs/ik.md Sec. 4). Applies
-// the arm step and the waist step that keeps the CoM on target to first order.
 struct HandStep {
   double task[2] = {HUGE_VAL, HUGE_VAL};  // [rad] largest joint change of the task part, per arm
   double posture = HUGE_VAL;              // [rad] largest joint change of the null-space posture part
 };
 
+// One step of the hand tasks (priority 2), optionally with the posture in their null
+// space (priority 3), on the Jacobian reduced by the CoM loop (docs/ik.md Sec. 4). Applies
+// the arm step and the waist step that keeps the CoM on target to first order.
 HandStep hand_step(const IkModel& m, IkData& d, const IkTargets& t, const Eigen::Matrix2d& G, const Vector3& com,
                    bool with_posture, const double lm[2]) {
   const model::Model& model = *m.model;
@@ -313,7 +315,7 @@ HandStep hand_step(const IkModel& m, IkData& d, const IkTargets& t, const Eigen:
   Matrix6 damping = Matrix6::Zero();
   for (int side = 0; side < 2; ++side)
     damping.block<3, 3>(3 * side, 3 * side).diagonal().setConstant(
-        lm[side] * (0.5 * r.segment<3>(3 * side).squaredNorm() + cfg.damping * cfg.damping));
+        lm[side] * (0.5 * r.segment<3>(3 * side).squaredNorm() + cfg.damping * cfg.damping) + 1e-24);
 
   // Clamping loop (Baerlocher & Boulic 2004): a joint whose step would leave this tick's box
   // is held at the bound, and the other joints are re-solved for the rest of the residual,
@@ -469,7 +471,8 @@ IkStatus init_model(const model::Model& model, const IkConfig& config, IkModel& 
   out = IkModel{};
   out.model = &model;
   out.config = config;
-  if (!config_ok(config) || model.n_joints > model::kMaxJoints || model.n_joints > 32) return IkStatus::invalid_model;
+  static_assert(model::kMaxJoints <= 32, "IkData's clamp masks have one bit per joint");
+  if (!config_ok(config)) return IkStatus::invalid_model;
   for (int side = 0; side < 2; ++side) {
     if (!init_leg(model, side, out.leg[side])) return IkStatus::invalid_model;
     for (int k = 0; k < kLegJoints; ++k) out.is_leg_joint[out.leg[side].joint[k]] = true;
