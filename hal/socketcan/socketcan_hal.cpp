@@ -357,15 +357,28 @@ HalStatus SocketCanHal::wait_next_tick(std::uint64_t& now_us) {
   // without a write() (inactive) it goes here.
   if (!synced_this_tick_) send_sync();
   synced_this_tick_ = false;
-  next_deadline_us_ += config_.period_us;
+  // Ticks start on a grid of periods (docs/can.md "Tick schedule"). A tick less than a
+  // period late runs at once and the grid is kept. One that would start a whole period
+  // late is skipped with the periods missed, and the loop sleeps to the next grid point:
+  // started at once instead, ticks that keep overrunning run back to back at the loop's
+  // priority and never give the CPU away, and everything below it on that CPU starves.
+  const std::uint64_t period = config_.period_us;
+  HalStatus status = HalStatus::ok;
+  next_deadline_us_ += period;
+  const std::uint64_t before = now_monotonic_us();
+  if (before >= next_deadline_us_ + period) {
+    next_deadline_us_ += ((before - next_deadline_us_) / period + 1) * period;  // first grid point after now
+    ++missed_deadlines_;
+    status = HalStatus::deadline_missed;
+  }
   sleep_until_us(next_deadline_us_);
   const std::uint64_t woke = now_monotonic_us();
-  HalStatus status = HalStatus::ok;
   if (woke > next_deadline_us_ + config_.late_threshold_us) ++late_ticks_;
-  if (woke > next_deadline_us_ + config_.period_us) {
-    // A whole period late: resynchronise instead of sending a burst of SYNCs.
+  if (woke > next_deadline_us_ + period) {
+    // Woken a whole period late (descheduled while asleep): this tick runs now, on the
+    // last grid point passed; no burst of SYNCs to catch up.
     ++missed_deadlines_;
-    next_deadline_us_ = woke;
+    next_deadline_us_ += ((woke - next_deadline_us_) / period) * period;
     status = HalStatus::deadline_missed;
   }
   now_us = woke - start_us_;

@@ -2,9 +2,10 @@
 // joint, split over up to four drive buses (docs/can.md "Bus split").
 //
 // Per tick:   wait_next_tick: SYNC on every bus (the RPDOs written last tick apply now),
-//             sleep to the deadline  ->  read: drain TPDO1/EMCY/heartbeats, heartbeat
-//             supervision, drive states  ->  write: state-machine controlword + target
-//             position in RPDO1 per drive.
+//             sleep to the deadline on the period grid (a tick a whole period late is
+//             skipped: the loop always sleeps)  ->  read: drain TPDO1/EMCY/heartbeats,
+//             heartbeat supervision, drive states  ->  write: state-machine controlword +
+//             target position in RPDO1 per drive.
 // Start-up (configure): NMT reset communication, wait for every boot-up / heartbeat, SDO
 // 0x6060 = 8 (CSP) and 0x1017 heartbeat time, NMT start, SYNC until every drive reported
 // its position.  activate: targets seeded from the actual positions, then the CiA 402

@@ -64,11 +64,13 @@ if(walkreach_vcan_sim AND walkreach_vcan_flood AND TARGET walkreach-controller)
               ${walkreach_vcan_sim} ${walkreach_host_cli} ${walkreach_vcan_emulator})
     set_tests_properties(vcan_can_flash PROPERTIES LABELS vcan TIMEOUT 360 RESOURCE_LOCK uml)
   endif()
+  # Three runs of the controller (silent drive, EMCY, stalled controller): under qemu on a
+  # loaded host a run takes up to 90 s.
   add_test(NAME vcan_can_heartbeat
-    COMMAND ${walkreach_vcan_harness} --links 5 --timeout 240 --
+    COMMAND ${walkreach_vcan_harness} --links 5 --timeout 360 --
             ${CMAKE_CURRENT_SOURCE_DIR}/can_heartbeat.sh ${walkreach_ctrl}
             ${walkreach_vcan_sim} ${walkreach_vcan_emulator})
-  set_tests_properties(vcan_can_heartbeat PROPERTIES LABELS vcan TIMEOUT 300 RESOURCE_LOCK uml)
+  set_tests_properties(vcan_can_heartbeat PROPERTIES LABELS vcan TIMEOUT 420 RESOURCE_LOCK uml)
   # The firmware over CAN with the ODE-simulated robot behind the drives (walkreach-sim
   # --robot ode: the host walkreach-sim is built with the simulator).
   if(WALKREACH_HOST_TOOLS OR CMAKE_CROSSCOMPILING)

@@ -39,6 +39,19 @@ def reject_frames(path):
     return res
 
 
+def flood_report(path):
+    """can_flood's summary: frames sent, goal sequences sent (goal mode), realtime clock of the
+    first and last frame (the clock of candump's timestamps)."""
+    text = open(path).read()
+    m = re.search(r"can_flood: (\d+) frames .*?; sequences (?:(\d+)\.\.(\d+)|-); first frame at ([\d.]+), last at ([\d.]+)",
+                  text)
+    if not m:
+        raise ValueError("%s: no can_flood summary line" % path)
+    seq = (int(m.group(2)), int(m.group(3))) if m.group(2) else (None, None)
+    return dict(frames=int(m.group(1)), first_sequence=seq[0], last_sequence=seq[1],
+                first_at=float(m.group(4)), last_at=float(m.group(5)))
+
+
 def controller_numbers(text):
     nums = {}
     m = re.search(r"tick period\s+\[us\]: median (\d+)\s+p99 (\d+)\s+p999 (\d+)\s+max ([\d.]+)\s+over 6 ms (\d+) of (\d+)", text)

@@ -2,6 +2,7 @@
 """Verdict of tests/vcan/can_closed_loop.sh (see there). Prints the measured figures."""
 import json
 import os
+import struct
 import sys
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
@@ -38,12 +39,57 @@ check(abs(q["RARM_JOINT0"] + 0.7) < 0.01 and abs(q["RARM_JOINT3"] + 1.2) < 0.01 
       (q["RARM_JOINT0"], q["RARM_JOINT3"], q["HEAD_JOINT1"]))
 check(abs(q["RLEG_JOINT3"] - 0.8727) < 0.01, "legs still half-sitting")
 
-# Bad input: each rejected with a REJECT frame naming the reason.
-reasons = {r["reason"] for r in rejects}
-for code, what in [(16, "wrong DLC"), (17, "unknown id"), (1, "NaN"), (2, "distance out of range"),
-                   (4, "depth out of range"), (20, "bad posture argument"), (18, "flood rate limited")]:
-    check(code in reasons, "%s rejected with reason %d" % (what, code))
-flood_rejects = [r for r in rejects if r["reason"] == 18]
+# Bad input: each injected frame answered by its own REJECT. The floods produce every
+# reason by themselves, so a reason seen anywhere proves nothing: the REJECT frame echoes
+# the rejected frame's id, its DLC and the goal sequence (0xFFFF when the frame has none,
+# docs/can.md "Node bus"). The script sends one frame at a time, each after the REJECT for
+# the one before, with nothing else sent to the node, and inject.log holds the frames and
+# the REJECTs in bus order: the first REJECT after a frame answers it, and its total is
+# the previous one plus one (this frame's reject and no other).
+expected = {  # frame as sent -> reason, goal sequence echoed, what
+    "210#C409": (16, 0xFFFF, "wrong DLC"),
+    "123#11": (17, 0xFFFF, "unknown id"),
+    "210#008000000000F501": (1, 501, "NaN distance"),
+    "210#204E00000000F601": (2, 502, "distance out of range"),
+    "210#C4090000E803F701": (4, 503, "depth out of range"),
+    "310#0109": (20, 0xFFFF, "bad posture argument"),
+}
+log_frames = can_check.frames(os.path.join(work, "inject.log"))
+sent = [(k, "%03X#%s" % (fid, d.hex().upper())) for k, (_, fid, d) in enumerate(log_frames)
+        if "%03X#%s" % (fid, d.hex().upper()) in expected]
+check([f for _, f in sent] == list(expected), "the bad frames on the bus, in order (%s)" % [f for _, f in sent])
+previous_total = None
+for n, (k, frame) in enumerate(sent):
+    reason, sequence, what = expected[frame]
+    fid = int(frame.split("#")[0], 16)
+    dlc = len(bytes.fromhex(frame.split("#")[1]))
+    until = sent[n + 1][0] if n + 1 < len(sent) else len(log_frames)
+    answers = [d for _, i, d in log_frames[k + 1:until] if i == 0x290 and len(d) == 8]
+    if not answers:
+        check(False, "%s (%s): answered by a REJECT" % (what, frame))
+        continue
+    r_reason, r_dlc, r_id, r_seq, r_total = struct.unpack("<BBHHH", answers[0])
+    check((r_reason, r_dlc, r_id, r_seq) == (reason, dlc, fid, sequence),
+          "%s rejected with reason %d, echoing id 0x%03X, DLC %d, sequence 0x%04X (REJECT: reason %d, id 0x%03X, "
+          "DLC %d, sequence 0x%04X)" % (what, reason, fid, dlc, sequence, r_reason, r_id, r_dlc, r_seq))
+    check(len(answers) == 1, "%s: one REJECT before the next frame (%d)" % (what, len(answers)))
+    if previous_total is not None:
+        check(r_total == previous_total + 1, "%s: reject total %d after %d (one reject: this frame)" %
+              (what, r_total, previous_total))
+    previous_total = r_total
+
+# The goal flood: rate-limited REJECTs echoing goal sequences the goal flood sent, while it
+# ran (before the random flood's first frame: the random flood can send a goal frame too).
+# can_flood prints its sequence range and the realtime clock of its first and last frame,
+# the clock candump stamps the REJECT frames with.
+goal_flood = can_check.flood_report(os.path.join(work, "flood.out"))
+random_flood = can_check.flood_report(os.path.join(work, "random.out"))
+flood_rejects = [r for r in rejects if goal_flood["first_sequence"] is not None and
+                 r["reason"] == 18 and r["id"] == 0x210 and r["dlc"] == 8 and
+                 goal_flood["first_sequence"] <= r["seq"] <= goal_flood["last_sequence"] and
+                 goal_flood["first_at"] <= r["t"] < random_flood["first_at"]]
+check(len(flood_rejects) > 0, "goal flood rate limited: %d REJECTs with reason 18 echoing goal flood sequences %d..%d "
+      "while it ran" % (len(flood_rejects), goal_flood["first_sequence"], goal_flood["last_sequence"]))
 check(max([r["total"] for r in rejects] or [0]) > 20000, "reject_total counts the flood (%d)" %
       max([r["total"] for r in rejects] or [0]))
 # At most one REJECT frame per tick: the flood does not turn into a reply flood.

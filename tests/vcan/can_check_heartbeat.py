@@ -1,5 +1,12 @@
 #!/usr/bin/env python3
-"""Verdict of tests/vcan/can_heartbeat.sh."""
+"""Verdict of tests/vcan/can_heartbeat.sh (see there).
+
+    can_check_heartbeat.py WORK TIMEOUT_MS
+
+Each fault case must report the injected node's fault and no other: the controller's first
+(and only) stop names that fault and node, and so does the first STATUS frame in state
+stopped, with no STATUS frame before it carrying a fault. The drive-bus log is the
+independent record that the injected fault happened before that stop."""
 import json
 import os
 import re
@@ -9,34 +16,89 @@ sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import can_check  # noqa: E402
 
-work = sys.argv[1]
+work, timeout_ms = sys.argv[1], int(sys.argv[2])
 errors = []
+
 
 def check(cond, what):
     print(("ok   " if cond else "FAIL ") + what)
     if not cond:
         errors.append(what)
 
+
+STOPPED = 3
+FAULTS = {1: "heartbeat_lost", 2: "drive_fault"}
 half_sitting = {"RLEG_JOINT3": 0.8727, "LLEG_JOINT2": -0.4538, "RARM_JOINT0": 0.2618, "LARM_JOINT3": -0.5236}
-for name, fault, node in (("silent", 1, 13), ("emcy", 2, 20)):
+
+
+def load(name):
     ctrl = open(os.path.join(work, name + ".ctrl.out")).read()
     sim = json.load(open(os.path.join(work, name + ".sim.json")))
     status = can_check.status_frames(os.path.join(work, name + ".node.log"))
-    m = re.search(r"controlled stop at tick (\d+): (\w+), node (\d+)", ctrl)
-    check(m is not None and int(m.group(3)) == node, "%s: controlled stop for node %d (%s)" % (name, node, m.group(0) if m else "none"))
-    stopped = [s for s in status if s["state"] == 3]
-    check(any(s["fault"] == fault and s["node"] == node for s in stopped),
-          "%s: STATUS stopped with fault %d node %d" % (name, fault, node))
-    if stopped:
-        first_stop = stopped[0]["t"]
-        resumed = any(s["state"] in (1, 2) and s["t"] > first_stop and s["fault"] == 0 for s in status)
-        if name == "silent":  # the drive is still silent: resume refused, the robot stays stopped
-            check(not resumed and status[-1]["state"] == 3, "silent: resume refused while the drive is silent")
-        else:  # fault reset (15), re-enabled (2, 3, 4), standing again
-            check(resumed, "emcy: resume resets the drive fault and clears the stop")
+    drives = can_check.frames(os.path.join(work, name + ".drives.log"))
+    return ctrl, sim, status, drives
+
+
+def held(name, sim):
     q = {j["name"]: j["q"] for j in sim["joints"]}
-    held = all(abs(q[k] - v) < 0.01 for k, v in half_sitting.items())
-    check(held, "%s: the other joints held their posture" % name)
+    check(all(abs(q[k] - v) < 0.01 for k, v in half_sitting.items()), "%s: the other joints held their posture" % name)
+
+
+def figures(name, ctrl, sim):
     nums = can_check.controller_numbers(ctrl)
-    print("%s: tick period median %d us, p99 %d us; late ticks %d" % (name, nums["period_median"], nums["period_p99"], nums["late"]))
+    print("%s: tick period median %d us, p99 %d us, max %.0f us; late ticks %d, missed deadlines %d; drives: longest "
+          "heartbeat interval %.0f ms (node %d), longest loop gap %.0f ms" %
+          (name, nums["period_median"], nums["period_p99"], nums["period_max"], nums["late"], nums["missed"],
+           sim["max_heartbeat_interval_us"] / 1000, sim["max_heartbeat_interval_node"], sim["max_loop_gap_us"] / 1000))
+
+
+for name, fault, node in (("silent", 1, 13), ("emcy", 2, 20)):
+    ctrl, sim, status, drives = load(name)
+    what = "%s: %s of node %d" % (name, FAULTS[fault], node)
+    stops = re.findall(r"controlled stop at tick (\d+): (\w+), node (\d+)", ctrl)
+    check(len(stops) >= 1 and stops[0][1:] == (FAULTS[fault], str(node)),
+          "%s is the controller's first stop (stops: %s)" % (what, ["%s node %s at tick %s" % (s[1], s[2], s[0])
+                                                                   for s in stops] or "none"))
+    stopped = [s for s in status if s["state"] == STOPPED]
+    first = stopped[0] if stopped else None
+    check(first is not None and (first["fault"], first["node"]) == (fault, node),
+          "%s in the first STATUS stopped (%s)" % (what, "fault %d node %d" % (first["fault"], first["node"])
+                                                   if first else "none"))
+    before = [s for s in status if first is not None and s["t"] < first["t"] and s["fault"] != 0]
+    check(first is not None and not before, "%s: no fault reported before it (%s)" %
+          (name, sorted({(s["fault"], s["node"]) for s in before})))
+    if first is not None:
+        if name == "silent":  # node 13's heartbeats (0x70D on vcan0) ended before the stop
+            hb = [t for t, fid, _ in drives if fid == 0x700 + node]
+            check(len(hb) > 0 and hb[-1] < first["t"],
+                  "silent: node 13's last heartbeat on vcan0 precedes the stop (%d heartbeats)" % len(hb))
+            resumed = any(s["state"] in (1, 2) and s["t"] > first["t"] and s["fault"] == 0 for s in status)
+            check(not resumed and status[-1]["state"] == STOPPED, "silent: resume refused while the drive is silent")
+        else:  # node 20's EMCY (0x094 on vcan2, non-zero error code) came before the stop
+            emcy = [t for t, fid, d in drives if fid == 0x80 + node and len(d) == 8 and d[0:2] != b"\0\0"]
+            check(len(emcy) > 0 and emcy[0] < first["t"], "emcy: node 20's EMCY on vcan2 precedes the stop")
+            resumed = any(s["state"] in (1, 2) and s["t"] > first["t"] and s["fault"] == 0 for s in status)
+            check(resumed, "emcy: resume resets the drive fault and clears the stop")
+    held(name, sim)
+    figures(name, ctrl, sim)
+
+# A stalled controller: the drives' heartbeats waited in the socket queue, so no drive is lost.
+ctrl, sim, status, drives = load("stall")
+stops = re.findall(r"controlled stop at tick (\d+): (\w+), node (\d+)", ctrl)
+check(not stops, "stall: no stop after the controller was stopped for %d ms, twice the %d ms heartbeat consumer "
+      "time (stops: %s)" % (2 * timeout_ms, timeout_ms, ["%s node %s" % s[1:] for s in stops]))
+check(len(status) > 0 and all(s["state"] != STOPPED and s["fault"] == 0 for s in status),
+      "stall: every STATUS frame without a fault (%s)" % sorted({(s["state"], s["fault"], s["node"]) for s in status}))
+check(re.search(r"state standing after 1200 ticks", ctrl) is not None,  # --seconds 6: 1200 ticks of 5 ms
+      "stall: the controller ran all its ticks after SIGCONT, standing")
+# The stop shows as the longest gap between STATUS frames (10 Hz); node 1's heartbeats on
+# vcan0 (0x701) inside it are the frames that waited in the controller's queue.
+status_t = [s["t"] for s in status]
+gaps = [(b - a, a, b) for a, b in zip(status_t, status_t[1:])]
+gap, gap_from, gap_to = max(gaps) if gaps else (0.0, 0.0, 0.0)
+queued = [t for t, fid, _ in drives if fid == 0x701 and gap_from < t < gap_to]
+check(gap * 1000 >= 2 * timeout_ms and len(queued) > 0,
+      "stall: the controller was silent for %.0f ms and node 1 sent %d heartbeats meanwhile" % (gap * 1000, len(queued)))
+held("stall", sim)
+figures("stall", ctrl, sim)
 sys.exit(1 if errors else 0)

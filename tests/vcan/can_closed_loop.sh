@@ -4,8 +4,9 @@
 # vcan0..3 and is a node on vcan4. Checks: goals by cansend (and by `walkreach goal` when
 # the host CLI is given) accepted and reported in STATUS; the posture change executed by
 # the simulated robot; bad input (wrong DLC, unknown id, NaN, out-of-range, a 10,000
-# frames/s flood on the goal id, random frames) rejected with REJECT frames while the
-# 5 ms period is kept; no frame lost; bus load per bus measured under 60 %.
+# frames/s flood on the goal id, random frames) rejected with REJECT frames, each tied to
+# the frame that caused it by the echoed id, DLC and sequence, while the 5 ms period is
+# kept; no frame lost; bus load per bus measured under 60 %.
 #   can_closed_loop.sh CONTROLLER SIM FLOOD CLI|- [CONTROLLER EMULATOR ARGS...]
 #   (the emulator runs the controller only: SIM and the test tools are host binaries)
 set -u
@@ -43,19 +44,23 @@ fi
 # Posture change: reach_ready.
 cansend vcan4 310#0101
 sleep 3
-# Bad input, one frame each.
-cansend vcan4 210#C409                 # wrong DLC
-sleep 0.1
-cansend vcan4 123#11                   # unknown id
-sleep 0.1
-cansend vcan4 210#0080000000000800     # distance = not a number
-sleep 0.1
-cansend vcan4 210#204E000000000900     # distance 20 m
-sleep 0.1
-cansend vcan4 210#C4090000E8030A00     # depth 1.0 m
-sleep 0.1
-cansend vcan4 310#0109                 # posture 9 does not exist
-sleep 0.3
+# Bad input, one frame at a time, each sent once the REJECT for the one before has come:
+# the controller sends at most one REJECT per tick, for the tick's last reject, so two
+# frames handled in one slow tick would leave one REJECT for both. inject.log has the
+# frames and the REJECTs in bus order; can_check_closed_loop.py ties each frame to the
+# REJECT after it by the echoed id, DLC and goal sequence.
+#   wrong DLC; unknown id; goal 501 distance = not a number; goal 502 distance 20 m;
+#   goal 503 depth 1.0 m; posture 9 does not exist
+candump -L vcan4,190:7FF,210:7FF,123:7FF,310:7FF,290:7FF > "$work/inject.log" &
+inject_pid=$!
+for _ in $(seq 1 100); do grep -q " 190#" "$work/inject.log" && break; sleep 0.1; done  # candump is reading
+for frame in 210#C409 123#11 210#008000000000F501 210#204E00000000F601 210#C4090000E803F701 310#0109; do
+  before=$(grep -c " 290#" "$work/inject.log")
+  cansend vcan4 "$frame"
+  for _ in $(seq 1 100); do [ "$(grep -c " 290#" "$work/inject.log")" -gt "$before" ] && break; sleep 0.1; done
+done
+kill $inject_pid; wait $inject_pid 2>/dev/null
+echo "$(grep -c " 290#" "$work/inject.log") REJECT frames for 6 bad frames"
 # 10,000 frames/s of goals for 3 s, then random frames at 2,000 frames/s for 2 s.
 "$flood" vcan4 210 10000 3 goal > "$work/flood.out"
 "$flood" vcan4 0 2000 2 random > "$work/random.out"

@@ -2,7 +2,9 @@
 // (cangen's one-frame-per-nanosleep cannot reach 10,000 frames/s under User-Mode Linux).
 //   can_flood IF ID RATE SECONDS [goal|random]
 // goal: valid goal frames (2.0 m, 0, 0.2 m) with an incrementing sequence; random: random
-// ids (0x000-0x7FF), DLC 0-8 and data. Prints the frames sent and the achieved rate.
+// ids (0x000-0x7FF), DLC 0-8 and data. Prints the frames sent, the achieved rate, the goal
+// sequences used and the CLOCK_REALTIME time of the first and the last frame sent (the clock
+// candump stamps frames with: a check can tell what came while the flood ran).
 #include <time.h>
 
 #include <cstdio>
@@ -33,7 +35,9 @@ int main(int argc, char** argv) {
   const double t0 = static_cast<double>(start.tv_sec) + start.tv_nsec * 1e-9;
   double t = t0;
   std::uint64_t sent = 0;
-  std::uint16_t sequence = 1000;
+  constexpr std::uint16_t kFirstSequence = 1000;
+  std::uint16_t sequence = kFirstSequence;
+  double first_at = 0.0, last_at = 0.0;  // CLOCK_REALTIME of the first / last frame sent
   timespec next = start;
   while (t - t0 < seconds) {
     next.tv_nsec += 5000000;
@@ -63,13 +67,23 @@ int main(int argc, char** argv) {
         }
       }
       const int ok = s.send_batch(batch, n);
+      if (ok > 0) {
+        timespec wall{};
+        clock_gettime(CLOCK_REALTIME, &wall);
+        last_at = static_cast<double>(wall.tv_sec) + wall.tv_nsec * 1e-9;
+        if (sent == 0) first_at = last_at;
+      }
       sent += static_cast<std::uint64_t>(ok);
       owed -= n;
       if (ok < n) break;  // queue full: try again next period
     }
   }
-  std::printf("can_flood: %llu frames in %.2f s (%.0f frames/s), %llu dropped by the sender queue\n",
+  char sequences[32] = "-";
+  if (!random && sequence != kFirstSequence)
+    std::snprintf(sequences, sizeof sequences, "%u..%u", kFirstSequence, static_cast<unsigned>(sequence - 1));
+  std::printf("can_flood: %llu frames in %.2f s (%.0f frames/s), %llu dropped by the sender queue; sequences %s; "
+              "first frame at %.6f, last at %.6f\n",
               static_cast<unsigned long long>(sent), t - t0, static_cast<double>(sent) / (t - t0),
-              static_cast<unsigned long long>(s.tx_dropped()));
+              static_cast<unsigned long long>(s.tx_dropped()), sequences, first_at, last_at);
   return 0;
 }

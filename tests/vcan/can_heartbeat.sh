@@ -1,10 +1,17 @@
 #!/usr/bin/env bash
-# Drive failures, inside User-Mode Linux (--links 5): walkreach-sim silences drive 13
-# (CHEST_JOINT0) after 3 s; the controller must detect the lost heartbeat and make a
-# controlled stop of the whole robot: STATUS state stopped, fault heartbeat_lost, node 13,
-# every other joint held where it was. A second run makes drive 20 (RARM_JOINT3) fault
-# with an EMCY: fault drive_fault, node 20. The resume command (0x310 03 00) then resets the
-# drive fault and clears the stop; with a drive still silent it is refused.
+# Drive supervision, inside User-Mode Linux (--links 5). Three runs of the controller against
+# walkreach-sim:
+#   silent  drive 13 (CHEST_JOINT0) goes silent 3 s after NMT start: the controller must
+#           report heartbeat_lost for node 13 (and no other node) and make a controlled stop
+#           of the whole robot, every other joint held; resume (0x310 03 00) is refused while
+#           the drive is silent.
+#   emcy    drive 20 (RARM_JOINT3) faults with an EMCY: drive_fault, node 20; resume resets
+#           the drive fault and clears the stop.
+#   stall   no fault: the controller process is stopped (SIGSTOP) for twice the heartbeat
+#           consumer time while the drives go on; their heartbeats wait in the socket queue,
+#           and after SIGCONT the controller must find them there: no stop.
+# Independent evidence from the drive buses (candump): node 13's heartbeats end before the
+# stop, node 20's EMCY precedes it.
 #   can_heartbeat.sh CONTROLLER SIM [CONTROLLER EMULATOR ARGS...]
 #   (the emulator runs the controller only: SIM and the test tools are host binaries)
 set -u
@@ -17,31 +24,43 @@ work=$(mktemp -d $shm/can_heartbeat.XXXXXX)
 . "$here/can_rt_setup.sh"
 dropped_before=$(softnet_dropped)
 fail() { echo "FAIL: $*"; for f in "$work"/*.out; do echo "--- $f"; cat "$f"; done; exit 1; }
+timeout_ms=1000
 
-run_case() {  # name sim-args...
-  local name=$1; shift
-  candump -L vcan4,190:7FF > "$work/$name.node.log" &
+run_case() {  # name controller-seconds drive-bus-candump-filter sim-args...
+  local name=$1 seconds=$2 evidence=$3; shift 3
+  candump -L -r 1048576 vcan4,190:7FF > "$work/$name.node.log" &
   local dump_pid=$!
+  candump -L -r 1048576 $evidence > "$work/$name.drives.log" &
+  local drives_pid=$!
   "$sim" --rt-priority 40 --report "$work/$name.sim.json" "$@" > "$work/$name.sim.out" 2>&1 &
   local sim_pid=$!
   sleep 0.5
-  "${emu[@]}" "$ctrl" --hal socketcan --rt-priority 50 --heartbeat-timeout-ms 1000 --seconds 12 \
+  "${emu[@]}" "$ctrl" --hal socketcan --rt-priority 50 --heartbeat-timeout-ms $timeout_ms --seconds $seconds \
     > "$work/$name.ctrl.out" 2>&1 &
   local ctrl_pid=$!
   for _ in $(seq 1 150); do grep -q "backend socketcan" "$work/$name.ctrl.out" && break; sleep 0.1; done
-  # resume once the stop was reported (fault injected 3 s after NMT start)
-  for _ in $(seq 1 200); do grep -q "controlled stop" "$work/$name.ctrl.out" && break; sleep 0.1; done
-  sleep 1
-  cansend vcan4 310#0300
-  echo "resume sent" >> "$work/$name.ctrl.marks"
+  if [ "$name" = stall ]; then
+    sleep 1
+    kill -STOP $ctrl_pid
+    sleep $(( 2 * timeout_ms / 1000 ))
+    kill -CONT $ctrl_pid
+    echo "stopped for $(( 2 * timeout_ms )) ms" >> "$work/$name.ctrl.marks"
+  else
+    # resume once the stop was reported (fault injected 3 s after NMT start)
+    for _ in $(seq 1 200); do grep -q "controlled stop" "$work/$name.ctrl.out" && break; sleep 0.1; done
+    sleep 1
+    cansend vcan4 310#0300
+    echo "resume sent" >> "$work/$name.ctrl.marks"
+  fi
   wait $ctrl_pid
   sleep 0.3
   kill -TERM $sim_pid; wait $sim_pid
-  kill $dump_pid 2>/dev/null; wait $dump_pid 2>/dev/null
+  kill $dump_pid $drives_pid 2>/dev/null; wait $dump_pid $drives_pid 2>/dev/null
   echo "--- $name"; cat "$work/$name.sim.out" "$work/$name.ctrl.out"
 }
-run_case silent --silence-node 13 --at 3
-run_case emcy --fault-node 20 --at 3
+run_case silent 12 vcan0,70D:7FF --silence-node 13 --at 3     # evidence: node 13's heartbeat
+run_case emcy 12 vcan2,094:7FF --fault-node 20 --at 3          # node 20's EMCY
+run_case stall 6 vcan0,701:7FF                                 # node 1's heartbeat
 echo "network backlog drops during the test: $(( $(softnet_dropped) - dropped_before ))"
-python3 "$here/can_check_heartbeat.py" "$work" || fail "checks"
-echo "PASS: CAN heartbeat loss and EMCY"
+python3 "$here/can_check_heartbeat.py" "$work" $timeout_ms || fail "checks"
+echo "PASS: CAN heartbeat loss, EMCY and a stalled controller"

@@ -80,6 +80,8 @@ struct VirtualDrive {
   std::int8_t mode = 0;              // 0x6060; the drives power up in no mode
   std::uint16_t heartbeat_ms = 100;  // 0x1017
   std::uint64_t next_heartbeat_us = 0;
+  std::uint64_t last_heartbeat_us = 0;     // when the last heartbeat went out (0: none yet)
+  std::uint64_t max_heartbeat_gap_us = 0;  // longest interval between two heartbeats sent
   std::int32_t rpdo_target = 0;      // [inc] last RPDO1
   bool rpdo_since_sync = false;
   double q = 0.0, dq = 0.0, q_ref = 0.0, tau = 0.0;
@@ -106,6 +108,10 @@ constexpr double kStiffness = 300.0;         // [N m/rad] torque estimate
 constexpr double kRatedTorque = 300.0;       // [N m] 0x6076
 
 VirtualDrive g_drives[kJoints];
+// Longest time the drives' loop was not scheduled (poll wakes at least every 2 ms): on the
+// one virtual CPU of UML the drives share the CPU with the controller under test, and a
+// drive that does not run sends no heartbeat (docs/can.md "Virtual drives: walkreach-sim").
+std::uint64_t g_max_loop_gap_us = 0;
 std::uint64_t g_started_us = 0;  // first NMT start: fault injection times count from here
 Bus g_buses[4];
 int g_bus_count = 4;
@@ -356,6 +362,9 @@ void send_heartbeats(std::uint64_t t) {
   for (VirtualDrive& d : g_drives) {
     if (!d.silent && d.heartbeat_ms > 0 && t >= d.next_heartbeat_us) {
       send(d.bus, canopen::encode_heartbeat(d.node, d.nmt));
+      if (d.last_heartbeat_us != 0 && t - d.last_heartbeat_us > d.max_heartbeat_gap_us)
+        d.max_heartbeat_gap_us = t - d.last_heartbeat_us;
+      d.last_heartbeat_us = t;
       d.next_heartbeat_us += d.heartbeat_ms * 1000ull;
       if (d.next_heartbeat_us < t) d.next_heartbeat_us = t + d.heartbeat_ms * 1000ull;
     }
@@ -393,6 +402,15 @@ void write_report(const char* path, std::uint64_t started_us) {
   std::fprintf(out, "  ],\n  \"rpdo_received\": %llu,\n  \"tpdo_sent\": %llu,\n  \"syncs_without_rpdo\": %llu,\n",
                static_cast<unsigned long long>(rpdo), static_cast<unsigned long long>(tpdo),
                static_cast<unsigned long long>(missing));
+  // Producer side of the heartbeat: the longest interval between two heartbeats a drive
+  // sent (before it was silenced) and the longest gap of the drives' loop.
+  std::uint64_t hb_gap = 0;
+  int hb_gap_node = 0;
+  for (const VirtualDrive& d : g_drives)
+    if (d.max_heartbeat_gap_us > hb_gap) hb_gap = d.max_heartbeat_gap_us, hb_gap_node = d.node;
+  std::fprintf(out, "  \"max_heartbeat_interval_us\": %llu,\n  \"max_heartbeat_interval_node\": %d,\n"
+               "  \"max_loop_gap_us\": %llu,\n",
+               static_cast<unsigned long long>(hb_gap), hb_gap_node, static_cast<unsigned long long>(g_max_loop_gap_us));
 #ifdef WALKREACH_SIM_ODE
   if (g_ode != nullptr) {
     const sim::SimSensors& sn = g_ode->sim->sensors();
@@ -535,8 +553,11 @@ int main(int argc, char** argv) {
 
   pollfd fds[4];
   for (int b = 0; b < g_bus_count; ++b) fds[b] = pollfd{g_buses[b].socket.fd(), POLLIN, 0};
+  std::uint64_t last_loop_us = now_us();
   while (!g_stop) {
     const std::uint64_t t = now_us();
+    if (t - last_loop_us > g_max_loop_gap_us) g_max_loop_gap_us = t - last_loop_us;
+    last_loop_us = t;
     const double elapsed = static_cast<double>(t - started) * 1e-6;
     if (seconds > 0.0 && elapsed >= seconds) break;
     const double since_start = g_started_us ? static_cast<double>(t - g_started_us) * 1e-6 : -1.0;
