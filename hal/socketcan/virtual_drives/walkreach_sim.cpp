@@ -82,8 +82,6 @@ struct VirtualDrive {
   std::uint64_t next_heartbeat_us = 0;
   std::uint64_t last_heartbeat_us = 0;     // when the last heartbeat went out (0: none yet)
   std::uint64_t max_heartbeat_gap_us = 0;  // longest interval between two heartbeats sent
-  std::uint64_t last_heartbeat_us = 0;     // when the last heartbeat went out (0: none yet)
-  std::uint64_t max_heartbeat_gap_us = 0;  // longest interval between two heartbeats sent
   std::int32_t rpdo_target = 0;      // [inc] last RPDO1
   bool rpdo_since_sync = false;
   double q = 0.0, dq = 0.0, q_ref = 0.0, tau = 0.0;
