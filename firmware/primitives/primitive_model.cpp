@@ -15,6 +15,8 @@ const char* name(PrimitiveStatus status) {
     case PrimitiveStatus::goal_invalid: return "goal_invalid";
     case PrimitiveStatus::goal_unreachable: return "goal_unreachable";
     case PrimitiveStatus::not_ready: return "not_ready";
+    case PrimitiveStatus::plan_invalid: return "plan_invalid";
+    case PrimitiveStatus::plan_mismatch: return "plan_mismatch";
   }
   return "unknown";
 }

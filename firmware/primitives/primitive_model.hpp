@@ -1,6 +1,6 @@
 // Learned movement primitives (Sec. 3.3): the constant model, bound from a primitive table
 // (TableKind::primitives). docs/primitives.md documents the sections. Host writes them
-// (host/primitives/training.cpp); the firmware only reads and runs (STYLE.md, TinyMPC habit).
+// (host/primitives/train.cpp); the firmware only reads and runs them.
 #pragma once
 
 #include <cstdint>
@@ -11,7 +11,7 @@
 namespace walkreach::primitives {
 
 inline constexpr std::uint16_t kPrimitiveTableVersion = 1;
-inline constexpr int kActions = 3;  // 1 normal step, 2 shortened step, 3 standing reach (Sec. 3.1)
+inline constexpr int kActions = 3;  // planner::Action: normal step, shortened step, standing reach (Sec. 3.1)
 
 // Section ids of the primitive table. Stable; never reuse a number.
 enum SectionId : std::uint16_t {
@@ -38,6 +38,7 @@ enum HeaderField : int {
 };
 
 // Step-planner regression and ranges (Sec. 3.3.2): reach R = r0 + r_depth d + r_step L2.
+// Validated by load_primitive_model; firmware/planner binds them (planner::load_planner_model).
 enum PlannerField : int {
   kPlnReach0 = 0, kPlnReachDepth = 1, kPlnReachStep = 2, kPlnDrawerPull = 3, kPlnL1Nominal = 4, kPlnL1Min = 5,
   kPlnL1Max = 6, kPlnL2Nominal = 7, kPlnL2Min = 8, kPlnL2Max = 9, kPlnL1Sigma = 10, kPlnL2Sigma = 11,
@@ -51,9 +52,11 @@ enum class PrimitiveStatus : std::uint8_t {
   section_shape = 3,
   capacity_exceeded = 4,   // more joints / sources / examples than the firmware holds
   value_out_of_range = 5,  // a limit, delay, bandwidth or index out of its range
-  goal_invalid = 6,        // non-finite or non-positive goal
-  goal_unreachable = 7,    // no step sequence within kMaxPlannedSteps fits the ranges
-  not_ready = 8,           // synthesis before a plan
+  goal_invalid = 6,        // retired: goals are the planner's (planner::PlannerStatus)
+  goal_unreachable = 7,    // retired: see planner::PlannerStatus
+  not_ready = 8,           // no model bound, or synthesis before a plan
+  plan_invalid = 9,        // a plan that is empty, over capacity or timed for another period
+  plan_mismatch = 10,      // update_plan: the plan changes an action already started
 };
 const char* name(PrimitiveStatus status);
 
@@ -88,7 +91,7 @@ struct PrimitiveModel {
   double pelvis_speed[kActions][capacity::kMaxPelvisProfileSize] = {};
   double pelvis_speed_prev[kActions][capacity::kMaxPelvisProfileSize] = {};
   double pelvis_yaw_rate[kActions][capacity::kMaxPelvisProfileSize] = {};
-  double planner[kPlnFieldCount] = {};
+  double planner[kPlnFieldCount] = {};  // the planner section (PlannerField), for firmware/planner
   std::uint64_t model_hash = 0;
 };
 

@@ -8,7 +8,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kDt = capacity::kControlPeriodUs * 1e-6;  // [s] 5 ms
-constexpr double kFootHalfWidth = 0.095;                    // [m] lateral foot offset (ROBOT.md)
 
 std::uint32_t ticks_per_action(const PrimitiveModel& m) {
   return static_cast<std::uint32_t>(std::lround(m.period / kDt));
@@ -81,7 +80,7 @@ void rk4_step(const PrimitiveModel& m, double* x, double* y) {
 // Anechoic mixing (Sec. 3.3.1) for planned action c at leader phase phi [rad, 0..2 pi],
 // oscillator phases in table units u[j].
 void mix(const PrimitiveModel& m, const SynthesisData& d, int c, double phi, const double* u, double* q) {
-  const int a = d.plan.actions[c].action - 1;
+  const int a = planner::index(d.plan.actions[c].action);
   const int J = m.sources_action[a];
   const double s0 = std::cos(0.5 * phi);  // non-periodic source s_0 = cos(pi t / T)
   const double P = m.phase_size;
@@ -126,75 +125,43 @@ bool solve_first_column(double G[capacity::kMaxTaskParameters + 1][capacity::kMa
   return true;
 }
 
-void compute_footsteps(const PrimitiveModel& m, Plan& p) {
-  p.footstep_count = 0;
+// The structure the synthesis relies on: 1..kMaxPlannedSteps actions of known kinds, each
+// starting one action period after the previous one (the period of this table), with the
+// task parameters the action's LWLR memory expects.
+PrimitiveStatus check_plan(const PrimitiveModel& m, const planner::Plan& p) {
+  if (p.count < 1 || p.count > capacity::kMaxPlannedSteps) return PrimitiveStatus::plan_invalid;
   const std::uint32_t tpa = ticks_per_action(m);
-  for (int c = 0; c < p.count && p.footstep_count + 2 <= kMaxFootsteps; ++c) {
-    const PlannedAction& a = p.actions[c];
-    if (a.action == 3) break;
-    const double t0 = a.start_tick * kDt, L = a.step_length;
-    Footstep r{0, t0 + 0.5 * tpa * kDt, a.start_x + (a.action == 1 ? 0.75 * L : 0.6 * L), -kFootHalfWidth};
-    Footstep l{1, t0 + tpa * kDt, a.start_x + (a.action == 1 ? 1.25 * L : L), kFootHalfWidth};
-    p.footsteps[p.footstep_count++] = r;
-    p.footsteps[p.footstep_count++] = l;
+  for (int c = 0; c < p.count; ++c) {
+    const planner::PlannedAction& a = p.actions[c];
+    const int k = planner::index(a.action);
+    if (k < 0 || k >= kActions || a.start_tick != static_cast<std::uint32_t>(c) * tpa)
+      return PrimitiveStatus::plan_invalid;
+    if (a.param_count != m.lwlr_params[k]) return PrimitiveStatus::value_out_of_range;
   }
-}
-
-// Fills the plan from action index `first` on: `normal` normal steps, the shortened step,
-// the standing reach; then LWLR weights for those actions only.
-PrimitiveStatus build(const PrimitiveModel& m, SynthesisData& d, int first, const double* normal_lengths, int normal,
-                      double l2, double depth) {
-  if (first + normal + 2 > capacity::kMaxPlannedSteps) return PrimitiveStatus::goal_unreachable;
-  Plan& p = d.plan;
-  const std::uint32_t tpa = ticks_per_action(m);
-  double x = 0;
-  std::uint32_t tick = 0;
-  if (first > 0) {
-    const PlannedAction& prev = p.actions[first - 1];
-    x = prev.start_x + prev.step_length;
-    tick = prev.start_tick + tpa;
-  }
-  const double* pl = m.planner;
-  const double reach = pl[kPlnReach0] + pl[kPlnReachDepth] * depth + pl[kPlnReachStep] * l2;
-  int c = first;
-  for (int k = 0; k < normal + 2; ++k, ++c) {
-    PlannedAction& a = p.actions[c];
-    a = PlannedAction{};
-    a.action = k < normal ? 1 : (k == normal ? 2 : 3);
-    a.step_length = k < normal ? normal_lengths[k] : (k == normal ? l2 : 0.0);
-    a.start_x = x;
-    a.start_tick = tick;
-    if (a.action == 3) {
-      a.params[0] = reach;
-      a.params[1] = depth;
-      a.param_count = 2;
-    } else {
-      a.params[0] = a.step_length;
-      a.param_count = 1;
-    }
-    if (a.param_count != m.lwlr_params[a.action - 1]) return PrimitiveStatus::value_out_of_range;
-    x += a.step_length;
-    tick += tpa;
-  }
-  p.count = c;
-  p.normal_steps = 0;
-  for (int k = 0; k < p.count; ++k) p.normal_steps += p.actions[k].action == 1;
-  p.reach = reach;
-  p.depth = depth;
-  p.standoff = reach - depth + pl[kPlnDrawerPull];
-  p.total_ticks = tick;
-  compute_footsteps(m, p);
-  for (int k = first; k < p.count; ++k) {
-    const PlannedAction& a = p.actions[k];
-    lwlr_weights(m, a.action, a.params, d.lwlr_kernel, d.weights[k]);
-  }
+  if (p.total_ticks != static_cast<std::uint32_t>(p.count) * tpa) return PrimitiveStatus::plan_invalid;
   return PrimitiveStatus::ok;
 }
 
+bool same_action(const planner::PlannedAction& a, const planner::PlannedAction& b) {
+  if (a.action != b.action || a.step_length != b.step_length || a.start_x != b.start_x ||
+      a.start_tick != b.start_tick || a.param_count != b.param_count)
+    return false;
+  for (int k = 0; k < a.param_count; ++k)
+    if (a.params[k] != b.params[k]) return false;
+  return true;
+}
+
+void weights_from(const PrimitiveModel& m, SynthesisData& d, int first) {
+  for (int k = first; k < d.plan.count; ++k) {
+    const planner::PlannedAction& a = d.plan.actions[k];
+    lwlr_weights(m, a.action, a.params, d.lwlr_kernel, d.weights[k]);
+  }
+}
+
 // Forward pelvis speed of planned action c at phase u in [0, 1]: v = L_prev a(u) + L b(u).
-double pelvis_speed(const PrimitiveModel& m, const Plan& p, int c, double u) {
-  const PlannedAction& act = p.actions[c];
-  const int a = act.action - 1;
+double pelvis_speed(const PrimitiveModel& m, const planner::Plan& p, int c, double u) {
+  const planner::PlannedAction& act = p.actions[c];
+  const int a = planner::index(act.action);
   const double l_prev = c > 0 ? p.actions[c - 1].step_length : act.step_length;
   return act.step_length * profile(m.pelvis_speed[a], m.pelvis_size, u) +
          l_prev * profile(m.pelvis_speed_prev[a], m.pelvis_size, u);
@@ -253,9 +220,9 @@ double source_value(const PrimitiveModel& model, int j, double theta) {
 
 // Locally weighted linear regression (Atkeson et al. 1997): a Gaussian kernel around the
 // query, an affine model fit by weighted least squares, its value at the query.
-void lwlr_weights(const PrimitiveModel& m, int action, const double* query, double* kernel,
+void lwlr_weights(const PrimitiveModel& m, planner::Action action, const double* query, double* kernel,
                   double (*out)[kMaxWeightsPerJoint]) {
-  const int a = action - 1;
+  const int a = planner::index(action);
   const int n = m.lwlr_count[a], P = m.lwlr_params[a], J = m.sources_action[a];
   double x[capacity::kMaxTaskParameters];
   for (int k = 0; k < P; ++k) {  // no extrapolation outside the demonstrated range
@@ -305,81 +272,32 @@ void lwlr_weights(const PrimitiveModel& m, int action, const double* query, doub
   }
 }
 
-PrimitiveStatus solve_steps(const PrimitiveModel& m, double distance, double depth, int min_normal, int max_normal,
-                            StepSolution& out) {
-  if (!std::isfinite(distance) || !std::isfinite(depth) || distance <= 0 || depth < 0)
-    return PrimitiveStatus::goal_invalid;
-  const double* pl = m.planner;
-  const double b = 1.0 + pl[kPlnReachStep];
-  // Pelvis travel W = n L1 + b L2 leaves the comfortable reach R = r0 + r_d d + r_s L2.
-  const double W = distance + depth - pl[kPlnDrawerPull] - pl[kPlnReach0] - pl[kPlnReachDepth] * depth;
-  const double s1 = pl[kPlnL1Sigma] * pl[kPlnL1Sigma], s2 = pl[kPlnL2Sigma] * pl[kPlnL2Sigma];
-  double best = 1e300;
-  bool found = false;
-  for (int n = min_normal; n <= max_normal; ++n) {
-    double l1 = pl[kPlnL1Nominal], l2;
-    if (n == 0) {
-      l2 = W / b;
-    } else {
-      // Least change from the nominal steps; the shortened step absorbs most (s2 >> s1).
-      const double mu = (W - n * pl[kPlnL1Nominal] - b * pl[kPlnL2Nominal]) / (n * s1 + b * b * s2);
-      l1 = pl[kPlnL1Nominal] + mu * s1;
-      l2 = pl[kPlnL2Nominal] + mu * b * s2;
-      if (l2 < pl[kPlnL2Min] || l2 > pl[kPlnL2Max]) {
-        l2 = l2 < pl[kPlnL2Min] ? pl[kPlnL2Min] : pl[kPlnL2Max];
-        l1 = (W - b * l2) / n;
-      }
-    }
-    if (l2 < pl[kPlnL2Min] - 1e-12 || l2 > pl[kPlnL2Max] + 1e-12) continue;
-    if (n > 0 && (l1 < pl[kPlnL1Min] || l1 > pl[kPlnL1Max])) continue;
-    const double cost = n * (l1 - pl[kPlnL1Nominal]) * (l1 - pl[kPlnL1Nominal]) / s1 +
-                        (l2 - pl[kPlnL2Nominal]) * (l2 - pl[kPlnL2Nominal]) / s2;
-    if (cost < best) {
-      best = cost;
-      found = true;
-      out.normal = n;
-      out.l1 = l1;
-      out.l2 = l2;
-    }
-  }
-  if (!found) return PrimitiveStatus::goal_unreachable;
-  out.reach = pl[kPlnReach0] + pl[kPlnReachDepth] * depth + pl[kPlnReachStep] * out.l2;
+PrimitiveStatus start_plan(const PrimitiveModel& m, const planner::Plan& plan, SynthesisData& d) {
+  if (m.nj == 0) return PrimitiveStatus::not_ready;
+  const PrimitiveStatus st = check_plan(m, plan);
+  if (st != PrimitiveStatus::ok) return st;
+  reset_state(m, d);
+  if (&plan != &d.plan) d.plan = plan;
+  weights_from(m, d, 0);
   return PrimitiveStatus::ok;
 }
 
-PrimitiveStatus plan_steps(const PrimitiveModel& m, const double* normal_lengths, int normal, double l2, double depth,
-                           SynthesisData& d) {
-  if (m.nj == 0) return PrimitiveStatus::not_ready;
-  if (normal < 0 || normal + 2 > capacity::kMaxPlannedSteps) return PrimitiveStatus::goal_unreachable;
-  reset_state(m, d);
-  return build(m, d, 0, normal_lengths, normal, l2, depth);
-}
-
-PrimitiveStatus plan_goal(const PrimitiveModel& m, const Goal& goal, SynthesisData& d) {
-  if (m.nj == 0) return PrimitiveStatus::not_ready;
-  StepSolution s;
-  const PrimitiveStatus st = solve_steps(m, goal.distance, goal.depth, 1, capacity::kMaxPlannedSteps - 2, s);
-  if (st != PrimitiveStatus::ok) return st;
-  double lengths[capacity::kMaxPlannedSteps];
-  for (int k = 0; k < s.normal; ++k) lengths[k] = s.l1;
-  reset_state(m, d);
-  return build(m, d, 0, lengths, s.normal, s.l2, goal.depth);
-}
-
-PrimitiveStatus replan_goal(const PrimitiveModel& m, const Goal& goal, SynthesisData& d) {
+PrimitiveStatus update_plan(const PrimitiveModel& m, const planner::Plan& plan, SynthesisData& d) {
   if (m.nj == 0 || d.plan.count == 0) return PrimitiveStatus::not_ready;
-  const std::uint32_t tpa = ticks_per_action(m);
-  int c = static_cast<int>(d.tick / tpa);
-  if (c >= d.plan.count) return PrimitiveStatus::ok;  // finished
-  if (d.plan.actions[c].action != 1) return PrimitiveStatus::ok;  // approach already ending: keep it
-  const PlannedAction& cur = d.plan.actions[c];
-  StepSolution s;
-  const PrimitiveStatus st = solve_steps(m, goal.distance - (cur.start_x + cur.step_length), goal.depth, 0,
-                                         capacity::kMaxPlannedSteps - 2 - (c + 1), s);
-  if (st != PrimitiveStatus::ok) return st;  // the old plan stays active
-  double lengths[capacity::kMaxPlannedSteps];
-  for (int k = 0; k < s.normal; ++k) lengths[k] = s.l1;
-  return build(m, d, c + 1, lengths, s.normal, s.l2, goal.depth);
+  const PrimitiveStatus st = check_plan(m, plan);
+  if (st != PrimitiveStatus::ok) return st;
+  // Actions started by now: the current one and those before it.
+  const std::uint32_t current = d.tick / ticks_per_action(m);
+  const int started =
+      current >= static_cast<std::uint32_t>(d.plan.count) ? d.plan.count : static_cast<int>(current) + 1;
+  if (plan.count < started) return PrimitiveStatus::plan_mismatch;
+  for (int c = 0; c < started; ++c)
+    if (!same_action(plan.actions[c], d.plan.actions[c])) return PrimitiveStatus::plan_mismatch;
+  int first = started;  // the first action whose weights change
+  while (first < plan.count && first < d.plan.count && same_action(plan.actions[first], d.plan.actions[first])) ++first;
+  if (&plan != &d.plan) d.plan = plan;
+  weights_from(m, d, first);
+  return PrimitiveStatus::ok;
 }
 
 PrimitiveStatus synthesize_tick(const PrimitiveModel& m, SynthesisData& d) {
@@ -418,7 +336,7 @@ PrimitiveStatus synthesize_tick(const PrimitiveModel& m, SynthesisData& d) {
   d.has_output = true;
   d.action_index = c;
   // Pelvis references (Sec. 3.2: velocities in the horizontal plane and yaw rate).
-  const int a = d.plan.actions[c].action - 1;
+  const int a = planner::index(d.plan.actions[c].action);
   const double uphase = phi / kTwoPi;
   d.v_ref = pelvis_speed(m, d.plan, c, uphase) + (d.offset_active ? r * d.offset_v : 0.0);
   d.omega_ref = profile(m.pelvis_yaw_rate[a], m.pelvis_size, uphase);

@@ -1,7 +1,7 @@
-# Primitive training (host) and the train / plan commands (issue 6).
+# Primitive training (host) and the train / plan commands (docs/primitives.md).
 find_library(WALKREACH_LIBSVM svm REQUIRED)
 add_library(wr_host_primitives STATIC training.cpp train.cpp reference.cpp model_check.cpp)
-target_link_libraries(wr_host_primitives PUBLIC wr_host_demos wr_host_common wr_primitives wr_model walkreach_host_flags Eigen3::Eigen
+target_link_libraries(wr_host_primitives PUBLIC wr_host_demos wr_host_common wr_planner wr_primitives wr_model walkreach_host_flags Eigen3::Eigen
   PRIVATE ${WALKREACH_LIBSVM})
 target_sources(walkreach PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/commands.cpp)
 target_link_libraries(walkreach PRIVATE wr_host_primitives)

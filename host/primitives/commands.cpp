@@ -1,4 +1,4 @@
-// walkreach train / walkreach plan (issue 6). docs/primitives.md.
+// walkreach train / walkreach plan. docs/primitives.md, docs/planner.md.
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "firmware/planner/planner.hpp"
 #include "firmware/primitives/synthesis.hpp"
 #include "host/cli/command.hpp"
 #include "host/common/table_file.hpp"
@@ -36,9 +37,14 @@ bool describe_primitives(const tables::TableView& view, std::string& error) {
               m.period);
   std::printf("  LWLR memory   action1 %d, action2 %d, action3 %d examples\n", m.lwlr_count[0], m.lwlr_count[1],
               m.lwlr_count[2]);
+  planner::PlannerModel p;
+  if (planner::load_planner_model(m, p) != planner::PlannerStatus::ok) {
+    error = "planner section not bound";
+    return false;
+  }
   std::printf("  planner       reach = %.3f + %.3f depth %+.3f L2 [m]; L1 %.3f [%.3f, %.3f], L2 %.3f [%.3f, %.3f]\n",
-              m.planner[0], m.planner[1], m.planner[2], m.planner[4], m.planner[5], m.planner[6], m.planner[7],
-              m.planner[8], m.planner[9]);
+              p.reach0, p.reach_depth, p.reach_step, p.l1_nominal, p.l1_min, p.l1_max, p.l2_nominal, p.l2_min,
+              p.l2_max);
   return true;
 }
 const bool registered_describer = host::register_table_describer(tables::TableKind::primitives, &describe_primitives);
@@ -165,8 +171,16 @@ WALKREACH_COMMAND(plan, "plan",
                  st == primitives::PrimitiveStatus::table_invalid ? tables::describe(ts) : "");
     return 1;
   }
-  primitives::Goal goal{o.number("distance"), o.number("depth")};
-  auto ps = primitives::plan_goal(model, goal, data);
+  static planner::PlannerModel planner_model;
+  static planner::Plan plan;
+  planner::load_planner_model(model, planner_model);  // ok: the primitive table was bound
+  const planner::Goal goal{o.number("distance"), o.number("depth")};
+  const auto gs = planner::plan_goal(planner_model, goal, plan);
+  if (gs != planner::PlannerStatus::ok) {
+    std::fprintf(stderr, "plan refused: %s\n", planner::name(gs));
+    return 1;
+  }
+  const auto ps = primitives::start_plan(model, plan, data);
   if (ps != primitives::PrimitiveStatus::ok) {
     std::fprintf(stderr, "plan refused: %s\n", primitives::name(ps));
     return 1;
@@ -187,16 +201,18 @@ WALKREACH_COMMAND(plan, "plan",
   csv << "\n";
   const int first_normal = data.plan.normal_steps;
   std::string initial_plan;
-  auto plan_json = [&](const primitives::Plan& p) {
+  auto plan_json = [&](const planner::Plan& p) {
     std::ostringstream js;
     js << "{\"normal_steps\": " << p.normal_steps << ", \"reach_m\": " << p.reach << ", \"standoff_m\": " << p.standoff
        << ", \"duration_s\": " << p.total_ticks * 0.005 << ", \"actions\": [";
     for (int c = 0; c < p.count; ++c)
-      js << (c ? ", " : "") << "{\"action\": " << p.actions[c].action << ", \"step_length_m\": " << p.actions[c].step_length
+      js << (c ? ", " : "") << "{\"action\": " << static_cast<int>(p.actions[c].action)
+         << ", \"step_length_m\": " << p.actions[c].step_length
          << ", \"start_x_m\": " << p.actions[c].start_x << ", \"start_s\": " << p.actions[c].start_tick * 0.005 << "}";
     js << "], \"footsteps\": [";
     for (int f = 0; f < p.footstep_count; ++f)
-      js << (f ? ", " : "") << "{\"side\": \"" << (p.footsteps[f].side ? "left" : "right") << "\", \"t_s\": " << p.footsteps[f].time
+      js << (f ? ", " : "") << "{\"side\": \"" << walkreach::name(p.footsteps[f].side)
+         << "\", \"t_s\": " << p.footsteps[f].time
          << ", \"x_m\": " << p.footsteps[f].x << ", \"y_m\": " << p.footsteps[f].y << "}";
     js << "]}";
     return js.str();
@@ -207,13 +223,19 @@ WALKREACH_COMMAND(plan, "plan",
   while (!primitives::finished(data)) {
     if (!jumped && jump_at >= 0 && data.tick * 0.005 >= jump_at) {
       jumped = true;
-      const auto rs = primitives::replan_goal(model, {jump_to, goal.depth}, data);
-      if (rs != primitives::PrimitiveStatus::ok) std::fprintf(stderr, "re-plan refused: %s (old plan kept)\n", primitives::name(rs));
+      const auto rs = planner::replan(planner_model, {jump_to, goal.depth}, data.tick, plan);
+      if (rs != planner::PlannerStatus::ok) {
+        std::fprintf(stderr, "re-plan refused: %s (old plan kept)\n", planner::name(rs));
+      } else {
+        const auto us = primitives::update_plan(model, plan, data);
+        if (us != primitives::PrimitiveStatus::ok)
+          std::fprintf(stderr, "re-plan refused: %s (old plan kept)\n", primitives::name(us));
+      }
     }
     const double t = data.tick * 0.005;
     primitives::synthesize_tick(model, data);
-    csv << t << "," << data.action_index << "," << data.plan.actions[data.action_index].action << "," << data.v_ref << ","
-        << data.omega_ref << "," << data.pelvis_x;
+    csv << t << "," << data.action_index << "," << static_cast<int>(data.plan.actions[data.action_index].action) << ","
+        << data.v_ref << "," << data.omega_ref << "," << data.pelvis_x;
     for (int i = 0; i < model.nj; ++i) csv << "," << data.q[i];
     csv << "\n";
   }

@@ -58,12 +58,13 @@ double baked(const PrimitiveModel& m, int j, double theta) {
 
 }  // namespace
 
-ReferenceTrajectory reference_synthesis(const PrimitiveModel& m, const Plan& plan) {
+ReferenceTrajectory reference_synthesis(const PrimitiveModel& m, const planner::Plan& plan) {
   ReferenceTrajectory out;
   const double dt = 0.005;
   const int tpa = static_cast<int>(std::lround(m.period / dt));
   std::vector<Eigen::MatrixXd> W;
-  for (int c = 0; c < plan.count; ++c) W.push_back(lwlr(m, plan.actions[c].action - 1, plan.actions[c].params));
+  for (int c = 0; c < plan.count; ++c)
+    W.push_back(lwlr(m, planner::index(plan.actions[c].action), plan.actions[c].params));
   const int J = m.sources;
   // Oscillator states as complex numbers z = x + i y.
   std::vector<std::complex<double>> z(J, {1.0, 0.0});
@@ -79,7 +80,7 @@ ReferenceTrajectory reference_synthesis(const PrimitiveModel& m, const Plan& pla
   std::vector<double> offset(m.nj, 0.0), prev(m.nj, 0.0);
   int offset_start = -1;
   auto evaluate = [&](int c, double phi, std::vector<double>& q) {
-    const int a = plan.actions[c].action - 1;
+    const int a = planner::index(plan.actions[c].action);
     q.assign(m.nj, 0.0);
     for (int i = 0; i < m.nj; ++i) {
       double v = W[c](i, 0) + W[c](i, 1) * std::cos(phi / 2);
@@ -97,7 +98,7 @@ ReferenceTrajectory reference_synthesis(const PrimitiveModel& m, const Plan& pla
   double offset_v = 0;
   // v = L_prev a(u) + L b(u), profiles linear in u on Pp samples
   auto speed = [&](int c, double u) {
-    const int a = plan.actions[c].action - 1;
+    const int a = planner::index(plan.actions[c].action);
     const double x = std::clamp(u, 0.0, 1.0) * (m.pelvis_size - 1);
     const int i0 = std::min(static_cast<int>(x), m.pelvis_size - 2);
     const double fr = x - i0;
@@ -126,7 +127,7 @@ ReferenceTrajectory reference_synthesis(const PrimitiveModel& m, const Plan& pla
       q[i] = prev[i] = v;
     }
     out.q.push_back(q);
-    const int a = plan.actions[c].action - 1;
+    const int a = planner::index(plan.actions[c].action);
     const double x = phi / (2 * kPi) * (m.pelvis_size - 1);
     const int i0 = std::min(static_cast<int>(x), m.pelvis_size - 2);
     const double fr = x - i0;

@@ -3,6 +3,7 @@
 // The table is the synthetic 4+3 table (same sizes as a trained 4+3 upper-body table).
 #include <benchmark/benchmark.h>
 
+#include "firmware/planner/planner.hpp"
 #include "firmware/primitives/synthesis.hpp"
 #include "tests/primitives/synthetic_table.hpp"
 
@@ -13,20 +14,29 @@ std::uint8_t g_image[capacity::kMaxTableBytes];
 PrimitiveModel g_model;
 SynthesisData g_data;
 tables::TableView g_view;
+planner::PlannerModel g_planner;
+planner::Plan g_plan;
 
 bool setup() {
   const std::size_t size = testing::make_synthetic_table(g_image, sizeof g_image);
-  return load_primitive_table(g_image, size, testing::kSynthModelHash, g_view, g_model) == PrimitiveStatus::ok;
+  return load_primitive_table(g_image, size, testing::kSynthModelHash, g_view, g_model) == PrimitiveStatus::ok &&
+         planner::load_planner_model(g_model, g_planner) == planner::PlannerStatus::ok;
+}
+
+// Step planner and LWLR of a fresh approach to `goal` (what a goal frame triggers).
+void start_approach(const planner::Goal& goal) {
+  planner::plan_goal(g_planner, goal, g_plan);
+  start_plan(g_model, g_plan, g_data);
 }
 
 void PlanWhole(benchmark::State& state) {
   if (!setup()) state.SkipWithError("table");
   for (auto _ : state) {
     // 1280 ticks: re-plan the goal as far as needed and run the ticks
-    plan_goal(g_model, {2.4, 0.2}, g_data);
+    start_approach({2.4, 0.2});
     int ticks = 0;
     while (ticks < 1280) {
-      if (finished(g_data)) plan_goal(g_model, {2.4, 0.2}, g_data);
+      if (finished(g_data)) start_approach({2.4, 0.2});
       synthesize_tick(g_model, g_data);
       ++ticks;
     }
@@ -37,9 +47,9 @@ BENCHMARK(PlanWhole)->Name("PlanWhole/walkreach")->Unit(benchmark::kMicrosecond)
 
 void SynthTick(benchmark::State& state) {
   if (!setup()) state.SkipWithError("table");
-  plan_goal(g_model, {3.9, 0.2}, g_data);
+  start_approach({3.9, 0.2});
   for (auto _ : state) {
-    if (finished(g_data)) plan_goal(g_model, {3.9, 0.2}, g_data);
+    if (finished(g_data)) start_approach({3.9, 0.2});
     synthesize_tick(g_model, g_data);
     benchmark::DoNotOptimize(g_data.q[0]);
   }

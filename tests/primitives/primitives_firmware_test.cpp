@@ -1,9 +1,11 @@
 // Firmware primitives without the host trainer (also built for aarch64): table binding and
-// refusal, planner geometry and re-planning, oscillator behaviour, baked-source interpolation.
+// refusal, oscillator behaviour, baked-source interpolation, blending across a re-plan. The
+// planner's own tests are in tests/planner.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "firmware/planner/planner.hpp"
 #include "firmware/primitives/synthesis.hpp"
 #include "tests/primitives/synthetic_table.hpp"
 
@@ -18,6 +20,8 @@ struct Fixture {
   tables::TableView view;
   PrimitiveModel model;
   SynthesisData data;
+  planner::PlannerModel planner;
+  planner::Plan plan;
 };
 
 Fixture& fx() {
@@ -72,27 +76,12 @@ TEST(PrimitivesFirmware, baked_source_interpolates_the_table_exactly_at_samples)
   EXPECT_NEAR(source_value(f.model, 0, th), std::sin(th) + 0.2 * std::cos(3 * th), 1e-5);
 }
 
-TEST(PrimitivesFirmware, planner_covers_distance_and_adds_steps_for_far_goals) {
-  Fixture& f = fx();
-  ASSERT_EQ(load_primitive_table(f.image, f.size, testing::kSynthModelHash, f.view, f.model), PrimitiveStatus::ok);
-  int last = 0;
-  for (double D = 1.5; D <= 4.0; D += 0.1) {
-    ASSERT_EQ(plan_goal(f.model, {D, 0.2}, f.data), PrimitiveStatus::ok) << D;
-    double x = 0;
-    for (int c = 0; c < f.data.plan.count; ++c) x += f.data.plan.actions[c].step_length;
-    EXPECT_NEAR(x + f.data.plan.standoff, D, 1e-9);
-    EXPECT_GE(f.data.plan.normal_steps, last);  // monotone in the distance
-    last = f.data.plan.normal_steps;
-  }
-  EXPECT_GE(last, 5);
-  EXPECT_EQ(plan_goal(f.model, {std::nan(""), 0.2}, f.data), PrimitiveStatus::goal_invalid);
-  EXPECT_EQ(plan_goal(f.model, {40.0, 0.2}, f.data), PrimitiveStatus::goal_unreachable);
-}
-
 TEST(PrimitivesFirmware, oscillators_stay_on_the_unit_circle_at_the_right_frequency) {
   Fixture& f = fx();
   ASSERT_EQ(load_primitive_table(f.image, f.size, testing::kSynthModelHash, f.view, f.model), PrimitiveStatus::ok);
-  ASSERT_EQ(plan_goal(f.model, {2.5, 0.2}, f.data), PrimitiveStatus::ok);
+  ASSERT_EQ(planner::load_planner_model(f.model, f.planner), planner::PlannerStatus::ok);
+  ASSERT_EQ(planner::plan_goal(f.planner, {2.5, 0.2}, f.plan), planner::PlannerStatus::ok);
+  ASSERT_EQ(start_plan(f.model, f.plan, f.data), PrimitiveStatus::ok);
   for (int k = 0; k < 640; ++k) ASSERT_EQ(synthesize_tick(f.model, f.data), PrimitiveStatus::ok);
   // analytic solution on the limit cycle: phase = omega t
   EXPECT_NEAR(f.data.leader_phase, f.model.omega * 640 * 0.005, 1e-7);  // RK4 phase drift
@@ -103,13 +92,16 @@ TEST(PrimitivesFirmware, oscillators_stay_on_the_unit_circle_at_the_right_freque
 TEST(PrimitivesFirmware, replan_keeps_started_actions_and_blends) {
   Fixture& f = fx();
   ASSERT_EQ(load_primitive_table(f.image, f.size, testing::kSynthModelHash, f.view, f.model), PrimitiveStatus::ok);
-  ASSERT_EQ(plan_goal(f.model, {2.4, 0.2}, f.data), PrimitiveStatus::ok);
+  ASSERT_EQ(planner::load_planner_model(f.model, f.planner), planner::PlannerStatus::ok);
+  ASSERT_EQ(planner::plan_goal(f.planner, {2.4, 0.2}, f.plan), planner::PlannerStatus::ok);
+  ASSERT_EQ(start_plan(f.model, f.plan, f.data), PrimitiveStatus::ok);
   const int before = f.data.plan.normal_steps;
   const double first = f.data.plan.actions[0].step_length;
   double prev[capacity::kMaxJoints];
   for (int k = 0; k < 200; ++k) synthesize_tick(f.model, f.data);
   for (int i = 0; i < f.model.nj; ++i) prev[i] = f.data.q[i];
-  ASSERT_EQ(replan_goal(f.model, {3.2, 0.2}, f.data), PrimitiveStatus::ok);
+  ASSERT_EQ(planner::replan(f.planner, {3.2, 0.2}, f.data.tick, f.plan), planner::PlannerStatus::ok);
+  ASSERT_EQ(update_plan(f.model, f.plan, f.data), PrimitiveStatus::ok);
   EXPECT_EQ(f.data.plan.actions[0].step_length, first);
   EXPECT_GT(f.data.plan.normal_steps, before);
   while (!finished(f.data)) {
@@ -120,6 +112,91 @@ TEST(PrimitivesFirmware, replan_keeps_started_actions_and_blends) {
     }
   }
   EXPECT_EQ(f.data.rate_limited_ticks, 0);
+}
+
+// Ticks of the synthesis to the end, every joint of every tick (for exact comparisons).
+int run_to_end(const PrimitiveModel& m, SynthesisData& d, double* out, int max_values) {
+  int n = 0;
+  while (!finished(d)) {
+    if (synthesize_tick(m, d) != PrimitiveStatus::ok) return -1;
+    for (int i = 0; i < m.nj && n < max_values; ++i) out[n++] = d.q[i];
+  }
+  return n;
+}
+
+TEST(PrimitivesFirmware, refused_or_unchanged_update_leaves_the_synthesis_as_it_was) {
+  Fixture& f = fx();
+  ASSERT_EQ(load_primitive_table(f.image, f.size, testing::kSynthModelHash, f.view, f.model), PrimitiveStatus::ok);
+  ASSERT_EQ(planner::load_planner_model(f.model, f.planner), planner::PlannerStatus::ok);
+  ASSERT_EQ(planner::plan_goal(f.planner, {2.6, 0.2}, f.plan), planner::PlannerStatus::ok);
+  // Truth: the same plan synthesized with no update call at all (the synthesis is pure).
+  static SynthesisData reference;
+  ASSERT_EQ(start_plan(f.model, f.plan, reference), PrimitiveStatus::ok);
+  for (int k = 0; k < 400; ++k) ASSERT_EQ(synthesize_tick(f.model, reference), PrimitiveStatus::ok);
+  ASSERT_EQ(start_plan(f.model, f.plan, f.data), PrimitiveStatus::ok);
+  for (int k = 0; k < 400; ++k) ASSERT_EQ(synthesize_tick(f.model, f.data), PrimitiveStatus::ok);
+  // unchanged plan: nothing to do
+  ASSERT_EQ(update_plan(f.model, f.plan, f.data), PrimitiveStatus::ok);
+  // a plan that changes an action already started (the first step, tick 400 is in action 1)
+  static planner::Plan changed;
+  changed = f.plan;
+  changed.actions[0].step_length += 0.01;
+  changed.actions[0].params[0] += 0.01;
+  EXPECT_EQ(update_plan(f.model, changed, f.data), PrimitiveStatus::plan_mismatch);
+  EXPECT_STREQ(name(PrimitiveStatus::plan_mismatch), "plan_mismatch");
+  // a fresh plan for another goal restarts at tick 0: refused mid-walk
+  ASSERT_EQ(planner::plan_goal(f.planner, {3.4, 0.2}, changed), planner::PlannerStatus::ok);
+  EXPECT_EQ(update_plan(f.model, changed, f.data), PrimitiveStatus::plan_mismatch);
+  static double a[80000], b[80000];
+  const int na = run_to_end(f.model, f.data, a, 80000), nb = run_to_end(f.model, reference, b, 80000);
+  ASSERT_GT(na, 0);
+  ASSERT_EQ(na, nb);
+  for (int k = 0; k < na; ++k) ASSERT_EQ(a[k], b[k]) << k;
+}
+
+TEST(PrimitivesFirmware, update_recomputes_exactly_the_weights_of_the_new_actions) {
+  Fixture& f = fx();
+  ASSERT_EQ(load_primitive_table(f.image, f.size, testing::kSynthModelHash, f.view, f.model), PrimitiveStatus::ok);
+  ASSERT_EQ(planner::load_planner_model(f.model, f.planner), planner::PlannerStatus::ok);
+  ASSERT_EQ(planner::plan_goal(f.planner, {2.4, 0.2}, f.plan), planner::PlannerStatus::ok);
+  ASSERT_EQ(start_plan(f.model, f.plan, f.data), PrimitiveStatus::ok);
+  for (int k = 0; k < 200; ++k) ASSERT_EQ(synthesize_tick(f.model, f.data), PrimitiveStatus::ok);
+  ASSERT_EQ(planner::replan(f.planner, {3.2, 0.2}, f.data.tick, f.plan), planner::PlannerStatus::ok);
+  ASSERT_EQ(update_plan(f.model, f.plan, f.data), PrimitiveStatus::ok);
+  ASSERT_EQ(f.data.plan.count, f.plan.count);
+  // Truth: LWLR evaluated on its own for each action's task parameters.
+  static double w[capacity::kMaxJoints][kMaxWeightsPerJoint];
+  double kernel[capacity::kMaxTrainingExamples];
+  for (int c = 0; c < f.plan.count; ++c) {
+    const planner::PlannedAction& act = f.plan.actions[c];
+    lwlr_weights(f.model, act.action, act.params, kernel, w);
+    const int per_joint = 2 + f.model.sources_action[planner::index(act.action)];
+    for (int i = 0; i < f.model.nj; ++i)
+      for (int k = 0; k < per_joint; ++k) ASSERT_EQ(f.data.weights[c][i][k], w[i][k]) << c;
+  }
+}
+
+TEST(PrimitivesFirmware, malformed_plans_are_refused) {
+  Fixture& f = fx();
+  ASSERT_EQ(load_primitive_table(f.image, f.size, testing::kSynthModelHash, f.view, f.model), PrimitiveStatus::ok);
+  ASSERT_EQ(planner::load_planner_model(f.model, f.planner), planner::PlannerStatus::ok);
+  static planner::Plan p;
+  p = planner::Plan{};
+  EXPECT_EQ(start_plan(f.model, p, f.data), PrimitiveStatus::plan_invalid);  // empty
+  ASSERT_EQ(planner::plan_goal(f.planner, {2.5, 0.2}, p), planner::PlannerStatus::ok);
+  static planner::Plan bad;
+  bad = p;
+  bad.actions[1].start_tick += 1;  // not on the action grid of this table's period
+  EXPECT_EQ(start_plan(f.model, bad, f.data), PrimitiveStatus::plan_invalid);
+  bad = p;
+  bad.total_ticks += 320;
+  EXPECT_EQ(start_plan(f.model, bad, f.data), PrimitiveStatus::plan_invalid);
+  bad = p;
+  bad.actions[bad.count - 1].param_count = 1;  // the reach memory takes [reach, depth]
+  EXPECT_EQ(start_plan(f.model, bad, f.data), PrimitiveStatus::value_out_of_range);
+  EXPECT_STREQ(name(PrimitiveStatus::plan_invalid), "plan_invalid");
+  static PrimitiveModel unbound;
+  EXPECT_EQ(start_plan(unbound, p, f.data), PrimitiveStatus::not_ready);
 }
 
 }  // namespace

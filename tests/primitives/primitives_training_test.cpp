@@ -1,4 +1,4 @@
-// Trained primitives end to end (issue 6): demonstrations -> training -> table -> firmware
+// Trained primitives end to end: demonstrations -> training -> table -> firmware
 // synthesis, checked against independent truths: the host reference synthesis, the
 // explained-variance definition, PCA, joint limits from the URDF, the planner's geometry.
 #include <gtest/gtest.h>
@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/planner/planner.hpp"
 #include "firmware/primitives/synthesis.hpp"
 #include "firmware/tables/table.hpp"
 #include "host/demos/demo_format.hpp"
@@ -39,6 +40,7 @@ struct Trained {
   std::uint64_t hash = 0;
   PrimitiveModel model;
   tables::TableView view;
+  planner::PlannerModel planner;
 };
 
 Trained& trained() {
@@ -59,6 +61,7 @@ Trained& trained() {
     p->result = train(p->trials, p->limits, p->hash, o);
     const auto& img = p->result.table;
     EXPECT_EQ(load_primitive_table(img.data(), img.size(), p->hash, p->view, p->model), PrimitiveStatus::ok);
+    EXPECT_EQ(planner::load_planner_model(p->model, p->planner), planner::PlannerStatus::ok);
     return p;
   }();
   return *t;
@@ -67,6 +70,11 @@ Trained& trained() {
 SynthesisData& scratch() {
   static SynthesisData d;
   return d;
+}
+
+planner::Plan& plan_scratch() {
+  static planner::Plan p;
+  return p;
 }
 
 TEST(PrimitivesTraining, thirty_examples_from_ten_trials_with_speed_scaling) {
@@ -152,7 +160,7 @@ TEST(PrimitivesTraining, anechoic_beats_pca_at_equal_source_count) {
   }
 }
 
-// Fig. 4 at the other source counts of the issue (demixing only).
+// Fig. 4 at the other source counts, 3+2 and 5+4 (demixing only).
 TEST(PrimitivesTraining, anechoic_beats_pca_at_3_plus_2_and_5_plus_4) {
   const Dataset& ds = trained().result.data;
   for (auto [k1, k2] : {std::pair{3, 2}, std::pair{5, 4}}) {
@@ -177,8 +185,10 @@ TEST(PrimitivesTraining, svr_fits_sources_and_bake_is_no_less_accurate) {
 TEST(PrimitivesSynthesis, firmware_equals_host_reference) {
   const Trained& t = trained();
   SynthesisData& d = scratch();
+  planner::Plan& plan = plan_scratch();
   for (double D : {1.6, 2.5, 3.7}) {
-    ASSERT_EQ(plan_goal(t.model, {D, 0.2}, d), PrimitiveStatus::ok);
+    ASSERT_EQ(planner::plan_goal(t.planner, {D, 0.2}, plan), planner::PlannerStatus::ok);
+    ASSERT_EQ(start_plan(t.model, plan, d), PrimitiveStatus::ok);
     const ReferenceTrajectory ref = reference_synthesis(t.model, d.plan);
     ASSERT_EQ(ref.q.size(), d.plan.total_ticks);
     double worst = 0;
@@ -198,6 +208,7 @@ TEST(PrimitivesSynthesis, training_examples_reconstructed_with_q_above_095) {
   const Trained& t = trained();
   const Dataset& ds = t.result.data;
   SynthesisData& d = scratch();
+  planner::Plan& plan = plan_scratch();
   const int tpa = static_cast<int>(std::lround(t.model.period / kDt));
   std::vector<Eigen::MatrixXd> x, xh;
   for (const Example& ex : ds.examples) {
@@ -207,7 +218,9 @@ TEST(PrimitivesSynthesis, training_examples_reconstructed_with_q_above_095) {
       if (ds.instances[i].action == 1) normal.push_back(ds.instances[i].step_length);
       if (ds.instances[i].action == 2) l2 = ds.instances[i].step_length;
     }
-    ASSERT_EQ(plan_steps(t.model, normal.data(), static_cast<int>(normal.size()), l2, ex.depth, d), PrimitiveStatus::ok);
+    ASSERT_EQ(planner::plan_steps(t.planner, normal.data(), static_cast<int>(normal.size()), l2, ex.depth, plan),
+              planner::PlannerStatus::ok);
+    ASSERT_EQ(start_plan(t.model, plan, d), PrimitiveStatus::ok);
     // the reach the planner regression gives must be close to the demonstrated one
     EXPECT_NEAR(d.plan.reach, ex.reach, 0.03);
     std::vector<std::vector<double>> q;
@@ -235,9 +248,11 @@ TEST(PrimitivesSynthesis, training_examples_reconstructed_with_q_above_095) {
 TEST(PrimitivesSynthesis, novel_goals_continuous_and_within_limits) {
   const Trained& t = trained();
   SynthesisData& d = scratch();
+  planner::Plan& plan = plan_scratch();
   for (double D = 1.5; D <= 4.0 + 1e-9; D += 0.25)
     for (double depth : {0.08, 0.2, 0.32}) {
-      ASSERT_EQ(plan_goal(t.model, {D, depth}, d), PrimitiveStatus::ok) << D;
+      ASSERT_EQ(planner::plan_goal(t.planner, {D, depth}, plan), planner::PlannerStatus::ok) << D;
+      ASSERT_EQ(start_plan(t.model, plan, d), PrimitiveStatus::ok) << D;
       std::vector<double> prev(t.model.nj);
       bool first = true;
       while (!finished(d)) {
@@ -263,13 +278,16 @@ TEST(PrimitivesSynthesis, novel_goals_continuous_and_within_limits) {
 TEST(PrimitivesPlanner, goal_jump_mid_approach_adds_a_step_smoothly) {
   const Trained& t = trained();
   SynthesisData& d = scratch();
-  ASSERT_EQ(plan_goal(t.model, {2.5, 0.2}, d), PrimitiveStatus::ok);
+  planner::Plan& plan = plan_scratch();
+  ASSERT_EQ(planner::plan_goal(t.planner, {2.5, 0.2}, plan), planner::PlannerStatus::ok);
+  ASSERT_EQ(start_plan(t.model, plan, d), PrimitiveStatus::ok);
   const int before = d.plan.normal_steps;
   std::vector<double> prev(t.model.nj);
   bool first = true, jumped = false;
   while (!finished(d)) {
     if (!jumped && d.tick * kDt >= 1.0) {
-      ASSERT_EQ(replan_goal(t.model, {3.1, 0.2}, d), PrimitiveStatus::ok);
+      ASSERT_EQ(planner::replan(t.planner, {3.1, 0.2}, d.tick, plan), planner::PlannerStatus::ok);
+      ASSERT_EQ(update_plan(t.model, plan, d), PrimitiveStatus::ok);
       jumped = true;
     }
     synthesize_tick(t.model, d);
@@ -286,25 +304,25 @@ TEST(PrimitivesPlanner, goal_jump_mid_approach_adds_a_step_smoothly) {
 
 TEST(PrimitivesPlanner, end_state_comfort_reach_nearly_constant) {
   const Trained& t = trained();
-  SynthesisData& d = scratch();
+  planner::Plan& d = plan_scratch();  // the trained planner alone: reach and steps of each plan
   double rmin = 1e9, rmax = -1e9;
   int nmin = 99, nmax = 0;
   for (double D = 1.8; D <= 3.8 + 1e-9; D += 0.05) {
-    ASSERT_EQ(plan_goal(t.model, {D, 0.2}, d), PrimitiveStatus::ok);
-    rmin = std::min(rmin, d.plan.reach), rmax = std::max(rmax, d.plan.reach);
-    nmin = std::min(nmin, d.plan.normal_steps), nmax = std::max(nmax, d.plan.normal_steps);
+    ASSERT_EQ(planner::plan_goal(t.planner, {D, 0.2}, d), planner::PlannerStatus::ok);
+    rmin = std::min(rmin, d.reach), rmax = std::max(rmax, d.reach);
+    nmin = std::min(nmin, d.normal_steps), nmax = std::max(nmax, d.normal_steps);
     // geometry: the steps plus the standoff cover the distance
     double x = 0;
-    for (int c = 0; c < d.plan.count; ++c) x += d.plan.actions[c].step_length;
-    EXPECT_NEAR(x + d.plan.standoff, D, 1e-9);
+    for (int c = 0; c < d.count; ++c) x += d.actions[c].step_length;
+    EXPECT_NEAR(x + d.standoff, D, 1e-9);
   }
   EXPECT_LT(rmax - rmin, 0.1 * 2.0);  // reach varies far less than the 2 m of distance
   EXPECT_GE(nmax - nmin, 3);          // extra normal steps for far goals
   // reach grows with object depth (weak positive correlation, Sec. 4.4 / Fig. 13)
-  ASSERT_EQ(plan_goal(t.model, {2.6, 0.12}, d), PrimitiveStatus::ok);
-  const double r_near = d.plan.reach;
-  ASSERT_EQ(plan_goal(t.model, {2.6, 0.27}, d), PrimitiveStatus::ok);
-  EXPECT_GT(d.plan.reach, r_near);
+  ASSERT_EQ(planner::plan_goal(t.planner, {2.6, 0.12}, d), planner::PlannerStatus::ok);
+  const double r_near = d.reach;
+  ASSERT_EQ(planner::plan_goal(t.planner, {2.6, 0.27}, d), planner::PlannerStatus::ok);
+  EXPECT_GT(d.reach, r_near);
 }
 
 TEST(PrimitivesTable, mismatched_or_corrupt_tables_are_refused) {
@@ -321,7 +339,10 @@ TEST(PrimitivesTable, mismatched_or_corrupt_tables_are_refused) {
   EXPECT_EQ(ts, tables::TableStatus::crc_mismatch);
   img = t.result.table;
   EXPECT_EQ(load_primitive_table(img.data(), img.size() - 10, t.hash, v, m, &ts), PrimitiveStatus::table_invalid);
-  EXPECT_EQ(plan_goal(m, {2.5, 0.2}, scratch()), PrimitiveStatus::not_ready);
+  planner::PlannerModel pm;
+  EXPECT_EQ(planner::load_planner_model(m, pm), planner::PlannerStatus::not_ready);
+  EXPECT_EQ(planner::plan_goal(pm, {2.5, 0.2}, plan_scratch()), planner::PlannerStatus::not_ready);
+  EXPECT_EQ(start_plan(m, plan_scratch(), scratch()), PrimitiveStatus::not_ready);
 }
 
 TEST(PrimitivesTraining, full_body_mode_mixes_all_joints) {
@@ -339,7 +360,10 @@ TEST(PrimitivesTraining, full_body_mode_mixes_all_joints) {
   EXPECT_EQ(m.nj, 30);
   EXPECT_TRUE(m.full_body);
   SynthesisData& d = scratch();
-  ASSERT_EQ(plan_goal(m, {2.5, 0.2}, d), PrimitiveStatus::ok);
+  planner::PlannerModel pm;
+  ASSERT_EQ(planner::load_planner_model(m, pm), planner::PlannerStatus::ok);
+  ASSERT_EQ(planner::plan_goal(pm, {2.5, 0.2}, plan_scratch()), planner::PlannerStatus::ok);
+  ASSERT_EQ(start_plan(m, plan_scratch(), d), PrimitiveStatus::ok);
   while (!finished(d)) ASSERT_EQ(synthesize_tick(m, d), PrimitiveStatus::ok);
 }
 

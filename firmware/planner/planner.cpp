@@ -1,0 +1,201 @@
+#include "firmware/planner/planner.hpp"
+
+#include <cmath>
+
+#include "firmware/primitives/primitive_model.hpp"
+
+namespace walkreach::planner {
+
+const char* name(PlannerStatus status) {
+  switch (status) {
+    case PlannerStatus::ok: return "ok";
+    case PlannerStatus::goal_invalid: return "goal_invalid";
+    case PlannerStatus::goal_unreachable: return "goal_unreachable";
+    case PlannerStatus::goal_behind: return "goal_behind";
+    case PlannerStatus::not_ready: return "not_ready";
+  }
+  return "unknown";
+}
+
+namespace {
+
+constexpr double kDt = capacity::kControlPeriodUs * 1e-6;  // [s] 5 ms
+// [m] lateral sole-centre offset from the pelvis line of the planned footsteps
+// (docs/planner.md "Footsteps").
+constexpr double kFootHalfWidth = 0.095;
+
+bool ready(const PlannerModel& m) { return m.ticks_per_action > 0; }
+
+bool valid_goal(const Goal& g) {
+  return std::isfinite(g.distance) && std::isfinite(g.depth) && g.distance > 0 && g.depth >= 0;
+}
+
+// Heel strikes of every walking action (docs/planner.md "Footsteps"): the right foot at
+// mid-action, the left one at its end; none during the standing reach.
+void compute_footsteps(const PlannerModel& m, Plan& p) {
+  p.footstep_count = 0;
+  const std::uint32_t tpa = m.ticks_per_action;
+  for (int c = 0; c < p.count && p.footstep_count + 2 <= kMaxFootsteps; ++c) {
+    const PlannedAction& a = p.actions[c];
+    if (a.action == Action::standing_reach) break;
+    const bool normal = a.action == Action::normal_step;
+    const double t0 = a.start_tick * kDt, L = a.step_length;
+    const Footstep r{Foot::right, t0 + 0.5 * tpa * kDt, a.start_x + (normal ? 0.75 * L : 0.6 * L), -kFootHalfWidth};
+    const Footstep l{Foot::left, t0 + tpa * kDt, a.start_x + (normal ? 1.25 * L : L), kFootHalfWidth};
+    p.footsteps[p.footstep_count++] = r;
+    p.footsteps[p.footstep_count++] = l;
+  }
+}
+
+// Fills the plan from action index `first` on: `normal` normal steps, the shortened step,
+// the standing reach. Actions before `first` are kept.
+PlannerStatus build(const PlannerModel& m, Plan& p, int first, const double* normal_lengths, int normal, double l2,
+                    double depth) {
+  if (first + normal + 2 > kMaxActions) return PlannerStatus::goal_unreachable;
+  const std::uint32_t tpa = m.ticks_per_action;
+  double x = 0;
+  std::uint32_t tick = 0;
+  if (first > 0) {
+    const PlannedAction& prev = p.actions[first - 1];
+    x = prev.start_x + prev.step_length;
+    tick = prev.start_tick + tpa;
+  }
+  const double reach = m.reach0 + m.reach_depth * depth + m.reach_step * l2;
+  int c = first;
+  for (int k = 0; k < normal + 2; ++k, ++c) {
+    PlannedAction& a = p.actions[c];
+    a = PlannedAction{};
+    a.action = k < normal ? Action::normal_step : (k == normal ? Action::shortened_step : Action::standing_reach);
+    a.step_length = k < normal ? normal_lengths[k] : (k == normal ? l2 : 0.0);
+    a.start_x = x;
+    a.start_tick = tick;
+    if (a.action == Action::standing_reach) {
+      a.params[0] = reach;
+      a.params[1] = depth;
+      a.param_count = 2;
+    } else {
+      a.params[0] = a.step_length;
+      a.param_count = 1;
+    }
+    x += a.step_length;
+    tick += tpa;
+  }
+  p.count = c;
+  p.normal_steps = 0;
+  for (int k = 0; k < p.count; ++k) p.normal_steps += p.actions[k].action == Action::normal_step;
+  p.reach = reach;
+  p.depth = depth;
+  p.standoff = reach - depth + m.drawer_pull;
+  p.total_ticks = tick;
+  compute_footsteps(m, p);
+  return PlannerStatus::ok;
+}
+
+}  // namespace
+
+PlannerStatus load_planner_model(const primitives::PrimitiveModel& pm, PlannerModel& m) {
+  m = PlannerModel{};
+  if (pm.nj == 0) return PlannerStatus::not_ready;
+  const double* pl = pm.planner;
+  m.reach0 = pl[primitives::kPlnReach0];
+  m.reach_depth = pl[primitives::kPlnReachDepth];
+  m.reach_step = pl[primitives::kPlnReachStep];
+  m.drawer_pull = pl[primitives::kPlnDrawerPull];
+  m.l1_nominal = pl[primitives::kPlnL1Nominal];
+  m.l1_min = pl[primitives::kPlnL1Min];
+  m.l1_max = pl[primitives::kPlnL1Max];
+  m.l1_sigma = pl[primitives::kPlnL1Sigma];
+  m.l2_nominal = pl[primitives::kPlnL2Nominal];
+  m.l2_min = pl[primitives::kPlnL2Min];
+  m.l2_max = pl[primitives::kPlnL2Max];
+  m.l2_sigma = pl[primitives::kPlnL2Sigma];
+  m.period = pm.period;
+  m.ticks_per_action = static_cast<std::uint32_t>(std::lround(pm.period / kDt));
+  return PlannerStatus::ok;
+}
+
+PlannerStatus solve_steps(const PlannerModel& m, double distance, double depth, int min_normal, int max_normal,
+                          StepSolution& out) {
+  if (!std::isfinite(distance) || !std::isfinite(depth) || distance <= 0 || depth < 0)
+    return PlannerStatus::goal_invalid;
+  const double b = 1.0 + m.reach_step;
+  // Pelvis travel W = n L1 + b L2 leaves the comfortable reach R = r0 + r_d d + r_s L2.
+  const double W = distance + depth - m.drawer_pull - m.reach0 - m.reach_depth * depth;
+  const double s1 = m.l1_sigma * m.l1_sigma, s2 = m.l2_sigma * m.l2_sigma;
+  double best = 1e300;
+  bool found = false;
+  for (int n = min_normal; n <= max_normal; ++n) {
+    double l1 = m.l1_nominal, l2;
+    if (n == 0) {
+      l2 = W / b;
+    } else {
+      // Least change from the nominal steps; the shortened step absorbs most (s2 >> s1).
+      const double mu = (W - n * m.l1_nominal - b * m.l2_nominal) / (n * s1 + b * b * s2);
+      l1 = m.l1_nominal + mu * s1;
+      l2 = m.l2_nominal + mu * b * s2;
+      if (l2 < m.l2_min || l2 > m.l2_max) {
+        l2 = l2 < m.l2_min ? m.l2_min : m.l2_max;
+        l1 = (W - b * l2) / n;
+      }
+    }
+    if (l2 < m.l2_min - 1e-12 || l2 > m.l2_max + 1e-12) continue;
+    if (n > 0 && (l1 < m.l1_min || l1 > m.l1_max)) continue;
+    const double cost =
+        n * (l1 - m.l1_nominal) * (l1 - m.l1_nominal) / s1 + (l2 - m.l2_nominal) * (l2 - m.l2_nominal) / s2;
+    if (cost < best) {
+      best = cost;
+      found = true;
+      out.normal = n;
+      out.l1 = l1;
+      out.l2 = l2;
+    }
+  }
+  if (!found) return PlannerStatus::goal_unreachable;
+  out.reach = m.reach0 + m.reach_depth * depth + m.reach_step * out.l2;
+  return PlannerStatus::ok;
+}
+
+PlannerStatus plan_goal(const PlannerModel& m, const Goal& goal, Plan& p) {
+  if (!ready(m)) return PlannerStatus::not_ready;
+  StepSolution s;
+  const PlannerStatus st = solve_steps(m, goal.distance, goal.depth, 1, kMaxActions - 2, s);
+  if (st != PlannerStatus::ok) return st;
+  double lengths[kMaxActions];
+  for (int k = 0; k < s.normal; ++k) lengths[k] = s.l1;
+  return build(m, p, 0, lengths, s.normal, s.l2, goal.depth);
+}
+
+PlannerStatus plan_steps(const PlannerModel& m, const double* normal_lengths, int normal, double l2, double depth,
+                         Plan& p) {
+  if (!ready(m)) return PlannerStatus::not_ready;
+  if (normal < 0 || normal + 2 > kMaxActions) return PlannerStatus::goal_unreachable;
+  if (!std::isfinite(l2) || l2 < 0 || !std::isfinite(depth) || depth < 0) return PlannerStatus::goal_invalid;
+  for (int k = 0; k < normal; ++k)
+    if (!std::isfinite(normal_lengths[k]) || normal_lengths[k] < 0) return PlannerStatus::goal_invalid;
+  return build(m, p, 0, normal_lengths, normal, l2, depth);
+}
+
+PlannerStatus replan(const PlannerModel& m, const Goal& goal, std::uint32_t tick, Plan& p) {
+  if (!ready(m) || p.count == 0) return PlannerStatus::not_ready;
+  if (!valid_goal(goal)) return PlannerStatus::goal_invalid;
+  const int c = action_at(m, p, tick);
+  if (c >= p.count) return PlannerStatus::ok;                          // finished
+  if (p.actions[c].action != Action::normal_step) return PlannerStatus::ok;  // approach already ending: keep it
+  const PlannedAction& cur = p.actions[c];
+  const double remaining = goal.distance - (cur.start_x + cur.step_length);
+  if (!(remaining > 0)) return PlannerStatus::goal_behind;
+  StepSolution s;
+  const PlannerStatus st = solve_steps(m, remaining, goal.depth, 0, kMaxActions - 2 - (c + 1), s);
+  if (st != PlannerStatus::ok) return st;  // the old plan stays active
+  double lengths[kMaxActions];
+  for (int k = 0; k < s.normal; ++k) lengths[k] = s.l1;
+  return build(m, p, c + 1, lengths, s.normal, s.l2, goal.depth);
+}
+
+int action_at(const PlannerModel& m, const Plan& p, std::uint32_t tick) {
+  if (!ready(m)) return p.count;
+  const auto c = tick / m.ticks_per_action;
+  return c >= static_cast<std::uint32_t>(p.count) ? p.count : static_cast<int>(c);
+}
+
+}  // namespace walkreach::planner
