@@ -15,14 +15,18 @@
 //     moving an arm moves the CoM, which the CoM loop cancels by moving the waist, which
 //     moves both hands; the reduced Jacobian contains that coupling, and the waist step
 //     is the one that keeps the CoM on target, so the arms never change a priority-1 error.
+//     Each arm steps for its own hand (the other arm's effect through the CoM included),
+//     so a hand that cannot converge never costs the other one accuracy.
 //   Priority 3: posture (the primitives' joint angles) for every joint no higher task
 //     uses: chest, head, grippers, the arms without a hand task; and, for an arm with a
-//     hand task, as a secondary objective in the null space of that task.
+//     hand task, as a secondary objective in the exact null space of the hand tasks
+//     (IkConfig::posture_iterations steps per solve; over ticks it converges to the
+//     posture-nearest arm configuration that meets the hands).
 //   Limits: every output joint is inside [lower, upper] of the model, and with dt > 0
 //     within vmax dt of q_prev (position limits win over velocity limits if q_prev is
 //     outside them). A clamp on a leg joint makes priority 1 inexact and is reported.
 //
-// Model / Data split (STYLE.md): IkModel is constant after init_model() (joint and frame
+// Model / Data split (as firmware/model/model.hpp): IkModel is constant after init_model() (joint and frame
 // indices resolved by name, leg geometry read from the model); IkData holds every buffer.
 // No heap; every loop bounded by IkConfig.
 //

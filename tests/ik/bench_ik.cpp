@@ -3,6 +3,7 @@
 //                               dt = 5 ms, along a 5 s walking-and-reaching motion (hand
 //                               tasks active in 2.5 s of it, postures off the hand-task arms)
 //   IkSolve/walkreach_no_hands  the same motion without hand tasks (priority 1 + posture)
+//   IkLegs/walkreach            the closed-form legs alone (solve_leg, both legs)
 //   IkSolve/kdl                 KDL's ChainIkSolverPos_NR_JL on both legs (BODY -> *_SOLE,
 //                               kdl_parser chains), same sole targets relative to the waist,
 //                               seeded with the previous sample's leg angles (eps 1e-10)
@@ -10,7 +11,7 @@
 // is solved several times from the same recorded seed; per sample the fastest run is
 // kept, which removes preemption on this shared machine, and the counters give the
 // median, p99 and max of those over the motion in microseconds (max_raw_us: the slowest
-// single run). KDL solves legs only: the CoM loop, the hands and the limits are ours alone.
+// single run; hands_median_us: the median over the samples with a hand task). KDL solves legs only: the CoM loop, the hands and the limits are ours alone.
 #include <benchmark/benchmark.h>
 
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -148,6 +149,14 @@ void walkreach_sequence(benchmark::State& state, bool hands) {
     if (st != IkStatus::ok) ++not_ok;
     ++i;
   }
+  std::vector<double> with_hands;
+  for (int k = 1; k < kSamples; ++k)
+    if (s.samples[k]->targets.right_hand_active || s.samples[k]->targets.left_hand_active)
+      with_hands.push_back(best[k - 1]);
+  if (!with_hands.empty()) {
+    std::sort(with_hands.begin(), with_hands.end());
+    state.counters["hands_median_us"] = with_hands[with_hands.size() / 2];
+  }
   report(state, best, raw_max);
   state.counters["iterations_max"] = iterations_max;
   state.counters["com_iterations_max"] = com_iterations_max;
@@ -232,8 +241,35 @@ void KdlSolve(benchmark::State& state) {
   state.counters["failures"] = failures;
 }
 
+// The closed-form legs alone (solve_leg, both legs) on the same targets and waist poses.
+void LegsSolve(benchmark::State& state) {
+  const Sequence& s = sequence(false);
+  const IkModel& ik = hrp2_ik();
+  std::vector<double> best(kSamples, 1e30);
+  double raw_max = 0.0;
+  size_t i = 0;
+  double q[2][kLegJoints];
+  for (auto _ : state) {
+    const int k = static_cast<int>(i % kSamples);
+    const ConfigVector& w = s.solution[k];
+    const Eigen::Matrix3d Rw = model::base_rotation(w);
+    const auto t0 = Clock::now();
+    solve_leg(ik, kRight, w.head<3>(), Rw, s.samples[k]->targets.right_sole, q[0]);
+    solve_leg(ik, kLeft, w.head<3>(), Rw, s.samples[k]->targets.left_sole, q[1]);
+    const auto t1 = Clock::now();
+    benchmark::DoNotOptimize(q);
+    const double sec = std::chrono::duration<double>(t1 - t0).count();
+    state.SetIterationTime(sec);
+    best[k] = std::min(best[k], 1e6 * sec);
+    raw_max = std::max(raw_max, 1e6 * sec);
+    ++i;
+  }
+  report(state, best, raw_max);
+}
+
 }  // namespace
 
+BENCHMARK(LegsSolve)->Name("IkLegs/walkreach")->UseManualTime()->Iterations(5 * kSamples);
 BENCHMARK(WalkreachSolve)->Name("IkSolve/walkreach")->UseManualTime()->Iterations(5 * (kSamples - 1));
 BENCHMARK(WalkreachSolveNoHands)->Name("IkSolve/walkreach_no_hands")->UseManualTime()->Iterations(5 * (kSamples - 1));
 BENCHMARK(KdlSolve)->Name("IkSolve/kdl")->UseManualTime()->Iterations(5 * (kSamples - 1));

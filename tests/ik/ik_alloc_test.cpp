@@ -39,7 +39,9 @@ TEST(IkAllocations, init_and_solve_never_allocate) {
   int statuses[8] = {};
   walkreach::testing::HeapCounter::begin();
   for (int k = 0; k < 10000; ++k) {
-    if (k % 1000 == 0) ASSERT_EQ(init_model(m, IkConfig{}, *ik), IkStatus::ok);
+    if (k % 1000 == 0) {
+      ASSERT_EQ(init_model(m, IkConfig{}, *ik), IkStatus::ok);
+    }
     const IkStatus st = solve(*ik, *d, targets[k % targets.size()]->targets, q, k % 3 == 0 ? 0.0 : 0.005, q);
     ++statuses[static_cast<int>(st)];
   }
