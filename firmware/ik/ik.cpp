@@ -253,13 +253,13 @@ Eigen::Matrix2d com_waist_inverse(const IkModel& m, IkData& d) {
       JL.col(k) = d.J.col(6 + L.joint[k]);
       C.col(k) = d.model_data.Jcom.block<2, 1>(0, 6 + L.joint[k]);
     }
-    Eigen::Matrix<double, 6, 2> B = Eigen::Matrix<double, 6, 2>::Zero();
-    B(0, 0) = 1.0;
-    B(1, 1) = 1.0;
-    // J^-1 B = J^T (J J^T)^-1 B, regularized so that a stretched knee stays finite.
+    // J^-1 [e_x e_y; 0] = J^T (J J^T)^-1 [e_x e_y; 0], regularized so that a stretched knee
+    // stays finite; one vector solve per column (no blocked triangular solve).
     const Eigen::LLT<Matrix6> llt(JL * JL.transpose() + m.config.leg_damping * Matrix6::Identity());
-    const Eigen::Matrix<double, 6, 2> X = JL.transpose() * llt.solve(B);
-    Jw.noalias() -= C * X;
+    for (int axis = 0; axis < 2; ++axis) {
+      const Vector6 x = JL.transpose() * llt.solve(Vector6::Unit(axis));
+      Jw.col(axis).noalias() -= C * x;
+    }
   }
   d.com_waist_jacobian = Jw;
   const double det = Jw.determinant();
@@ -342,7 +342,7 @@ HandStep hand_step(const IkModel& m, IkData& d, const IkTargets& t, const Eigen:
       Jp.col(c).setZero();
       coupling.col(c).setZero();
     }
-    AA.noalias() = Jp * Jp.transpose();
+    AA.noalias() = Jp.lazyProduct(Jp.transpose());  // coefficient-based: no blocked GEMM path
     for (int side = 0; side < 2; ++side)
       if (!hand_active(t, side)) AA.block<3, 3>(3 * side, 3 * side).setIdentity();  // rows of J are zero
     const Vector6 rp = r - J * fixed;
@@ -393,7 +393,7 @@ HandStep hand_step(const IkModel& m, IkData& d, const IkTargets& t, const Eigen:
         zp[c] = 0.0;
       }
     }
-    AA.noalias() = Jp * Jp.transpose();
+    AA.noalias() = Jp.lazyProduct(Jp.transpose());  // coefficient-based: no blocked GEMM path
     for (int side = 0; side < 2; ++side) {
       if (hand_active(t, side)) {
         active_rows += 3;

@@ -138,7 +138,7 @@ struct IkTargets {
 };
 
 struct IkData {
-  model::Data model_data;  // after solve(): FK, CoM (and its Jacobian if a hand task ran) of q_out
+  model::Data model_data;  // after solve(): forward kinematics (oR, op) and CoM of q_out; other fields scratch
   model::ConfigVector q = model::ConfigVector::Zero();       // working configuration
   model::ConfigVector q_seed = model::ConfigVector::Zero();  // copy of q_prev (q_out may alias it)
   model::ConfigVector q_saved = model::ConfigVector::Zero(); // before the last hand step (LM acceptance)
