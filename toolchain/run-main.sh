@@ -9,6 +9,9 @@
 #   5. the ODE HRP-2 standing in half-sitting, 10 s          (walkreach sim)
 #   6. the firmware's 5 ms control loop against the mock HAL for 3 s of real time, printing
 #      tick timing                                          (walkreach-controller)
+#   7. the walk to the drawer in the ODE simulation: the whole closed loop (planner,
+#      synthesis, WPG, dynamic filter, IK) open loop on the servos, on a default goal and on
+#      a goal that jumps mid-walk; key metrics printed  (walkreach sim --distance)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash toolchain/install-deps.sh
@@ -35,4 +38,21 @@ echo "==== 5. simulation: half-sitting, 10 s"
 $W sim --posture half-sitting --duration 10 --out "$out/sim"
 echo "==== 6. firmware control loop, mock HAL, 3 s real time"
 build/host/firmware/app/walkreach-controller --hal mock --seconds 3
-echo "==== outputs in $out/: tables, demos, plan/, wpg/, sim/ (metrics.json, log, PNG plots)"
+echo "==== 7. the walk to the drawer: 2.6 m, object 0.20 m deep; then a goal that jumps from 2.6 m to 3.1 m at t = 2 s"
+walk_summary() {
+  python3 - "$1" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1] + "/metrics.json"))
+print("  states:", " -> ".join(m["state_sequence"]), "| fell:", m["fell"], "at", m["fall_time_s"], "s")
+print("  steps executed [m]:", " ".join("%.3f" % v for v in m["steps_m"]))
+print("  steps planned  [m]:", " ".join("%.3f" % v for v in m["planned_steps_m"]))
+print("  hand errors [m]:", m["hand_error_m"], "| drawer opened [m]:", m["drawer_opening_m"], "| replans:", m["replans"])
+print("  ZMP multibody vs WPG reference RMS [mm]:", m["zmp_multibody_error_rms_mm"], "| tick [us]:", m["tick_us"])
+PY
+}
+$W sim --distance 2.6 --depth 0.2 --model "$out/hrp2.model" --table "$out/primitives.table" --out "$out/walk" --no-plots
+walk_summary "$out/walk"
+$W sim --distance 2.6 --depth 0.2 --jump-at 2.0 --jump-to 3.1 --model "$out/hrp2.model" --table "$out/primitives.table" \
+  --out "$out/walk_jump" --no-plots
+walk_summary "$out/walk_jump"
+echo "==== outputs in $out/: tables, demos, plan/, wpg/, sim/ (metrics.json, log, PNG plots), walk/ and walk_jump/ (metrics.json, log.csv, frames.csv)"

@@ -1,3 +1,5 @@
+#include "hal/linux/arg_list.hpp"
+#include "hal/linux/monotonic_clock.hpp"
 #include "firmware/app/can_runtime.hpp"
 
 #include <sched.h>
@@ -30,11 +32,7 @@ using canopen::CanFrame;
 volatile sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
-double monotonic_us() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
-}
+double monotonic_us() { return static_cast<double>(linux_support::monotonic_us()); }
 
 static_assert(static_cast<int>(canopen::RejectReason::stale_sequence) ==
                   static_cast<int>(control::GoalVerdict::stale_sequence),
@@ -51,11 +49,7 @@ char g_bus_list[256];
 std::uint8_t g_slot_a[capacity::kMaxFlashImageBytes];
 std::uint8_t g_slot_b[capacity::kMaxFlashImageBytes];
 
-int split(char* list, const char** names, int max) {
-  int n = 0;
-  for (char* tok = std::strtok(list, ","); tok != nullptr && n < max; tok = std::strtok(nullptr, ",")) names[n++] = tok;
-  return n;
-}
+int split(char* list, const char** names, int max) { return linux_support::split_list(list, names, max); }
 
 }  // namespace
 

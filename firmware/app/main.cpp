@@ -19,6 +19,8 @@
 #include "firmware/control/controller.hpp"
 #include "firmware/control/hrp2_postures.hpp"
 #include "hal/hal.hpp"
+#include "hal/linux/arg_list.hpp"
+#include "hal/linux/monotonic_clock.hpp"
 #include "hal/mock/mock_hal.hpp"
 
 namespace {
@@ -26,11 +28,7 @@ namespace {
 using walkreach::LatencyHistogram;
 using namespace walkreach;
 
-double monotonic_us() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
-}
+double monotonic_us() { return static_cast<double>(linux_support::monotonic_us()); }
 
 struct Options {
   const char* hal = "mock";
@@ -55,39 +53,40 @@ LatencyHistogram g_period;
 int main(int argc, char** argv) {
   Options options;
   app::CanRuntimeOptions can;
-  bool seconds_given = false;
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--buses") == 0 && i + 1 < argc) {
-      can.buses = argv[++i];
-    } else if (std::strcmp(argv[i], "--heartbeat-timeout-ms") == 0 && i + 1 < argc) {
-      const long ms = std::atol(argv[++i]);
-      if (ms < 10 || ms > 60000) return usage();
-      can.heartbeat_timeout_ms = static_cast<std::uint32_t>(ms);
-    } else if (std::strcmp(argv[i], "--rt-priority") == 0 && i + 1 < argc) {
-      can.rt_priority = std::atoi(argv[++i]);
-    } else if (std::strcmp(argv[i], "--node-bus") == 0 && i + 1 < argc) {
-      can.node_bus = argv[++i];
-    } else if (std::strcmp(argv[i], "--state-dir") == 0 && i + 1 < argc) {
-      can.state_dir = argv[++i];
-    } else if (std::strcmp(argv[i], "--public-key") == 0 && i + 1 < argc) {
-      can.public_key = argv[++i];
-    } else if (std::strcmp(argv[i], "--model-hash") == 0 && i + 1 < argc) {
-      char* end = nullptr;
-      can.model_hash = std::strtoull(argv[++i], &end, 16);
-      if (end == nullptr || *end != '\0') return usage();
-    } else if (std::strcmp(argv[i], "--hal") == 0 && i + 1 < argc) {
-      options.hal = argv[++i];
-    } else if (std::strcmp(argv[i], "--seconds") == 0 && i + 1 < argc) {
-      char* end = nullptr;
-      options.seconds = std::strtod(argv[++i], &end);
-      if (end == nullptr || *end != '\0' || !(options.seconds > 0.0) || options.seconds > 86400.0) return usage();
-      seconds_given = true;
-    } else if (std::strcmp(argv[i], "--lockstep") == 0) {
-      options.lockstep = true;
-    } else {
-      return usage();
-    }
+  static const linux_support::OptionSpec kOptions[] = {
+      {"hal", true},        {"seconds", true},   {"lockstep", false},   {"buses", true},
+      {"node-bus", true},   {"state-dir", true}, {"public-key", true},  {"model-hash", true},
+      {"rt-priority", true}, {"heartbeat-timeout-ms", true},
+  };
+  linux_support::ArgList args(argc, argv, kOptions, static_cast<int>(sizeof kOptions / sizeof kOptions[0]));
+  options.hal = args.value("hal", "mock");
+  const bool socketcan = std::strcmp(options.hal, "socketcan") == 0;
+  static const char* const kCanOnly[] = {"buses", "node-bus", "state-dir", "public-key", "model-hash", "rt-priority",
+                                         "heartbeat-timeout-ms"};
+  for (const char* o : kCanOnly) args.refuse_unless(o, socketcan, "applies to --hal socketcan only");
+  args.refuse_unless("lockstep", !socketcan, "applies to --hal mock only");
+  double seconds = options.seconds;
+  long heartbeat_ms = static_cast<long>(can.heartbeat_timeout_ms), rt_priority = can.rt_priority;
+  unsigned long long model_hash = can.model_hash;
+  args.number("seconds", seconds);
+  args.integer("heartbeat-timeout-ms", heartbeat_ms);
+  args.integer("rt-priority", rt_priority);
+  args.hex("model-hash", model_hash);
+  if (!args.ok()) {
+    std::fprintf(stderr, "walkreach-controller: %s\n", args.error());
+    return usage();
   }
+  if (!(seconds > 0.0) || seconds > 86400.0 || heartbeat_ms < 10 || heartbeat_ms > 60000) return usage();
+  const bool seconds_given = args.has("seconds");
+  options.seconds = seconds;
+  options.lockstep = args.has("lockstep");
+  can.buses = args.value("buses", can.buses);
+  can.node_bus = args.value("node-bus", can.node_bus);
+  can.state_dir = args.value("state-dir", can.state_dir);
+  can.public_key = args.value("public-key", can.public_key);
+  can.model_hash = model_hash;
+  can.rt_priority = static_cast<int>(rt_priority);
+  can.heartbeat_timeout_ms = static_cast<std::uint32_t>(heartbeat_ms);
   if (can.public_key != nullptr) {
     // Checked before any backend starts, whichever it is: a small-order, non-canonical or
     // off-curve key is refused with the reason (docs/can.md "Signature").

@@ -1,3 +1,4 @@
+#include "hal/linux/monotonic_clock.hpp"
 #include "hal/socketcan/socketcan_hal.hpp"
 
 #include <poll.h>
@@ -49,19 +50,9 @@ SocketCanHal::SocketCanHal(const SocketCanConfig& config) : config_(config) {
   }
 }
 
-std::uint64_t SocketCanHal::now_monotonic_us() const {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000ull + static_cast<std::uint64_t>(ts.tv_nsec) / 1000ull;
-}
+std::uint64_t SocketCanHal::now_monotonic_us() const { return linux_support::monotonic_us(); }
 
-void SocketCanHal::sleep_until_us(std::uint64_t t) {
-  timespec deadline{};
-  deadline.tv_sec = static_cast<time_t>(t / 1000000ull);
-  deadline.tv_nsec = static_cast<long>((t % 1000000ull) * 1000ull);
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) != 0) {
-  }
-}
+void SocketCanHal::sleep_until_us(std::uint64_t t) { linux_support::sleep_until_us(t); }
 
 int SocketCanHal::joint_of(int bus, std::uint8_t node) const {
   if (bus < 0 || bus >= config_.bus_count || node > canopen::kMaxNodeId) return -1;

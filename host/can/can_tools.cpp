@@ -1,3 +1,4 @@
+#include "hal/linux/monotonic_clock.hpp"
 #include "host/can/can_tools.hpp"
 
 #include <poll.h>
@@ -10,11 +11,7 @@
 
 namespace walkreach::host {
 
-double now_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<double>(ts.tv_sec) + ts.tv_nsec * 1e-9;
-}
+double now_s() { return linux_support::monotonic_s(); }
 
 HostBus::HostBus(const std::string& ifname) : name_(ifname) {
   if (!socket_.open(ifname.c_str()))

@@ -11,11 +11,18 @@
 #include "firmware/common/latency_histogram.hpp"
 #include "firmware/control/controller.hpp"
 #include "firmware/control/hrp2_postures.hpp"
+#include "firmware/control/walking.hpp"
+#include "firmware/model/model.hpp"
+#include "firmware/primitives/primitive_model.hpp"
+#include "host/common/table_file.hpp"
+#include "host/model/urdf_model.hpp"
 #include "hal/sim/sim_hal.hpp"
-#include "host/sim/heap_counter.hpp"
+#include "hal/linux/heap_counter.hpp"
 #include "sim/multibody_zmp.hpp"
 
 namespace walkreach::host {
+
+using linux_support::HeapCounter;
 
 const char* name(Motion m) {
   switch (m) {
@@ -99,6 +106,34 @@ File open_out(const std::string& path) {
 
 LatencyHistogram g_tick_us;  // 160 KiB: static
 
+// The walking controller's model and data: large, fixed-size, static (firmware style).
+control::WalkingModel g_walk_model;
+control::WalkingData g_walk;
+primitives::PrimitiveModel g_primitives;
+
+// Signed distance of p to the convex polygon of the given corners (positive inside).
+double polygon_margin(const std::vector<Eigen::Vector2d>& pts, const Eigen::Vector2d& p) {
+  double best = 1e9;
+  bool any = false;
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    for (std::size_t j = 0; j < pts.size(); ++j) {
+      if (i == j) continue;
+      const Eigen::Vector2d e = pts[j] - pts[i];
+      const double len = e.norm();
+      if (len < 1e-9) continue;
+      bool edge = true;
+      for (const Eigen::Vector2d& q : pts)
+        if ((e.x() * (q.y() - pts[i].y()) - e.y() * (q.x() - pts[i].x())) / len < -1e-9) {
+          edge = false;
+          break;
+        }
+      if (!edge) continue;
+      any = true;
+      best = std::min(best, (e.x() * (p.y() - pts[i].y()) - e.y() * (p.x() - pts[i].x())) / len);
+    }
+  return any ? best : -1.0;
+}
+
 }  // namespace
 
 RunResult run_simulation(const RunConfig& config) {
@@ -112,6 +147,34 @@ RunResult run_simulation(const RunConfig& config) {
   }
   sim::SimConfig sc = config.sim;
   sc.initial_q = q_posture;
+  const WalkRun& walk = config.walk;
+  std::unique_ptr<model::Model> walk_robot;
+  std::vector<std::uint8_t> model_image, primitive_image;
+  if (walk.enabled) {
+    model_image = read_table_file(walk.model_table);
+    walk_robot = load_model_image(model_image, walk.model_table);
+    tables::TableView mv;
+    if (mv.parse(model_image.data(), model_image.size()) != tables::TableStatus::ok)
+      throw std::runtime_error(walk.model_table + ": not a valid model table");
+    primitive_image = read_table_file(walk.primitive_table);
+    static tables::TableView pv;
+    tables::TableStatus ts = tables::TableStatus::ok;
+    const primitives::PrimitiveStatus ps = primitives::load_primitive_table(
+        primitive_image.data(), primitive_image.size(), mv.header().model_hash, pv, g_primitives, &ts);
+    if (ps != primitives::PrimitiveStatus::ok)
+      throw std::runtime_error(walk.primitive_table + ": primitive table refused: " + primitives::name(ps) +
+                               (ps == primitives::PrimitiveStatus::table_invalid ? std::string(" (") + tables::name(ts) + ")" : ""));
+    const Status ws = control::init_model(walk.controller, *walk_robot, g_primitives, g_walk_model);
+    if (ws != Status::ok) throw std::runtime_error(std::string("walking controller refused its model: ") + name(ws));
+    // The scene holds the cabinet where the last goal puts it (a goal jump moves it before
+    // the robot is near: docs/sim.md "Walking to the drawer").
+    sc.scene.drawer_distance = walk.jump_at_s >= 0.0 ? walk.jump_to_m : walk.goal.drawer_distance_m;
+    // a cabinet closer than the robot's front (a goal the controller must refuse) would be
+    // built inside the robot: the scene is then the flat ground alone
+    sc.scene.enabled = sc.scene.drawer_distance >= 0.5;
+    sc.scene.lateral_offset = walk.goal.lateral_offset_m;
+    sc.scene.object_depth = walk.goal.object_depth_m;
+  }
   if (sc.joint_names.size() != q_posture.size())
     throw std::runtime_error("posture size differs from the simulated joint count");
 
@@ -208,10 +271,28 @@ RunResult run_simulation(const RunConfig& config) {
   hal.read(now_us, hal.period_us(), sensors);
   if (hal.activate() != hal::HalStatus::ok || controller.start(sensors) != Status::ok)
     throw std::runtime_error("could not activate the controller");
+  if (walk.enabled) {
+    g_walk = control::WalkingData{};
+    const Status st = control::start(g_walk_model, g_walk, sensors);
+    if (st != Status::ok) throw std::runtime_error(std::string("walking controller did not start: ") + name(st));
+    result.walk = true;
+    result.state_sequence.push_back(control::name(g_walk.state));
+  }
+  // The plan frame (the controller's odometry frame) is the pelvis ground projection at the
+  // start: world = plan + the start offset (the robot starts facing +x).
+  const Eigen::Vector2d plan_origin = simulation.sensors().root_pose.translation().head<2>();
+  double mb_err_sq[2] = {0.0, 0.0};
+  std::uint64_t mb_count = 0;
+  double margin_min = 1e9;
+  int last_step_index = 0;
+  wpg::SupportPhase last_phase = wpg::SupportPhase::double_support;
+  bool goal_sent = false, jump_sent = false, grasp_measured = false, reach_measured = false;
+  double done_since = -1.0;
 
   g_tick_us = LatencyHistogram{};
   // the first tick (t = one period) started the controller; the loop runs to t = duration
-  const auto total = static_cast<std::uint64_t>(std::llround(config.duration_s * 1e6 / hal.period_us()));
+  const double run_s = walk.enabled ? walk.max_duration_s : config.duration_s;
+  const auto total = static_cast<std::uint64_t>(std::llround(run_s * 1e6 / hal.period_us()));
   const std::uint64_t ticks = total > 0 ? total - 1 : 0;
   const double mg = simulation.robot_mass() * sc.gravity;
   double zmp_err_sq[2] = {0.0, 0.0}, lat_sum = 0.0, lat_sq = 0.0;
@@ -243,15 +324,101 @@ RunResult run_simulation(const RunConfig& config) {
     HeapCounter::enable(true);
     hal.read(now_us, dt_us, sensors);
     hal::Goal goal;
-    while (hal.poll_goal(goal)) controller.submit_goal(goal);
-    controller.tick(sensors, now_us, dt_us, command);
+    if (walk.enabled) {
+      while (hal.poll_goal(goal)) {
+        const control::GoalRefusal refusal = control::submit_goal(g_walk_model, g_walk, goal);
+        // the refusal, with the frame check's reason when that refused it
+        result.goal_verdict = refusal == control::GoalRefusal::invalid ? std::string("invalid: ") + control::name(g_walk.last_verdict)
+                                                                        : std::string(control::name(refusal));
+      }
+      control::tick(g_walk_model, g_walk, sensors, command);
+    } else {
+      while (hal.poll_goal(goal)) controller.submit_goal(goal);
+      controller.tick(sensors, now_us, dt_us, command);
+    }
     hal.write(now_us, dt_us, command);
     HeapCounter::enable(false);
     g_tick_us.add(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
     heap_tick += HeapCounter::count() - before_tick;
 
     // metrics
-    const Eigen::Vector2d zmp_ref = s.com.head<2>();  // static reference until a WPG provides one
+    Eigen::Vector2d zmp_ref = s.com.head<2>();  // the CoM projection when no WPG runs (standing tests)
+    if (walk.enabled) {
+      const control::WalkingData& w = g_walk;
+      zmp_ref = plan_origin + Eigen::Vector2d(w.wpg_out.zmp[0], w.wpg_out.zmp[1]);
+      // goals: the first relative to the pelvis now; a jump relative to the pelvis then
+      const Eigen::Vector3d pelvis = s.root_pose.translation();
+      if (!goal_sent && t >= walk.goal_at_s) {
+        hal.push_goal(walk.goal);
+        goal_sent = true;
+      }
+      if (!jump_sent && walk.jump_at_s >= 0.0 && t >= walk.jump_at_s) {
+        hal::Goal g = walk.goal;
+        g.drawer_distance_m = walk.jump_to_m - pelvis.x();
+        g.lateral_offset_m = walk.goal.lateral_offset_m - pelvis.y();
+        g.sequence = static_cast<std::uint16_t>(walk.goal.sequence + 1);
+        hal.push_goal(g);
+        jump_sent = true;
+      }
+      if (result.state_sequence.back() != control::name(w.state)) result.state_sequence.push_back(control::name(w.state));
+      // heel strikes: the foot that landed, when the WPG counts a step
+      // the swing foot of the single support that just ended (sim feet: [0] right, [1] left)
+      if (w.wpg_out.step_index != last_step_index) {
+        const int landed = last_phase == wpg::SupportPhase::left_support ? 0 : 1;
+        result.landings_x.push_back(s.sole_position[static_cast<std::size_t>(landed)].x());
+        last_step_index = w.wpg_out.step_index;
+      }
+      if (w.wpg_out.phase != wpg::SupportPhase::double_support) last_phase = w.wpg_out.phase;
+      // multibody ZMP (physics) against the WPG reference
+      if (t > walk.goal_at_s) {
+        const Eigen::Vector2d em = observer.zmp_multibody - zmp_ref;
+        mb_err_sq[0] += em.x() * em.x(), mb_err_sq[1] += em.y() * em.y();
+        ++mb_count;
+      }
+      // measured ZMP inside the support polygon of the soles in contact
+      std::vector<Eigen::Vector2d> corners;
+      for (int f = 0; f < 2; ++f) {
+        if (!s.foot_contact[static_cast<std::size_t>(f)]) continue;
+        const Eigen::Isometry3d sole = simulation.frame_pose(sc.sole_frames[static_cast<std::size_t>(f)]);
+        for (double sx : {-0.5, 0.5})
+          for (double sy : {-0.5, 0.5}) {
+            const Eigen::Vector3d c = sole * Eigen::Vector3d(sx * sc.sole_length, sy * sc.sole_width, 0.0);
+            corners.push_back(c.head<2>());
+          }
+      }
+      if (!corners.empty()) margin_min = std::min(margin_min, polygon_margin(corners, s.zmp_measured));
+      result.drawer_opening_m = std::max(result.drawer_opening_m, simulation.scene().drawer_opening);
+      if (s.grasping[1]) result.handle_grasped = true;
+      const double t_grasp = walk.controller.approach_time;
+      const double t_reach_end = walk.controller.approach_time + walk.controller.grasp_time + walk.controller.pull_time +
+                                 walk.controller.reach_time;
+      if (w.state == control::WalkState::reaching && !grasp_measured && w.state_tick * 0.005 >= t_grasp) {
+        const Eigen::Vector3d hand = simulation.frame_pose(sc.hand_frames[1]).translation();
+        result.hand_error_handle_m = (hand - simulation.scene().handle_position).norm();
+        grasp_measured = true;
+      }
+      if (!reach_measured && (w.state == control::WalkState::holding ||
+                              (w.state == control::WalkState::reaching && w.state_tick * 0.005 >= t_reach_end))) {
+        const Eigen::Vector3d hand = simulation.frame_pose(sc.hand_frames[0]).translation();
+        result.hand_error_object_m = (hand - simulation.scene().object_position).norm();
+        const double c = std::cos(w.goal_yaw), sn = std::sin(w.goal_yaw);
+        const Eigen::Vector3d d = simulation.scene().object_position - pelvis;
+        result.reach_distance_m = c * d.x() + sn * d.y();
+        reach_measured = true;
+      }
+      if (w.state == control::WalkState::standing && result.state_sequence.size() > 1 && done_since < 0.0) done_since = t;
+      // a refused first goal: the robot keeps standing; the run ends after settle_s of it
+      if (goal_sent && result.state_sequence.size() == 1 && result.goal_verdict != "none" && done_since < 0.0)
+        done_since = t;
+      if (done_since >= 0.0 && t - done_since >= walk.settle_s) {
+        ++k;
+        break;
+      }
+      if (w.state == control::WalkState::stopped) {
+        ++k;
+        break;
+      }
+    }
     const Eigen::Vector2d e = s.zmp_measured - zmp_ref;
     if (t > 0.5) {
       zmp_err_sq[0] += e.x() * e.x();
@@ -320,6 +487,24 @@ RunResult run_simulation(const RunConfig& config) {
   result.heap_allocations = heap_tick;
   result.sim_heap_allocations = heap_sim;
   result.heap_counted = HeapCounter::available();
+  if (walk.enabled) {
+    const control::WalkingData& w = g_walk;
+    result.replans = static_cast<int>(w.replans);
+    if (mb_count > 0)
+      for (int a = 0; a < 2; ++a) result.zmp_multibody_error_rms_mm[a] = 1e3 * std::sqrt(mb_err_sq[a] / static_cast<double>(mb_count));
+    result.zmp_support_margin_min_mm = 1e3 * margin_min;
+    for (int i = 0; i < w.plan.footstep_count; ++i)
+      result.planned_landings_x.push_back(plan_origin.x() + w.plan_origin_x + w.plan.footsteps[i].x);
+    for (std::size_t i = 1; i < result.landings_x.size(); ++i) result.steps_m.push_back(result.landings_x[i] - result.landings_x[i - 1]);
+    for (std::size_t i = 1; i < result.planned_landings_x.size(); ++i)
+      result.planned_steps_m.push_back(result.planned_landings_x[i] - result.planned_landings_x[i - 1]);
+    result.planned_reach_m = w.plan.count > 0 ? w.plan.reach : -1.0;
+    result.reached = result.hand_error_object_m >= 0.0 && result.hand_error_object_m <= 0.02;
+    double worst = 0.0;
+    for (int j = 0; j < nj; ++j) worst = std::max(worst, std::fabs(s.q[static_cast<std::size_t>(j)] - q_posture[static_cast<std::size_t>(j)]));
+    result.final_joint_error_rad = worst;
+    result.back_in_half_sitting = worst <= 0.02 && w.state == control::WalkState::standing;
+  }
   log.reset();
   frames.reset();
   if (!result.metrics_path.empty()) write_metrics(config, result, result.metrics_path);
@@ -332,11 +517,42 @@ void write_metrics(const RunConfig& config, const RunResult& r, const std::strin
   std::fprintf(o, "{\n");
   std::fprintf(o, "  \"fell\": %s,\n", r.fell ? "true" : "false");
   std::fprintf(o, "  \"fall_time_s\": %s,\n", r.fell ? std::to_string(r.fall_time_s).c_str() : "null");
-  std::fprintf(o, "  \"reached\": false,\n");
-  std::fprintf(o, "  \"steps_m\": [],\n");
-  std::fprintf(o, "  \"reach_distance_m\": null,\n");
+  // a number, or null when not measured (negative sentinel) or not finite (docs/sim.md "metrics.json")
+  auto number = [](double v, bool measured = true) {
+    char b[40];
+    if (!measured || !std::isfinite(v)) return std::string("null");
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return std::string(b);
+  };
+  auto list = [&](const std::vector<double>& v) {
+    std::string t = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) t += (i ? ", " : "") + number(v[i]);
+    return t + "]";
+  };
+  std::fprintf(o, "  \"reached\": %s,\n", r.walk ? (r.reached ? "true" : "false") : "null");
+  std::fprintf(o, "  \"steps_m\": %s,\n", r.walk ? list(r.steps_m).c_str() : "null");
+  std::fprintf(o, "  \"planned_steps_m\": %s,\n", r.walk ? list(r.planned_steps_m).c_str() : "null");
+  std::fprintf(o, "  \"landings_x_m\": %s,\n", r.walk ? list(r.landings_x).c_str() : "null");
+  std::fprintf(o, "  \"planned_landings_x_m\": %s,\n", r.walk ? list(r.planned_landings_x).c_str() : "null");
+  std::fprintf(o, "  \"reach_distance_m\": %s,\n", number(r.reach_distance_m, r.walk && r.reach_distance_m >= 0).c_str());
+  std::fprintf(o, "  \"planned_reach_m\": %s,\n", number(r.planned_reach_m, r.walk && r.planned_reach_m >= 0).c_str());
+  std::fprintf(o, "  \"drawer_opening_m\": %s,\n", number(r.drawer_opening_m, r.walk).c_str());
+  std::fprintf(o, "  \"handle_grasped\": %s,\n", r.walk ? (r.handle_grasped ? "true" : "false") : "null");
+  std::fprintf(o, "  \"hand_error_m\": {\"handle\": %s, \"object\": %s},\n",
+               number(r.hand_error_handle_m, r.walk && r.hand_error_handle_m >= 0).c_str(),
+               number(r.hand_error_object_m, r.walk && r.hand_error_object_m >= 0).c_str());
+  std::fprintf(o, "  \"goal_verdict\": \"%s\",\n", r.goal_verdict.c_str());
+  std::fprintf(o, "  \"replans\": %d,\n", r.replans);
+  std::string states = "[";
+  for (std::size_t i = 0; i < r.state_sequence.size(); ++i) states += (i ? ", \"" : "\"") + r.state_sequence[i] + "\"";
+  std::fprintf(o, "  \"state_sequence\": %s],\n", states.c_str());
   std::fprintf(o, "  \"zmp_error_rms_mm\": {\"x\": %.4f, \"y\": %.4f},\n", r.zmp_error_rms_mm[0], r.zmp_error_rms_mm[1]);
-  std::fprintf(o, "  \"zmp_reference\": \"com_ground_projection\",\n");
+  std::fprintf(o, "  \"zmp_reference\": \"%s\",\n", r.walk ? "wpg" : "com_ground_projection");
+  std::fprintf(o, "  \"zmp_multibody_error_rms_mm\": %s,\n",
+               r.walk ? ("{\"x\": " + number(r.zmp_multibody_error_rms_mm[0]) + ", \"y\": " + number(r.zmp_multibody_error_rms_mm[1]) + "}").c_str() : "null");
+  std::fprintf(o, "  \"zmp_support_margin_min_mm\": %s,\n", number(r.zmp_support_margin_min_mm, r.walk).c_str());
+  std::fprintf(o, "  \"back_in_half_sitting\": %s,\n", r.walk ? (r.back_in_half_sitting ? "true" : "false") : "null");
+  std::fprintf(o, "  \"final_joint_error_rad\": %s,\n", number(r.final_joint_error_rad, r.walk).c_str());
   std::fprintf(o, "  \"zmp_lateral_std_mm\": %.4f,\n", r.zmp_lateral_std_mm);
   std::fprintf(o, "  \"zmp_multibody_rms_mm\": %.4f,\n", r.zmp_multibody_rms_mm);
   std::fprintf(o, "  \"force_sum_error_max_pct\": %.5f,\n", r.force_sum_error_max_pct);

@@ -10,6 +10,8 @@
 
 #include <Eigen/Core>
 
+#include "firmware/control/walking.hpp"
+#include "hal/types.hpp"
 #include "sim/simulation.hpp"
 
 namespace walkreach::host {
@@ -32,6 +34,21 @@ struct Push {
   double duration_s = 0.1;                           // [s]
 };
 
+// The walk to the drawer (docs/sim.md "Walking to the drawer"): the walking controller
+// (firmware/control/walking.hpp) with its tables, a goal at `goal_at_s` and an optional
+// goal jump. The scene holds the cabinet where the last goal puts it.
+struct WalkRun {
+  bool enabled = false;
+  std::string model_table, primitive_table;  // files (kind model, kind primitives)
+  hal::Goal goal{};                          // relative to the pelvis at goal_at_s
+  double goal_at_s = 0.5;
+  double jump_at_s = -1.0;                   // [s] <0: none
+  double jump_to_m = 0.0;                    // [m] new drawer distance from the start, world x
+  double settle_s = 2.0;                     // [s] standing after the return before the run ends
+  double max_duration_s = 40.0;
+  control::WalkingConfig controller;
+};
+
 struct RunConfig {
   sim::SimConfig sim;         // robot, physics, scene; initial_q is set from `posture`
   std::string posture = "half-sitting";
@@ -40,6 +57,7 @@ struct RunConfig {
   Push push;
   std::string out_dir;        // empty: no files
   int frames_every_ticks = 20;  // stick-figure frames every 0.1 s
+  WalkRun walk;
 };
 
 struct Statistics {  // fixed-bin percentiles of per-tick compute time
@@ -70,6 +88,24 @@ struct RunResult {
   std::uint64_t sim_heap_allocations = 0;  // inside the physics steps (ODE)
   bool heap_counted = false;
   std::string log_path, frames_path, metrics_path;
+
+  // ---- the walk (WalkRun) ----
+  bool walk = false;
+  std::string goal_verdict = "none";      // of the last goal (control::GoalRefusal name)
+  int replans = 0;
+  std::vector<std::string> state_sequence;
+  bool reached = false;                   // right hand within 2 cm of the object at the end of the reach
+  bool handle_grasped = false;
+  double drawer_opening_m = 0.0;
+  double hand_error_handle_m = -1.0;      // left hand to the handle when the gripper closes (<0: never)
+  double hand_error_object_m = -1.0;      // right hand to the object at the end of the reach
+  std::vector<double> landings_x, planned_landings_x;  // [m] world x of each heel strike
+  std::vector<double> steps_m, planned_steps_m;        // [m] between successive heel strikes
+  double reach_distance_m = -1.0, planned_reach_m = -1.0;  // pelvis to object, walking direction
+  double zmp_multibody_error_rms_mm[2] = {0.0, 0.0};   // sim multibody ZMP vs the WPG reference
+  double zmp_support_margin_min_mm = 0.0; // measured ZMP to the support polygon edge (negative: outside)
+  bool back_in_half_sitting = false;      // joints within 0.02 rad of half-sitting at the end
+  double final_joint_error_rad = 0.0;
 };
 
 // Runs the closed loop. Throws std::runtime_error on bad configuration (unknown posture,

@@ -20,7 +20,8 @@ if [ -n "$heap" ]; then
 fi
 demangled=$("$nm" -C --defined-only "$elf")
 for needed in 'walkreach::tables::TableView::parse' 'walkreach::model::rnea' 'walkreach::wpg::tick' \
-              'walkreach::control::Controller::tick' 'walkreach::primitives::synthesize_tick' 'walkreach::crc32'; do
+              'walkreach::control::Controller::tick' 'walkreach::primitives::synthesize_tick' 'walkreach::crc32' \
+              'walkreach::planner::plan_goal'; do
   printf '%s\n' "$demangled" | grep -qF "$needed" || { echo "FAIL: $needed is not in the image"; fails=1; }
 done
 [ $fails -eq 0 ] && echo "firmware core image: links, no heap symbol, every stage present"

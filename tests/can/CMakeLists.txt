@@ -26,15 +26,20 @@ endif()
 walkreach_test(dbc_test unit SOURCES dbc_test.cpp LIBS wr_canopen)
 target_compile_definitions(dbc_test PRIVATE WALKREACH_DBC_DIR="${PROJECT_SOURCE_DIR}/docs")
 if(NOT WALKREACH_SANITIZE)
-  walkreach_test(can_alloc_test unit SOURCES can_alloc_test.cpp ${PROJECT_SOURCE_DIR}/tests/unit/alloc_heap_counter.cpp
-                 LIBS wr_canopen)
+  walkreach_test(can_alloc_test unit SOURCES can_alloc_test.cpp
+                 LIBS wr_canopen wr_heap_counter)
 endif()
 
 # The binary itself: --public-key with 64 zero digits (a point of order 4) exits 2 with
 # the reason, before any backend starts.
 if(TARGET walkreach-controller AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME controller_refuses_small_order_key
-           COMMAND sh -c "out=$(\"$0\" --public-key 0000000000000000000000000000000000000000000000000000000000000000 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'refused: small_order'"
+           COMMAND sh -c "out=$(\"$0\" --hal socketcan --public-key 0000000000000000000000000000000000000000000000000000000000000000 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'refused: small_order'"
                    $<TARGET_FILE:walkreach-controller>)
   set_tests_properties(controller_refuses_small_order_key PROPERTIES LABELS unit TIMEOUT 60)
+  # An option that does not apply to the chosen backend is refused, not ignored.
+  add_test(NAME controller_refuses_options_that_do_not_apply
+           COMMAND sh -c "out=$(\"$0\" --hal mock --public-key zz 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q -- '--public-key: applies to --hal socketcan only' || exit 1; out=$(\"$0\" --hal mock --seconds 1x 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q -- '--seconds: not a finite number'"
+                   $<TARGET_FILE:walkreach-controller>)
+  set_tests_properties(controller_refuses_options_that_do_not_apply PROPERTIES LABELS unit TIMEOUT 60)
 endif()

@@ -13,7 +13,7 @@
 #include "firmware/canopen/drive_pdo.hpp"
 #include "firmware/canopen/sdo_client.hpp"
 #include "firmware/canopen/table_slots.hpp"
-#include "tests/unit/alloc_heap_counter.hpp"
+#include "hal/linux/heap_counter.hpp"
 
 namespace walkreach::canopen {
 namespace {
@@ -55,7 +55,7 @@ TEST(CanAllocations, protocol_path_allocates_nothing) {
   server.init(kControllerNodeId, &slots);
   node.configure({}, 0);
 
-  testing::HeapCounter::begin();
+  linux_support::HeapCounter::begin();
   std::uint64_t now = 0;
   int refused = 0;
   for (int tick = 0; tick < 10000; ++tick, now += 5000) {
@@ -94,7 +94,7 @@ TEST(CanAllocations, protocol_path_allocates_nothing) {
     if (slots.status() == FlashStatus::signature_invalid) ++refused, slots.write(x1f51_program_control, 1,
                                                                                  reinterpret_cast<const std::uint8_t*>("\3"), 1);
   }
-  const std::uint64_t allocations = testing::HeapCounter::end();
+  const std::uint64_t allocations = linux_support::HeapCounter::end();
   EXPECT_EQ(allocations, 0u);
   EXPECT_EQ(refused, 10);  // every flash went through verification
 }

@@ -4,8 +4,8 @@
 walkreach_test(model_firmware_test unit SOURCES model_firmware_test.cpp LIBS wr_model)
 # Zero allocations; the counter interposes malloc, as AddressSanitizer does: not in sanitizer builds.
 if(NOT WALKREACH_SANITIZE)
-  walkreach_test(model_alloc_test unit SOURCES model_alloc_test.cpp ${PROJECT_SOURCE_DIR}/tests/unit/alloc_heap_counter.cpp
-    LIBS wr_model)
+  walkreach_test(model_alloc_test unit SOURCES model_alloc_test.cpp
+    LIBS wr_model wr_heap_counter)
 endif()
 
 if(WALKREACH_HOST_TOOLS)

@@ -11,15 +11,15 @@
 #include "firmware/model/zmp.hpp"
 #include "tests/model/model_test_util.hpp"
 #include "tests/model/synthetic_model.hpp"
-#include "tests/unit/alloc_heap_counter.hpp"
+#include "hal/linux/heap_counter.hpp"
 
 namespace walkreach::model::test {
 namespace {
 
 TEST(ModelAllocations, counter_sees_an_allocation) {
-  testing::HeapCounter::begin();
+  linux_support::HeapCounter::begin();
   auto probe = std::make_unique<double>(1.0);
-  EXPECT_GE(testing::HeapCounter::end(), 1u);
+  EXPECT_GE(linux_support::HeapCounter::end(), 1u);
   EXPECT_EQ(*probe, 1.0);
 }
 
@@ -36,7 +36,7 @@ TEST(ModelAllocations, algorithms_and_loader_never_allocate) {
   Matrix6x J;
   Vector3 zmp;
   double sink = 0.0;
-  testing::HeapCounter::begin();
+  linux_support::HeapCounter::begin();
   for (int k = 0; k < 10000; ++k) {
     view.parse(buffer, size);
     ASSERT_EQ(load_model(view, *model), ModelStatus::ok);
@@ -52,7 +52,7 @@ TEST(ModelAllocations, algorithms_and_loader_never_allocate) {
     multibody_zmp(*model, *data, q, st.v, st.a, 0.0, zmp);
     sink += zmp.x();
   }
-  const std::uint64_t allocations = testing::HeapCounter::end();
+  const std::uint64_t allocations = linux_support::HeapCounter::end();
   EXPECT_EQ(allocations, 0u);
   EXPECT_TRUE(std::isfinite(sink));
 }

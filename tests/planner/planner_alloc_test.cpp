@@ -4,7 +4,7 @@
 #include "firmware/planner/planner.hpp"
 #include "firmware/primitives/primitive_model.hpp"
 #include "tests/primitives/synthetic_table.hpp"
-#include "tests/unit/alloc_heap_counter.hpp"
+#include "hal/linux/heap_counter.hpp"
 
 namespace walkreach::planner {
 namespace {
@@ -20,7 +20,7 @@ TEST(PlannerAlloc, no_heap_in_bind_plan_and_replan) {
   tables::TableView view;
   ASSERT_EQ(primitives::load_primitive_table(g_image, size, primitives::testing::kSynthModelHash, view, g_primitives),
             primitives::PrimitiveStatus::ok);
-  walkreach::testing::HeapCounter::begin();
+  walkreach::linux_support::HeapCounter::begin();
   PlannerStatus s = load_planner_model(g_primitives, g_model);
   int replans = 0;
   for (int rep = 0; rep < 20 && s == PlannerStatus::ok; ++rep) {
@@ -30,7 +30,7 @@ TEST(PlannerAlloc, no_heap_in_bind_plan_and_replan) {
     for (std::uint32_t tick = 0; s == PlannerStatus::ok && tick < 2 * g_model.ticks_per_action; tick += 97, ++replans)
       s = replan(g_model, {D + 0.5 + 0.0005 * tick, 0.2}, tick, g_plan);
   }
-  const std::uint64_t allocations = walkreach::testing::HeapCounter::end();
+  const std::uint64_t allocations = walkreach::linux_support::HeapCounter::end();
   EXPECT_EQ(s, PlannerStatus::ok);
   EXPECT_GT(replans, 100);
   EXPECT_EQ(allocations, 0u);

@@ -17,6 +17,12 @@ if(WALKREACH_HOST_TOOLS)
            ${CMAKE_CURRENT_BINARY_DIR}/sim_cli_test)
   set_tests_properties(sim_cli_test PROPERTIES LABELS unit TIMEOUT 120)
 
+  # the walk to the drawer from the CLI: bad goals refused with their reason, determinism,
+  # no allocation in the closed-loop tick (docs/control.md)
+  add_test(NAME walk_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/walk_cli_test.sh $<TARGET_FILE:walkreach>
+           ${PROJECT_SOURCE_DIR}/sim/robot/hrp2.urdf ${CMAKE_CURRENT_BINARY_DIR}/walk_cli_test)
+  set_tests_properties(walk_cli_test PROPERTIES LABELS sim TIMEOUT 600)
+
   if(TARGET wr_host_model)
     walkreach_benchmark(bench_sim SOURCES bench_sim.cpp LIBS wr_sim wr_host_model wr_model)
   endif()

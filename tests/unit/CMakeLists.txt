@@ -7,7 +7,7 @@ walkreach_test(controller_test unit SOURCES controller_test.cpp LIBS wr_control)
 # operator new, which AddressSanitizer also does: not built in sanitizer builds.
 if(NOT WALKREACH_SANITIZE)
   walkreach_test(alloc_count_test unit SOURCES alloc_count_test.cpp LIBS wr_control wr_tables wr_hal_mock)
-  target_sources(alloc_count_test PRIVATE alloc_heap_counter.cpp)
+  target_link_libraries(alloc_count_test PRIVATE wr_heap_counter)
 endif()
 
 # The source-rule check catches every known violation, and firmware/ is clean.

@@ -13,17 +13,17 @@
 #include "firmware/control/hrp2_postures.hpp"
 #include "firmware/tables/table.hpp"
 #include "hal/mock/mock_hal.hpp"
-#include "tests/unit/alloc_heap_counter.hpp"
+#include "hal/linux/heap_counter.hpp"
 
 namespace walkreach {
 namespace {
 
 TEST(AllocationCount, counter_sees_allocations) {
   // Explicit calls (not new-expressions, which the compiler may elide).
-  testing::HeapCounter::begin();
+  linux_support::HeapCounter::begin();
   void* a = ::operator new(64);
   void* volatile b = std::malloc(32);
-  const std::uint64_t seen = testing::HeapCounter::end();
+  const std::uint64_t seen = linux_support::HeapCounter::end();
   ::operator delete(a);
   std::free(b);
   EXPECT_EQ(seen, 2u);
@@ -61,7 +61,7 @@ TEST(AllocationCount, zero_allocations_over_10000_controller_ticks) {
   std::uint64_t ticks_run = 0;
   double zero[control::kHrp2JointCount] = {};
 
-  testing::HeapCounter::begin();
+  linux_support::HeapCounter::begin();
   hal.wait_next_tick(now);
   hal.read(now, 5000, sensors);
   hal.activate();
@@ -84,7 +84,7 @@ TEST(AllocationCount, zero_allocations_over_10000_controller_ticks) {
     hal.write(now, dt, command);
     ++ticks_run;
   }
-  const std::uint64_t allocations = testing::HeapCounter::end();
+  const std::uint64_t allocations = linux_support::HeapCounter::end();
   std::printf("heap allocations over %llu controller ticks: %llu\n", static_cast<unsigned long long>(ticks_run),
               static_cast<unsigned long long>(allocations));
   EXPECT_EQ(ticks_run, 10000u);

@@ -8,6 +8,6 @@ walkreach_benchmark(bench_wpg SOURCES bench_wpg.cpp LIBS wr_wpg)
 
 # Zero allocations (interposes malloc / operator new: not with the sanitizers).
 if(NOT WALKREACH_SANITIZE)
-  walkreach_test(wpg_alloc_test unit SOURCES wpg_alloc_test.cpp ${PROJECT_SOURCE_DIR}/tests/unit/alloc_heap_counter.cpp
-                 LIBS wr_wpg)
+  walkreach_test(wpg_alloc_test unit SOURCES wpg_alloc_test.cpp
+                 LIBS wr_wpg wr_heap_counter)
 endif()

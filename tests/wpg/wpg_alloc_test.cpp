@@ -7,7 +7,7 @@
 #include <cstdio>
 
 #include "firmware/wpg/wpg.hpp"
-#include "tests/unit/alloc_heap_counter.hpp"
+#include "hal/linux/heap_counter.hpp"
 
 namespace walkreach::wpg {
 namespace {
@@ -17,7 +17,7 @@ TEST(WpgAllocation, zero_allocations_over_4000_wpg_ticks) {
   static WpgData data;
   WpgOutput out;
   int ok_ticks = 0;
-  testing::HeapCounter::begin();
+  linux_support::HeapCounter::begin();
   const bool model_ok = init_model(WpgConfig{}, model) == Status::ok;
   const bool init_ok = init(model, data) == Status::ok;
   request_start(data);
@@ -28,7 +28,7 @@ TEST(WpgAllocation, zero_allocations_over_4000_wpg_ticks) {
     if (k == 3800) data.cy(1) += 3.0;  // forced fallback
     if (tick(model, data, in, out) == WpgStatus::ok) ++ok_ticks;
   }
-  const std::uint64_t allocations = testing::HeapCounter::end();
+  const std::uint64_t allocations = linux_support::HeapCounter::end();
   std::printf("heap allocations over 4000 WPG ticks: %llu (%d ok ticks)\n",
               static_cast<unsigned long long>(allocations), ok_ticks);
   EXPECT_TRUE(model_ok && init_ok);

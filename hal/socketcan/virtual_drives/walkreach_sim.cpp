@@ -30,6 +30,8 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "hal/linux/arg_list.hpp"
+#include "hal/linux/monotonic_clock.hpp"
 #include "firmware/canopen/bus_load.hpp"
 #include "firmware/canopen/cia402.hpp"
 #include "firmware/canopen/cob_id.hpp"
@@ -57,11 +59,7 @@ using canopen::NmtState;
 volatile sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
-std::uint64_t now_us() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000ull + static_cast<std::uint64_t>(ts.tv_nsec) / 1000ull;
-}
+std::uint64_t now_us() { return linux_support::monotonic_us(); }
 
 const char* const kJointNames[30] = {
     "RLEG_JOINT0", "RLEG_JOINT1", "RLEG_JOINT2", "RLEG_JOINT3", "RLEG_JOINT4", "RLEG_JOINT5",
@@ -371,11 +369,7 @@ void send_heartbeats(std::uint64_t t) {
   }
 }
 
-int split_buses(char* list, const char** names) {
-  int n = 0;
-  for (char* tok = std::strtok(list, ","); tok != nullptr && n < 4; tok = std::strtok(nullptr, ",")) names[n++] = tok;
-  return n;
-}
+int split_buses(char* list, const char** names) { return linux_support::split_list(list, names, 4); }
 
 void write_report(const char* path, std::uint64_t started_us) {
   FILE* out = path ? std::fopen(path, "w") : stdout;

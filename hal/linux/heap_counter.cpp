@@ -1,5 +1,6 @@
-#include "host/sim/heap_counter.hpp"
+#include "hal/linux/heap_counter.hpp"
 
+#include <atomic>
 #include <cstddef>
 #include <new>
 
@@ -14,25 +15,33 @@ void __libc_free(void*);
 #endif
 
 namespace {
-bool g_enabled = false;
-std::uint64_t g_count = 0;
+std::atomic<bool> g_enabled{false};
+std::atomic<std::uint64_t> g_count{0};
 #ifndef WALKREACH_NO_HEAP_INTERPOSE
 inline void seen() {
-  if (g_enabled) ++g_count;
+  if (g_enabled.load(std::memory_order_relaxed)) g_count.fetch_add(1, std::memory_order_relaxed);
 }
 #endif
 }  // namespace
 
-namespace walkreach::host {
+namespace walkreach::linux_support {
 #ifdef WALKREACH_NO_HEAP_INTERPOSE
 bool HeapCounter::available() { return false; }
 #else
 bool HeapCounter::available() { return true; }
 #endif
 void HeapCounter::enable(bool on) { g_enabled = on; }
-std::uint64_t HeapCounter::count() { return g_count; }
+std::uint64_t HeapCounter::count() { return g_count.load(); }
 void HeapCounter::reset() { g_count = 0; }
-}  // namespace walkreach::host
+void HeapCounter::begin() {
+  g_count = 0;
+  g_enabled = true;
+}
+std::uint64_t HeapCounter::end() {
+  g_enabled = false;
+  return g_count.load();
+}
+}  // namespace walkreach::linux_support
 
 #ifndef WALKREACH_NO_HEAP_INTERPOSE
 // glibc: the __libc_* entry points are the allocator itself; these definitions replace the

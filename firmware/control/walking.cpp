@@ -1,0 +1,486 @@
+#include "firmware/control/walking.hpp"
+
+#include <cmath>
+
+#include "firmware/model/com.hpp"
+#include "firmware/model/kinematics.hpp"
+
+namespace walkreach::control {
+namespace {
+
+constexpr double kDt = capacity::kControlPeriodUs * 1e-6;  // [s]
+
+// The transition table (docs/control.md "State machine"). Numbers are stable.
+constexpr WalkTransition kTransitions[] = {
+    {1, WalkState::standing, WalkEvent::goal_accepted, WalkState::walking},
+    {2, WalkState::walking, WalkEvent::goal_changed, WalkState::walking},
+    {3, WalkState::walking, WalkEvent::walk_done, WalkState::reaching},
+    {4, WalkState::reaching, WalkEvent::reach_done, WalkState::holding},
+    {5, WalkState::holding, WalkEvent::hold_done, WalkState::returning},
+    {6, WalkState::returning, WalkEvent::returned, WalkState::standing},
+    {7, WalkState::standing, WalkEvent::fault, WalkState::stopped},
+    {7, WalkState::walking, WalkEvent::fault, WalkState::stopped},
+    {7, WalkState::reaching, WalkEvent::fault, WalkState::stopped},
+    {7, WalkState::holding, WalkEvent::fault, WalkState::stopped},
+    {7, WalkState::returning, WalkEvent::fault, WalkState::stopped},
+};
+
+double min_jerk(double u) {  // 0 -> 1 with zero velocity and acceleration at both ends
+  if (u <= 0.0) return 0.0;
+  if (u >= 1.0) return 1.0;
+  return u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
+}
+
+Eigen::Matrix3d yaw_rotation(double yaw) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  Eigen::Matrix3d r;
+  r << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
+  return r;
+}
+
+double yaw_of(const Eigen::Matrix3d& r) { return std::atan2(r(1, 0), r(0, 0)); }
+
+void raise(WalkingData& d, WalkEvent e) {
+  const WalkTransition* t = find_transition(d.state, e);
+  if (t == nullptr) return;
+  d.last_event = e;
+  if (t->to != d.state) d.state_tick = 0;
+  d.state = t->to;
+}
+
+// ---- synthesis run ahead of the robot ------------------------------------------------------
+const AheadSample& ahead_at(const WalkingData& d, std::uint32_t synthesis_tick) {
+  return d.ahead[synthesis_tick % kAheadTicks];
+}
+
+void fill_ahead(const WalkingModel& m, WalkingData& d) {
+  const primitives::PrimitiveModel& p = *m.primitives;
+  while (d.synthesis_active && d.produced < d.consumed + static_cast<std::uint32_t>(m.ahead_ticks)) {
+    AheadSample& a = d.ahead[d.produced % kAheadTicks];
+    if (primitives::finished(d.synthesis) ||
+        primitives::synthesize_tick(p, d.synthesis) != primitives::PrimitiveStatus::ok) {
+      // plan over: the last posture held, no motion
+      a = d.produced > 0 ? ahead_at(d, d.produced - 1) : AheadSample{};
+      a.v_ref = 0.0, a.omega_ref = 0.0, a.action = -1;
+    } else {
+      for (int j = 0; j < m.robot->n_joints; ++j) a.posture[j] = m.half_sitting[7 + j];
+      for (int i = 0; i < p.nj; ++i) a.posture[p.joint_index[i]] = d.synthesis.q[i];
+      a.v_ref = d.synthesis.v_ref;
+      a.omega_ref = d.synthesis.omega_ref;
+      a.action = static_cast<std::int16_t>(d.synthesis.action_index);
+    }
+    ++d.produced;
+  }
+}
+
+// Upper body over the filter's window: the run-ahead ring, held after its end. The hand
+// tasks of the current tick are held over the window (docs/control.md "Filter").
+struct UpperContext {
+  const WalkingModel* m;
+  const WalkingData* d;
+};
+bool upper_sample(const void* context, double t_ahead, filter::UpperBodyTargets& out) {
+  const auto* c = static_cast<const UpperContext*>(context);
+  const WalkingData& d = *c->d;
+  out = d.upper_now;
+  if (d.state != WalkState::walking || d.produced == 0) return true;
+  std::uint32_t k = d.consumed + static_cast<std::uint32_t>(std::lround(t_ahead / kDt));
+  if (k >= d.produced) k = d.produced - 1;
+  if (k + 1 < d.consumed) k = d.consumed - 1;
+  const AheadSample& a = ahead_at(d, k);
+  for (int j = 0; j < c->m->robot->n_joints; ++j) out.posture[j] = a.posture[j];
+  return true;
+}
+
+// ---- odometry (docs/control.md "Odometry"): base yaw from the trunk IMU, base position
+// from the stance sole held fixed on the ground and the measured leg joints. -------------
+void update_odometry(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& s, bool reset) {
+  const model::Model& r = *m.robot;
+  model::ConfigVector q = m.half_sitting;
+  q.head<3>().setZero();
+  q.segment<4>(3) << 0.0, 0.0, 0.0, 1.0;
+  for (int j = 0; j < r.n_joints && j < s.joint_count; ++j)
+    if (std::isfinite(s.q[j])) q[7 + j] = s.q[j];
+  model::Data& md = d.ik.model_data;  // scratch: solve() recomputes it
+  model::forward_kinematics(r, md, q);
+  model::update_frame_placements(r, md);
+  Odometry& o = d.odometry;
+  // IMU yaw, relative to the start; the chest joints between base and IMU taken out by the
+  // IMU frame's yaw in the base frame.
+  const Eigen::Quaterniond qi(s.imu.orientation_wxyz[0], s.imu.orientation_wxyz[1], s.imu.orientation_wxyz[2],
+                              s.imu.orientation_wxyz[3]);
+  double imu_yaw = 0.0;
+  const int imu = model::find_frame(r, "CHEST_IMU");
+  if (qi.norm() > 0.5 && std::isfinite(qi.norm())) {
+    const Eigen::Matrix3d r_world_imu = qi.normalized().toRotationMatrix();
+    const Eigen::Matrix3d r_base_imu = imu >= 0 ? md.oRf[imu] : Eigen::Matrix3d::Identity();
+    imu_yaw = yaw_of(r_world_imu * r_base_imu.transpose());
+  }
+  if (reset) o.imu_yaw_offset = imu_yaw;
+  o.base_yaw = imu_yaw - o.imu_yaw_offset;
+  const Eigen::Matrix3d rb = yaw_rotation(o.base_yaw);
+  const int sole[2] = {m.ik.leg[ik::kRight].sole_frame, m.ik.leg[ik::kLeft].sole_frame};
+  // stance: the foot carrying clearly more weight (hysteresis: 60 %)
+  const double fz[2] = {s.foot_wrench[0].force[2], s.foot_wrench[1].force[2]};
+  int stance = o.stance;
+  const double total = fz[0] + fz[1];
+  if (total > 50.0) {
+    if (fz[1 - stance] > 0.6 * total) stance = 1 - stance;
+  }
+  Eigen::Vector3d base(o.base_position[0], o.base_position[1], o.base_position[2]);
+  if (reset) {
+    base = rb * (-md.opf[sole[stance]]);  // the stance sole at the ground origin below
+    base.x() = 0.0, base.y() = 0.0;       // odometry origin: the pelvis ground projection
+    const Eigen::Vector3d sp = base + rb * md.opf[sole[stance]];
+    for (int i = 0; i < 3; ++i) o.stance_position[i] = sp[i];
+  } else if (stance != o.stance) {
+    const Eigen::Vector3d sp = base + rb * md.opf[sole[stance]];
+    for (int i = 0; i < 3; ++i) o.stance_position[i] = sp[i];
+  }
+  o.stance = stance;
+  const Eigen::Vector3d sp(o.stance_position[0], o.stance_position[1], o.stance_position[2]);
+  base = sp - rb * md.opf[sole[stance]];
+  for (int i = 0; i < 3; ++i) o.base_position[i] = base[i];
+}
+
+// Odometry frame -> the WPG's frame: the stance foot as the WPG has it, composed with the
+// inverse of the stance foot as the odometry has it (drift since start).
+Eigen::Vector3d odometry_to_plan(const WalkingData& d, const Eigen::Vector3d& p) {
+  const Odometry& o = d.odometry;
+  const wpg::FootPose& f = o.stance == ik::kLeft ? d.wpg_out.left : d.wpg_out.right;
+  const double yaw_plan = f.yaw;
+  const double yaw_odo = o.base_yaw - (d.wpg_out.trunk_yaw - f.yaw);  // foot yaw seen by odometry
+  const Eigen::Vector3d so(o.stance_position[0], o.stance_position[1], 0.0);
+  const Eigen::Vector3d sw(f.x, f.y, 0.0);
+  return sw + yaw_rotation(yaw_plan - yaw_odo) * (p - so);
+}
+
+void hand_position(const WalkingModel& m, const WalkingData& d, int side, double out[3]) {
+  const Eigen::Vector3d& p = d.ik.model_data.opf[m.hand_frame[side]];
+  for (int i = 0; i < 3; ++i) out[i] = p[i];
+}
+
+// ---- reach schedule (docs/control.md "Reach") -----------------------------------------------
+void reach_targets(const WalkingModel& m, WalkingData& d) {
+  const WalkingConfig& c = m.config;
+  const double t = d.state_tick * kDt;
+  const double t1 = c.approach_time, t2 = t1 + c.grasp_time, t3 = t2 + c.pull_time, t4 = t3 + c.reach_time;
+  const int L = ik::kLeft, R = ik::kRight;
+  const double pull = c.pull_distance * min_jerk((t - t2) / c.pull_time);
+  // along the drawer axis, toward the robot: the goal's walking direction reversed
+  const double ax = -std::cos(d.goal_yaw), ay = -std::sin(d.goal_yaw);
+  const double u = min_jerk(t / t1);
+  d.hand_active[L] = c.hands == HandMode::ik;
+  for (int i = 0; i < 3; ++i) d.hand_target[L][i] = d.reach_start_hand[L][i] + u * (d.handle[i] - d.reach_start_hand[L][i]);
+  d.hand_target[L][0] += ax * pull;
+  d.hand_target[L][1] += ay * pull;
+  d.gripper_target[L] = t >= t1 ? c.gripper_closed : d.gripper_open[L];
+  if (t < t3) {
+    hand_position(m, d, R, d.reach_start_hand[R]);  // where the right hand is when its reach begins
+    d.hand_active[R] = false;
+  } else {
+    const double v = min_jerk((t - t3) / c.reach_time);
+    d.hand_active[R] = c.hands == HandMode::ik;
+    for (int i = 0; i < 3; ++i) {
+      double goal = d.object[i];
+      if (i == 0) goal += ax * c.pull_distance;
+      if (i == 1) goal += ay * c.pull_distance;
+      d.hand_target[R][i] = d.reach_start_hand[R][i] + v * (goal - d.reach_start_hand[R][i]);
+    }
+  }
+  if (t >= t4) raise(d, WalkEvent::reach_done);
+}
+
+}  // namespace
+
+const char* name(WalkState s) {
+  switch (s) {
+    case WalkState::standing: return "standing";
+    case WalkState::walking: return "walking";
+    case WalkState::reaching: return "reaching";
+    case WalkState::holding: return "holding";
+    case WalkState::returning: return "returning";
+    case WalkState::stopped: return "stopped";
+  }
+  return "unknown";
+}
+
+const char* name(WalkEvent e) {
+  switch (e) {
+    case WalkEvent::none: return "none";
+    case WalkEvent::goal_accepted: return "goal_accepted";
+    case WalkEvent::goal_changed: return "goal_changed";
+    case WalkEvent::walk_done: return "walk_done";
+    case WalkEvent::reach_done: return "reach_done";
+    case WalkEvent::hold_done: return "hold_done";
+    case WalkEvent::returned: return "returned";
+    case WalkEvent::fault: return "fault";
+  }
+  return "unknown";
+}
+
+const char* name(GoalRefusal r) {
+  switch (r) {
+    case GoalRefusal::none: return "none";
+    case GoalRefusal::invalid: return "invalid";
+    case GoalRefusal::behind: return "behind";
+    case GoalRefusal::unreachable: return "unreachable";
+    case GoalRefusal::not_ready: return "not_ready";
+    case GoalRefusal::busy: return "busy";
+  }
+  return "unknown";
+}
+
+const WalkTransition* find_transition(WalkState state, WalkEvent event) {
+  for (const WalkTransition& t : kTransitions)
+    if (t.from == state && t.event == event) return &t;
+  return nullptr;
+}
+
+Status init_model(const WalkingConfig& config, const model::Model& robot,
+                  const primitives::PrimitiveModel& primitives, WalkingModel& out) {
+  out.valid = false;
+  out.config = config;
+  out.robot = &robot;
+  out.primitives = &primitives;
+  if (primitives.nj <= 0) return Status::not_ready;
+  if (planner::load_planner_model(primitives, out.planner) != planner::PlannerStatus::ok) return Status::not_ready;
+  if (ik::init_model(robot, config.ik, out.ik) != ik::IkStatus::ok) return Status::invalid_argument;
+  // half-sitting with the soles on z = 0 (the model table's configuration, base lowered)
+  static model::Data data;  // init only
+  out.half_sitting = robot.half_sitting;
+  model::forward_kinematics(robot, data, out.half_sitting);
+  model::update_frame_placements(robot, data);
+  const double sole_z = 0.5 * (data.opf[out.ik.leg[0].sole_frame].z() + data.opf[out.ik.leg[1].sole_frame].z());
+  out.half_sitting[2] -= sole_z;
+  out.waist_height = out.half_sitting[2];
+  out.com_height = model::center_of_mass(robot, data, out.half_sitting).z();
+  // The LIPM height is the model's CoM height in half-sitting (docs/control.md).
+  out.config.wpg.com_height = out.com_height;
+  out.config.wpg.control_period = kDt;
+  if (wpg::init_model(out.config.wpg, out.wpg) != Status::ok) return Status::invalid_argument;
+  out.config.filter.com_height = out.com_height;
+  out.config.filter.control_period = kDt;
+  if (filter::init_model(out.config.filter, robot, out.ik, out.filter) != filter::FilterStatus::ok)
+    return Status::invalid_argument;
+  out.gripper[ik::kRight] = out.ik.arm[ik::kRight].gripper;
+  out.gripper[ik::kLeft] = out.ik.arm[ik::kLeft].gripper;
+  out.hand_frame[ik::kRight] = out.ik.arm[ik::kRight].hand_frame;
+  out.hand_frame[ik::kLeft] = out.ik.arm[ik::kLeft].hand_frame;
+  out.ahead_ticks = out.filter.window_ticks + 2;
+  if (out.ahead_ticks >= kAheadTicks) return Status::capacity_exceeded;
+  out.valid = true;
+  return Status::ok;
+}
+
+Status start(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& sensors) {
+  if (!m.valid) return Status::not_ready;
+  if (sensors.joint_count != m.robot->n_joints) return Status::invalid_argument;
+  for (int j = 0; j < sensors.joint_count; ++j)
+    if (!std::isfinite(sensors.q[j])) return Status::invalid_argument;
+  d.state = WalkState::standing;
+  d.last_event = WalkEvent::none;
+  d.tick = d.state_tick = 0;
+  d.has_goal = false;
+  d.synthesis_active = false;
+  d.produced = d.consumed = 0;
+  d.stop_requested = false;
+  d.replans = d.refused = 0;
+  d.steps_completed = 0;
+  d.q = m.half_sitting;
+  for (int j = 0; j < m.robot->n_joints; ++j) d.q[7 + j] = sensors.q[j];
+  // feet where the measured posture has them, the base at the odometry origin
+  model::forward_kinematics(*m.robot, d.ik.model_data, d.q);
+  model::update_frame_placements(*m.robot, d.ik.model_data);
+  const Eigen::Vector3d& pl = d.ik.model_data.opf[m.ik.leg[ik::kLeft].sole_frame];
+  const Eigen::Vector3d& pr = d.ik.model_data.opf[m.ik.leg[ik::kRight].sole_frame];
+  const wpg::FootPose left{pl.x(), pl.y(), 0.0, 0.0}, right{pr.x(), pr.y(), 0.0, 0.0};
+  if (wpg::init(m.wpg, d.wpg, left, right) != Status::ok) return Status::numerical_failure;
+  d.wpg_out = wpg::WpgOutput{};
+  if (filter::init(m.filter, d.filter) != filter::FilterStatus::ok && m.filter.config.mode != filter::FilterMode::off)
+    return Status::numerical_failure;
+  for (int j = 0; j < m.robot->n_joints; ++j) d.upper_now.posture[j] = sensors.q[j];
+  d.upper_now.waist_z = m.waist_height;
+  for (int side = 0; side < 2; ++side) {
+    d.hand_active[side] = false;
+    d.gripper_open[side] = m.gripper[side] >= 0 ? sensors.q[m.gripper[side]] : 0.0;
+    d.gripper_target[side] = d.gripper_open[side];
+  }
+  for (int j = 0; j < m.robot->n_joints; ++j) d.upper_last[j] = sensors.q[j];
+  update_odometry(m, d, sensors, true);
+  d.initialized = true;
+  return Status::ok;
+}
+
+GoalRefusal submit_goal(const WalkingModel& m, WalkingData& d, const hal::Goal& goal) {
+  GoalRefusal refusal = GoalRefusal::none;
+  d.last_verdict = check_goal(goal, d.has_goal, d.goal.sequence);
+  // a drawer behind the pelvis or closer than the shortest reach is "behind", before the
+  // range check that would call it out of range
+  const bool behind = std::isfinite(goal.drawer_distance_m) && goal.drawer_distance_m < kMinDrawerDistance;
+  if (!m.valid || !d.initialized) refusal = GoalRefusal::not_ready;
+  else if (behind) refusal = GoalRefusal::behind;
+  else if (d.last_verdict != GoalVerdict::accepted) refusal = GoalRefusal::invalid;
+  else if (d.state != WalkState::standing && d.state != WalkState::walking) refusal = GoalRefusal::busy;
+  if (refusal == GoalRefusal::none) {
+    // pelvis frame at arrival -> odometry frame
+    const Odometry& o = d.odometry;
+    const double c = std::cos(o.base_yaw), s = std::sin(o.base_yaw);
+    const double dx = o.base_position[0] + c * goal.drawer_distance_m - s * goal.lateral_offset_m;
+    const double dy = o.base_position[1] + s * goal.drawer_distance_m + c * goal.lateral_offset_m;
+    planner::Goal pg;
+    pg.depth = goal.object_depth_m;
+    planner::PlannerStatus ps;
+    primitives::PrimitiveStatus ss = primitives::PrimitiveStatus::ok;
+    if (d.state == WalkState::standing) {
+      pg.distance = goal.drawer_distance_m;
+      ps = planner::plan_goal(m.planner, pg, d.plan);
+      if (ps == planner::PlannerStatus::ok) ss = primitives::start_plan(*m.primitives, d.plan, d.synthesis);
+    } else {
+      pg.distance = dx - d.plan_origin_x;  // the plan's frame: x from the pelvis at its start
+      ps = planner::replan(m.planner, pg, d.synthesis.tick, d.plan);
+      if (ps == planner::PlannerStatus::ok) ss = primitives::update_plan(*m.primitives, d.plan, d.synthesis);
+    }
+    if (ps == planner::PlannerStatus::goal_behind) refusal = GoalRefusal::behind;
+    else if (ps != planner::PlannerStatus::ok || ss != primitives::PrimitiveStatus::ok) refusal = GoalRefusal::unreachable;
+    if (refusal == GoalRefusal::none) {
+      d.goal_drawer_x = dx, d.goal_drawer_y = dy, d.goal_depth = goal.object_depth_m;
+      d.goal_yaw = o.base_yaw;
+      d.goal = goal;
+      d.has_goal = true;
+      if (d.state == WalkState::standing) {
+        d.plan_origin_x = o.base_position[0];
+        d.plan_origin_y = o.base_position[1];
+        d.produced = d.consumed = 0;
+        d.synthesis_active = true;
+        d.stop_requested = false;
+        wpg::request_start(d.wpg);
+        raise(d, WalkEvent::goal_accepted);
+      } else {
+        ++d.replans;
+        raise(d, WalkEvent::goal_changed);
+      }
+      // side steps: the lateral offset spread over the planned walk (docs/control.md "Lateral")
+      const std::uint32_t walk_ticks = d.synthesis.plan.count > 1
+                                           ? d.synthesis.plan.actions[d.synthesis.plan.count - 1].start_tick
+                                           : d.synthesis.plan.total_ticks;
+      const double remaining = (walk_ticks > d.consumed ? walk_ticks - d.consumed : 1) * kDt;
+      d.lateral_velocity = (dy - o.base_position[1]) / remaining;
+    }
+  }
+  d.last_refusal = refusal;
+  if (refusal != GoalRefusal::none) ++d.refused;
+  return refusal;
+}
+
+void stop(WalkingData& d) { raise(d, WalkEvent::fault); }
+
+Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& sensors, hal::JointCommand& out) {
+  const int nj = m.robot->n_joints;
+  out.joint_count = nj;
+  if (!m.valid || !d.initialized) {
+    out.enable = false;
+    for (int j = 0; j < nj; ++j) out.q_ref[j] = sensors.q[j];
+    return Status::not_ready;
+  }
+  ++d.tick;
+  ++d.state_tick;
+  bool sensors_ok = sensors.joint_count == nj;
+  for (int j = 0; sensors_ok && j < nj; ++j) sensors_ok = std::isfinite(sensors.q[j]);
+  if (sensors_ok) update_odometry(m, d, sensors, false);
+  if (d.state == WalkState::stopped) {
+    out.enable = false;
+    for (int j = 0; j < nj; ++j) out.q_ref[j] = d.q[7 + j];
+    return Status::ok;
+  }
+
+  // 1. synthesis (ahead) and this tick's sample
+  wpg::WpgInput in;
+  filter::UpperBodyTargets& up = d.upper_now;
+  up.waist_z = m.waist_height;
+  up.waist_tilt.setIdentity();
+  if (d.state == WalkState::walking) {
+    fill_ahead(m, d);
+    const AheadSample& a = ahead_at(d, d.consumed < d.produced ? d.consumed : d.produced - 1);
+    if (d.consumed < d.produced) ++d.consumed;
+    for (int j = 0; j < nj; ++j) up.posture[j] = a.posture[j];
+    const bool last_action = a.action < 0 || a.action >= d.synthesis.plan.count - 1;
+    if (!last_action) {
+      in.vx = a.v_ref;
+      in.omega = a.omega_ref;
+      // lateral reference in the trunk frame
+      const double yaw = d.wpg_out.trunk_yaw;
+      in.vx += std::sin(yaw) * d.lateral_velocity;
+      in.vy = std::cos(yaw) * d.lateral_velocity;
+    } else if (!d.stop_requested) {
+      wpg::request_stop(d.wpg, 0);
+      d.stop_requested = true;
+    }
+    for (int j = 0; j < nj; ++j) d.upper_last[j] = up.posture[j];
+  } else if (d.state == WalkState::returning) {
+    const double u = min_jerk(d.state_tick * kDt / m.config.return_time);
+    for (int j = 0; j < nj; ++j) up.posture[j] = d.return_from[j] + u * (m.half_sitting[7 + j] - d.return_from[j]);
+    if (u >= 1.0) raise(d, WalkEvent::returned);
+  } else {
+    for (int j = 0; j < nj; ++j) up.posture[j] = d.upper_last[j];
+  }
+
+  // 2. WPG
+  d.wpg_status = wpg::tick(m.wpg, d.wpg, in, d.wpg_out);
+  d.steps_completed = d.wpg_out.step_index;
+  if (d.state == WalkState::walking && d.stop_requested && d.wpg_out.gait == wpg::GaitState::standing &&
+      d.wpg_out.phase == wpg::SupportPhase::double_support && primitives::finished(d.synthesis) &&
+      d.consumed >= d.synthesis.plan.total_ticks) {
+    raise(d, WalkEvent::walk_done);
+    if (d.state == WalkState::reaching) {
+      // targets in the plan frame, from the goal in the odometry frame (docs/control.md)
+      const double c = std::cos(d.goal_yaw), s = std::sin(d.goal_yaw);
+      const double hx = d.goal_drawer_x - c * m.config.handle_protrusion, hy = d.goal_drawer_y - s * m.config.handle_protrusion;
+      const Eigen::Vector3d handle = odometry_to_plan(d, Eigen::Vector3d(hx, hy, m.config.handle_height));
+      const Eigen::Vector3d object = odometry_to_plan(
+          d, Eigen::Vector3d(d.goal_drawer_x + c * d.goal_depth, d.goal_drawer_y + s * d.goal_depth, m.config.object_height));
+      for (int i = 0; i < 3; ++i) d.handle[i] = handle[i], d.object[i] = object[i];
+      hand_position(m, d, ik::kLeft, d.reach_start_hand[ik::kLeft]);
+      hand_position(m, d, ik::kRight, d.reach_start_hand[ik::kRight]);
+    }
+  }
+  if (d.state == WalkState::reaching) reach_targets(m, d);
+  if (d.state == WalkState::holding && d.state_tick * kDt >= m.config.hold_time) {
+    raise(d, WalkEvent::hold_done);
+    if (d.state == WalkState::returning) {
+      for (int j = 0; j < nj; ++j) d.return_from[j] = d.q[7 + j];
+      d.hand_active[0] = d.hand_active[1] = false;
+      for (int side = 0; side < 2; ++side) d.gripper_target[side] = d.gripper_open[side];
+    }
+  }
+  for (int side = 0; side < 2; ++side)
+    if (m.gripper[side] >= 0 && d.state != WalkState::walking && d.state != WalkState::returning)
+      up.posture[m.gripper[side]] = d.gripper_target[side];
+  up.left_hand_active = d.hand_active[ik::kLeft];
+  up.right_hand_active = d.hand_active[ik::kRight];
+  up.left_hand = Eigen::Vector3d(d.hand_target[ik::kLeft][0], d.hand_target[ik::kLeft][1], d.hand_target[ik::kLeft][2]);
+  up.right_hand = Eigen::Vector3d(d.hand_target[ik::kRight][0], d.hand_target[ik::kRight][1], d.hand_target[ik::kRight][2]);
+
+  // 3. dynamic filter
+  UpperContext context{&m, &d};
+  filter::FilterInput fin;
+  fin.wpg_model = &m.wpg;
+  fin.wpg_data = &d.wpg;
+  fin.upper.sample = upper_sample;
+  fin.upper.context = &context;
+  d.filter_status = filter::tick(m.filter, d.filter, fin, d.filter_out);
+
+  // 4. IK: feet, CoM + correction, waist (priority 1); hands (2); posture (3)
+  wpg::WpgSample now;
+  now.com_pos[0] = d.wpg_out.com_pos[0], now.com_pos[1] = d.wpg_out.com_pos[1];
+  now.left = d.wpg_out.left, now.right = d.wpg_out.right;
+  now.trunk_yaw = d.wpg_out.trunk_yaw;
+  filter::make_targets(now, up, d.filter_out.com_correction[0], d.filter_out.com_correction[1], d.targets);
+  d.ik_status = ik::solve(m.ik, d.ik, d.targets, d.q, kDt, d.q);
+
+  out.enable = true;
+  for (int j = 0; j < nj; ++j) out.q_ref[j] = d.q[7 + j];
+  return sensors_ok ? Status::ok : Status::invalid_argument;
+}
+
+}  // namespace walkreach::control
