@@ -16,6 +16,10 @@ walkreach_test(ik_kdl_test unit SOURCES ik_kdl_test.cpp
   LIBS wr_ik wr_host_model wr_model PkgConfig::WR_IK_TEST_KDL ${WR_IK_TEST_KDL_PARSER})
 target_compile_definitions(ik_kdl_test PRIVATE WALKREACH_HRP2_URDF="${hrp2_urdf}")
 
+# Fast under debug-asan: -O1 keeps asserts and sanitizers.
+target_compile_options(ik_test PRIVATE $<$<CONFIG:Debug>:-O1>)
+target_compile_options(ik_kdl_test PRIVATE $<$<CONFIG:Debug>:-O1>)
+
 # Zero allocations (interposes malloc / operator new: not with the sanitizers).
 if(NOT WALKREACH_SANITIZE)
   walkreach_test(ik_alloc_test unit SOURCES ik_alloc_test.cpp ${PROJECT_SOURCE_DIR}/tests/unit/alloc_heap_counter.cpp
