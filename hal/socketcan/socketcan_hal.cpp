@@ -19,6 +19,20 @@ using canopen::Cia402State;
 using canopen::FrameStatus;
 using canopen::RobotFault;
 
+namespace {
+
+// The first point of the grid from + k period (k >= 1) that is still ahead of now. A loop
+// that sleeps to it sleeps in every iteration, also when its iterations overrun: started
+// at once instead, overrunning iterations run back to back at the loop's priority and
+// starve everything below it on that CPU (docs/can.md "Tick schedule").
+std::uint64_t next_grid_point(std::uint64_t from, std::uint64_t now, std::uint64_t period) {
+  std::uint64_t next = from + period;
+  if (now >= next) next += ((now - next) / period + 1) * period;
+  return next;
+}
+
+}  // namespace
+
 void hrp2_default_bus_map(SocketCanConfig& c) {
   c.joint_count = 30;
   for (int j = 0; j < 30; ++j) {
@@ -199,7 +213,7 @@ HalStatus SocketCanHal::configure() {
   std::uint64_t t = now_monotonic_us();
   const std::uint64_t boot_deadline = t + config_.boot_timeout_us;
   while (!heartbeat_.all_heard() && t < boot_deadline) {
-    sleep_until_us(t + 5000);
+    sleep_until_us(next_grid_point(t, now_monotonic_us(), 5000));
     t = now_monotonic_us();
     drain(t);
   }
@@ -223,7 +237,7 @@ HalStatus SocketCanHal::configure() {
   bool all = false;
   while (!all && t < pdo_deadline) {
     send_sync();
-    sleep_until_us(t + config_.period_us);
+    sleep_until_us(next_grid_point(t, now_monotonic_us(), config_.period_us));
     t = now_monotonic_us();
     drain(t);
     all = true;
@@ -270,7 +284,7 @@ HalStatus SocketCanHal::run_state_machine(Cia402Goal goal, std::uint32_t timeout
     if (done) return HalStatus::ok;
     send_rpdos(goal);
     send_sync();
-    sleep_until_us(t + config_.period_us);
+    sleep_until_us(next_grid_point(t, now_monotonic_us(), config_.period_us));
     t = now_monotonic_us();
     drain(t);
   }
@@ -358,7 +372,7 @@ HalStatus SocketCanHal::wait_next_tick(std::uint64_t& now_us) {
   next_deadline_us_ += period;
   const std::uint64_t before = now_monotonic_us();
   if (before >= next_deadline_us_ + period) {
-    next_deadline_us_ += ((before - next_deadline_us_) / period + 1) * period;  // first grid point after now
+    next_deadline_us_ = next_grid_point(next_deadline_us_, before, period);
     ++missed_deadlines_;
     status = HalStatus::deadline_missed;
   }
