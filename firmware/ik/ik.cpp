@@ -668,14 +668,21 @@ IkStatus solve(const IkModel& m, IkData& d, const IkTargets& t, const model::Con
       have_G = true;
       const bool posture_on =
           posture_steps < cfg.posture_iterations && last.posture > cfg.arm_step_tolerance && !retry;
-      // A hand is done when within tolerance, or when its arm's last task step was below
-      // arm_step_tolerance (stalled: unreachable, or held by the limits).
-      bool hands_done = true;
-      for (int side = 0; side < 2; ++side)
-        if (hand_active(t, side) && merit[side] > tolerance2 && !(last.task[side] <= cfg.arm_step_tolerance) &&
-            no_progress[side] < kStallSteps)
+      // A hand is done when within tolerance, or stalled: its arm's last task step below
+      // arm_step_tolerance, or kStallSteps steps without progress (unreachable, or held by
+      // the limits). With a stalled hand the arms still move a little at every step, so
+      // the CoM is left to phase 2 rather than waited for here.
+      bool hands_done = true, stalled = false;
+      for (int side = 0; side < 2; ++side) {
+        if (!hand_active(t, side) || merit[side] <= tolerance2) continue;
+        if (last.task[side] <= cfg.arm_step_tolerance || no_progress[side] >= kStallSteps) {
+          stalled = true;
+        } else {
           hands_done = false;
-      if ((d.com_error <= cfg.com_tolerance && hands_done && !posture_on) || it >= cfg.max_iterations) break;
+        }
+      }
+      if ((hands_done && !posture_on && (stalled || d.com_error <= cfg.com_tolerance)) || it >= cfg.max_iterations)
+        break;
       d.q_saved = d.q;
       previous_merit[kRight] = merit[kRight];
       previous_merit[kLeft] = merit[kLeft];

@@ -3,6 +3,7 @@
 //                               dt = 5 ms, along a 5 s walking-and-reaching motion (hand
 //                               tasks active in 2.5 s of it, postures off the hand-task arms)
 //   IkSolve/walkreach_no_hands  the same motion without hand tasks (priority 1 + posture)
+//   IkSolve/walkreach_unreachable  the hand targets 1 m away (every hand sample stalls)
 //   IkLegs/walkreach            the closed-form legs alone (solve_leg, both legs)
 //   IkSolve/kdl                 KDL's ChainIkSolverPos_NR_JL on both legs (BODY -> *_SOLE,
 //                               kdl_parser chains), same sole targets relative to the waist,
@@ -92,9 +93,12 @@ struct Sequence {
   std::vector<std::vector<double>> posture;
 };
 
-const Sequence& sequence(bool hands) {
-  static Sequence seq[2];
-  Sequence& s = seq[hands ? 1 : 0];
+// kind 0: no hand task, 1: hand tasks as described, 2: the same hand targets 1 m away
+// (unreachable: every hand sample ends hand_not_converged, the costliest solves).
+const Sequence& sequence(int kind) {
+  static Sequence seq[3];
+  const bool hands = kind > 0;
+  Sequence& s = seq[kind];
   if (!s.samples.empty()) return s;
   const Model& m = hrp2();
   const IkModel& ik = hrp2_ik();
@@ -110,6 +114,10 @@ const Sequence& sequence(bool hands) {
     for (int side = 0; side < 2; ++side)
       for (int j : ik.arm[side].joint) g->posture[j] += 0.15;
     g->targets.posture = g->posture;
+    if (kind == 2) {
+      g->targets.right_hand += Eigen::Vector3d(1.0, -0.5, 0.0);
+      g->targets.left_hand += Eigen::Vector3d(1.0, 0.5, 0.0);
+    }
     solve(ik, *d, g->targets, q, kDt, q);
     s.solution.push_back(q);
     s.samples.push_back(std::move(g));
@@ -125,8 +133,8 @@ void report(benchmark::State& state, std::vector<double> best, double raw_max) {
   state.counters["max_raw_us"] = raw_max;
 }
 
-void walkreach_sequence(benchmark::State& state, bool hands) {
-  const Sequence& s = sequence(hands);
+void walkreach_sequence(benchmark::State& state, int kind) {
+  const Sequence& s = sequence(kind);
   const IkModel& ik = hrp2_ik();
   static IkData d;
   std::vector<double> best(kSamples - 1, 1e30);
@@ -162,8 +170,9 @@ void walkreach_sequence(benchmark::State& state, bool hands) {
   state.counters["com_iterations_max"] = com_iterations_max;
   state.counters["not_ok"] = not_ok;
 }
-void WalkreachSolve(benchmark::State& state) { walkreach_sequence(state, true); }
-void WalkreachSolveNoHands(benchmark::State& state) { walkreach_sequence(state, false); }
+void WalkreachSolve(benchmark::State& state) { walkreach_sequence(state, 1); }
+void WalkreachSolveNoHands(benchmark::State& state) { walkreach_sequence(state, 0); }
+void WalkreachSolveUnreachable(benchmark::State& state) { walkreach_sequence(state, 2); }
 
 struct KdlLegs {
   KDL::Chain chain[2];
@@ -180,7 +189,7 @@ KdlLegs& kdl_legs() {
   if (legs.nr[0]) return legs;
   const Model& m = hrp2();
   const IkModel& ik = hrp2_ik();
-  const Sequence& s = sequence(false);
+  const Sequence& s = sequence(0);
   const auto urdf = urdf::parseURDFFile(model::test::hrp2_urdf_path());
   KDL::Tree tree;
   kdl_parser::treeFromUrdfModel(*urdf, tree);
@@ -243,7 +252,7 @@ void KdlSolve(benchmark::State& state) {
 
 // The closed-form legs alone (solve_leg, both legs) on the same targets and waist poses.
 void LegsSolve(benchmark::State& state) {
-  const Sequence& s = sequence(false);
+  const Sequence& s = sequence(0);
   const IkModel& ik = hrp2_ik();
   std::vector<double> best(kSamples, 1e30);
   double raw_max = 0.0;
@@ -272,6 +281,10 @@ void LegsSolve(benchmark::State& state) {
 BENCHMARK(LegsSolve)->Name("IkLegs/walkreach")->UseManualTime()->Iterations(5 * kSamples);
 BENCHMARK(WalkreachSolve)->Name("IkSolve/walkreach")->UseManualTime()->Iterations(5 * (kSamples - 1));
 BENCHMARK(WalkreachSolveNoHands)->Name("IkSolve/walkreach_no_hands")->UseManualTime()->Iterations(5 * (kSamples - 1));
+BENCHMARK(WalkreachSolveUnreachable)
+    ->Name("IkSolve/walkreach_unreachable")
+    ->UseManualTime()
+    ->Iterations(5 * (kSamples - 1));
 BENCHMARK(KdlSolve)->Name("IkSolve/kdl")->UseManualTime()->Iterations(5 * (kSamples - 1));
 
 BENCHMARK_MAIN();
