@@ -16,8 +16,8 @@ if(WALKREACH_HOST_TOOLS AND TARGET wr_filter)
 
   # Zero allocations (interposes malloc / operator new: not with the sanitizers).
   if(NOT WALKREACH_SANITIZE)
-    walkreach_test(filter_alloc_test unit SOURCES filter_alloc_test.cpp ${PROJECT_SOURCE_DIR}/tests/unit/alloc_heap_counter.cpp
-      LIBS wr_filter wr_host_model)
+    walkreach_test(filter_alloc_test unit SOURCES filter_alloc_test.cpp
+      LIBS wr_filter wr_host_model wr_heap_counter)
     target_compile_definitions(filter_alloc_test PRIVATE WALKREACH_HRP2_URDF="${hrp2_urdf}")
   endif()
 

@@ -8,7 +8,7 @@
 #include <cstdio>
 
 #include "tests/filter/filter_fixture.hpp"
-#include "tests/unit/alloc_heap_counter.hpp"
+#include "hal/linux/heap_counter.hpp"
 
 namespace walkreach::filter::test {
 namespace {
@@ -37,7 +37,7 @@ TEST(FilterAllocation, zero_allocations_over_1200_filter_ticks) {
   int ok_ticks = 0, setup_ok = 0;
   wpg::WpgOutput wo;
   FilterOutput out;
-  testing::HeapCounter::begin();
+  linux_support::HeapCounter::begin();
   for (const FilterConfig& c : configs) {
     PreviewConfig pc;
     pc.com_height = c.com_height;
@@ -56,7 +56,7 @@ TEST(FilterAllocation, zero_allocations_over_1200_filter_ticks) {
       if (tick(fm, fd, in, out) == FilterStatus::ok) ++ok_ticks;
     }
   }
-  const std::uint64_t allocations = testing::HeapCounter::end();
+  const std::uint64_t allocations = linux_support::HeapCounter::end();
   std::printf("heap allocations over 1200 filter ticks: %llu (%d ok ticks)\n",
               static_cast<unsigned long long>(allocations), ok_ticks);
   EXPECT_EQ(setup_ok, 15);

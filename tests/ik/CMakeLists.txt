@@ -22,8 +22,8 @@ target_compile_options(ik_kdl_test PRIVATE $<$<CONFIG:Debug>:-O1>)
 
 # Zero allocations (interposes malloc / operator new: not with the sanitizers).
 if(NOT WALKREACH_SANITIZE)
-  walkreach_test(ik_alloc_test unit SOURCES ik_alloc_test.cpp ${PROJECT_SOURCE_DIR}/tests/unit/alloc_heap_counter.cpp
-    LIBS wr_ik wr_host_model wr_model)
+  walkreach_test(ik_alloc_test unit SOURCES ik_alloc_test.cpp
+    LIBS wr_ik wr_host_model wr_model wr_heap_counter)
   target_compile_definitions(ik_alloc_test PRIVATE WALKREACH_HRP2_URDF="${hrp2_urdf}")
 endif()
 

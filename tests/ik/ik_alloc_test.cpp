@@ -8,15 +8,15 @@
 #include <vector>
 
 #include "tests/ik/ik_fixture.hpp"
-#include "tests/unit/alloc_heap_counter.hpp"
+#include "hal/linux/heap_counter.hpp"
 
 namespace walkreach::ik::test {
 namespace {
 
 TEST(IkAllocations, counter_sees_an_allocation) {
-  walkreach::testing::HeapCounter::begin();
+  walkreach::linux_support::HeapCounter::begin();
   auto probe = std::make_unique<double>(1.0);
-  EXPECT_GE(walkreach::testing::HeapCounter::end(), 1u);
+  EXPECT_GE(walkreach::linux_support::HeapCounter::end(), 1u);
   EXPECT_EQ(*probe, 1.0);
 }
 
@@ -37,7 +37,7 @@ TEST(IkAllocations, init_and_solve_never_allocate) {
   }
   ConfigVector q = m.half_sitting;
   int statuses[8] = {};
-  walkreach::testing::HeapCounter::begin();
+  walkreach::linux_support::HeapCounter::begin();
   for (int k = 0; k < 10000; ++k) {
     if (k % 1000 == 0) {
       ASSERT_EQ(init_model(m, IkConfig{}, *ik), IkStatus::ok);
@@ -45,7 +45,7 @@ TEST(IkAllocations, init_and_solve_never_allocate) {
     const IkStatus st = solve(*ik, *d, targets[k % targets.size()]->targets, q, k % 3 == 0 ? 0.0 : 0.005, q);
     ++statuses[static_cast<int>(st)];
   }
-  const std::uint64_t allocations = walkreach::testing::HeapCounter::end();
+  const std::uint64_t allocations = walkreach::linux_support::HeapCounter::end();
   EXPECT_EQ(allocations, 0u);
   EXPECT_TRUE(q.head(m.nq).allFinite());
   EXPECT_GT(statuses[static_cast<int>(IkStatus::invalid_input)], 0);
