@@ -51,16 +51,20 @@ sleep 3
 # REJECT after it by the echoed id, DLC and goal sequence.
 #   wrong DLC; unknown id; goal 501 distance = not a number; goal 502 distance 20 m;
 #   goal 503 depth 1.0 m; posture 9 does not exist
+# Polled with shell builtins only: under UML on a loaded host every exec (grep, sleep)
+# takes a large share of a second.
+exec {idle}<> <(:)                                   # read -t on it: a builtin sleep
+count() { local line; counted=0; while IFS= read -r line; do [[ $line == *" $1#"* ]] && counted=$((counted + 1)); done < "$work/inject.log"; }
 candump -L vcan4,190:7FF,210:7FF,123:7FF,310:7FF,290:7FF > "$work/inject.log" &
 inject_pid=$!
-for _ in $(seq 1 100); do grep -q " 190#" "$work/inject.log" && break; sleep 0.1; done  # candump is reading
+for _ in $(seq 1 300); do count 190; [ $counted -gt 0 ] && break; read -t 0.1 -u $idle; done  # candump is reading
 for frame in 210#C409 123#11 210#008000000000F501 210#204E00000000F601 210#C4090000E803F701 310#0109; do
-  before=$(grep -c " 290#" "$work/inject.log")
+  count 290; before=$counted
   cansend vcan4 "$frame"
-  for _ in $(seq 1 100); do [ "$(grep -c " 290#" "$work/inject.log")" -gt "$before" ] && break; sleep 0.1; done
+  for _ in $(seq 1 300); do count 290; [ $counted -gt $before ] && break; read -t 0.1 -u $idle; done
 done
 kill $inject_pid; wait $inject_pid 2>/dev/null
-echo "$(grep -c " 290#" "$work/inject.log") REJECT frames for 6 bad frames"
+count 290; echo "$counted REJECT frames for 6 bad frames"
 # 10,000 frames/s of goals for 3 s, then random frames at 2,000 frames/s for 2 s.
 "$flood" vcan4 210 10000 3 goal > "$work/flood.out"
 "$flood" vcan4 0 2000 2 random > "$work/random.out"
