@@ -13,6 +13,12 @@ if(WALKREACH_HOST_TOOLS AND TARGET wr_filter)
   walkreach_test(dynamic_filter_test unit SOURCES dynamic_filter_test.cpp LIBS wr_filter wr_host_model)
   target_compile_definitions(dynamic_filter_test PRIVATE WALKREACH_HRP2_URDF="${hrp2_urdf}")
   target_compile_options(dynamic_filter_test PRIVATE $<$<CONFIG:Debug>:-O1>)
+  # The walks that measure the error reduction: thousands of IK solves; in the sanitizer
+  # builds (unoptimized model library) they would take a quarter of an hour.
+  if(NOT WALKREACH_SANITIZE)
+    walkreach_test(dynamic_filter_walk_test unit SOURCES dynamic_filter_walk_test.cpp LIBS wr_filter wr_host_model)
+    target_compile_definitions(dynamic_filter_walk_test PRIVATE WALKREACH_HRP2_URDF="${hrp2_urdf}")
+  endif()
 
   # Zero allocations (interposes malloc / operator new: not with the sanitizers).
   if(NOT WALKREACH_SANITIZE)
