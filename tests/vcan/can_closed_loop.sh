@@ -53,7 +53,7 @@ sleep 3
 #   goal 503 depth 1.0 m; posture 9 does not exist
 # Polled with shell builtins only: under UML on a loaded host every exec (grep, sleep)
 # takes a large share of a second.
-exec {idle}<> <(:)                                   # read -t on it: a builtin sleep
+mkfifo "$work/idle" && exec {idle}<> "$work/idle"     # nobody writes: read -t on it is a builtin sleep
 count() { local line; counted=0; while IFS= read -r line; do [[ $line == *" $1#"* ]] && counted=$((counted + 1)); done < "$work/inject.log"; }
 candump -L vcan4,190:7FF,210:7FF,123:7FF,310:7FF,290:7FF > "$work/inject.log" &
 inject_pid=$!
