@@ -14,8 +14,8 @@
 //      (firmware/filter/preview_control.hpp): the servo's cart-table ZMP tracks e, so its
 //      state is the CoM correction dc whose cart-table ZMP shift dc - (z_c/g) ddc cancels
 //      the error to first order: one Newton-like step on z_multibody(c + dc) = z_ref.
-//      More iterations re-evaluate the corrected window and add the residual to the
-//      servo's reference.
+//      More iterations re-evaluate the window at the correction the servo predicts and
+//      re-linearize the error there (a chord method, docs/filter.md "Iterations").
 // The correction is added to the WPG's CoM before the IK of the current tick.
 //
 // Window. Samples lie on a grid of absolute ticks (every sampling_ticks control periods);
@@ -34,7 +34,7 @@
 // filter: every sample uses the current tick's posture and no hand task, so only the legs
 // and the waist move); full (the upper body as the primitives command it over the window).
 //
-// Model / Data split (STYLE.md): FilterModel is constant after init_model(); FilterData
+// Model / Data split as in firmware/model and firmware/wpg: FilterModel is constant after init_model(); FilterData
 // holds the window, the servo state and every workspace. No heap; every loop bounded.
 // Frames and units: world frame, z up; [m], [s], [rad].
 #pragma once

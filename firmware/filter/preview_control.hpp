@@ -47,7 +47,7 @@ struct PreviewConfig {
   double dt = 0.005;          // [s]
   double com_height = 0.814;  // z_c [m]
   double gravity = 9.81;      // [m/s^2]
-  double qe = 1.0;            // weight of the ZMP error (PAPER.md: Q_e = 1, R = 1e-6)
+  double qe = 1.0;            // weight of the ZMP error (defaults Q_e = 1, R = 1e-6: docs/wpg.md)
   double r = 1e-6;            // weight of the jerk
   int preview_samples = kMaxPreviewSamples;  // N_L (320 = 1.6 s at 5 ms)
   int max_iterations = 200000;

@@ -1,4 +1,4 @@
-// Zero heap allocations in the dynamic filter (DESIGN.md "Fixed allocation, enforced"):
+// Zero heap allocations in the dynamic filter (README "Firmware rules, enforced"):
 // preview gains, filter model and data init, and 1200 ticks of WPG + filter (walking, a
 // NaN input with the reset that follows, recovery) inside the counted window, in the
 // modes full and legs and with a second iteration on the 35 ms grid. The robot model and

@@ -1,4 +1,4 @@
-// Zero heap allocations in the WPG path (DESIGN.md "Fixed allocation, enforced"): model
+// Zero heap allocations in the WPG path (README "Firmware rules, enforced"): model
 // computation, init, and 4000 ticks of walking with start, velocity
 // changes, a stop, a restart and a forced QP fallback, inside the counted window. (Preview
 // control moved to firmware/filter/: tests/filter/filter_alloc_test.cpp counts it.)
