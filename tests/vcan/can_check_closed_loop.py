@@ -43,9 +43,10 @@ check(abs(q["RLEG_JOINT3"] - 0.8727) < 0.01, "legs still half-sitting")
 # reason by themselves, so a reason seen anywhere proves nothing: the REJECT frame echoes
 # the rejected frame's id, its DLC and the goal sequence (0xFFFF when the frame has none,
 # docs/can.md "Node bus"). The script sends one frame at a time, each after the REJECT for
-# the one before, with nothing else sent to the node, and inject.log holds the frames and
-# the REJECTs in bus order: the first REJECT after a frame answers it, and its total is
-# the previous one plus one (this frame's reject and no other).
+# the one before (the first ones after probe frames 0x7FF, answered before the first bad
+# frame), with nothing else sent to the node, and inject.log holds the frames and the
+# REJECTs in bus order: the first REJECT after a frame answers it, and its total is the
+# previous one plus one (this frame's reject and no other).
 expected = {  # frame as sent -> reason, goal sequence echoed, what
     "210#C409": (16, 0xFFFF, "wrong DLC"),
     "123#11": (17, 0xFFFF, "unknown id"),

@@ -51,13 +51,20 @@ sleep 3
 # REJECT after it by the echoed id, DLC and goal sequence.
 #   wrong DLC; unknown id; goal 501 distance = not a number; goal 502 distance 20 m;
 #   goal 503 depth 1.0 m; posture 9 does not exist
-# Polled with shell builtins only: under UML on a loaded host every exec (grep, sleep)
-# takes a large share of a second.
+# Polled with shell builtins on a small log: under UML, with the controller and the drives
+# at real-time priority, every exec and system call of this script waits its turn.
+# candump is ready once it logs a probe frame (unknown id 0x7FF: its REJECT comes first).
 mkfifo "$work/idle" && exec {idle}<> "$work/idle"     # nobody writes: read -t on it is a builtin sleep
 count() { local line; counted=0; while IFS= read -r line; do [[ $line == *" $1#"* ]] && counted=$((counted + 1)); done < "$work/inject.log"; }
-candump -L vcan4,190:7FF,210:7FF,123:7FF,310:7FF,290:7FF > "$work/inject.log" &
+candump -L vcan4,210:7FF,123:7FF,310:7FF,290:7FF,7FF:7FF > "$work/inject.log" &
 inject_pid=$!
-for _ in $(seq 1 300); do count 190; [ $counted -gt 0 ] && break; read -t 0.1 -u $idle; done  # candump is reading
+for _ in $(seq 1 60); do cansend vcan4 7FF#; read -t 0.5 -u $idle; count 7FF; [ $counted -gt 0 ] && break; done
+# then wait for a REJECT after the last probe logged: every probe (logged or not) answered
+answered() { local line i=0; last_probe=-1 last_reject=-1
+  while IFS= read -r line; do
+    [[ $line == *" 7FF#"* ]] && last_probe=$i; [[ $line == *" 290#"* ]] && last_reject=$i; i=$((i + 1))
+  done < "$work/inject.log"; }
+for _ in $(seq 1 300); do answered; [ $last_reject -gt $last_probe ] && break; read -t 0.1 -u $idle; done
 for frame in 210#C409 123#11 210#008000000000F501 210#204E00000000F601 210#C4090000E803F701 310#0109; do
   count 290; before=$counted
   cansend vcan4 "$frame"
