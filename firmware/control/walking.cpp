@@ -101,7 +101,7 @@ void update_odometry(const WalkingModel& m, WalkingData& d, const hal::SensorFra
   q.segment<4>(3) << 0.0, 0.0, 0.0, 1.0;
   for (int j = 0; j < r.n_joints && j < s.joint_count; ++j)
     if (std::isfinite(s.q[j])) q[7 + j] = s.q[j];
-  model::Data& md = d.ik.model_data;  // scratch: solve() recomputes it
+  model::Data& md = d.odometry_data;  // not the IK's: that one holds the plan-frame FK the reach reads
   model::forward_kinematics(r, md, q);
   model::update_frame_placements(r, md);
   Odometry& o = d.odometry;
@@ -110,7 +110,7 @@ void update_odometry(const WalkingModel& m, WalkingData& d, const hal::SensorFra
   const Eigen::Quaterniond qi(s.imu.orientation_wxyz[0], s.imu.orientation_wxyz[1], s.imu.orientation_wxyz[2],
                               s.imu.orientation_wxyz[3]);
   double imu_yaw = 0.0;
-  const int imu = model::find_frame(r, "CHEST_IMU");
+  const int imu = m.imu_frame;
   if (qi.norm() > 0.5 && std::isfinite(qi.norm())) {
     const Eigen::Matrix3d r_world_imu = qi.normalized().toRotationMatrix();
     const Eigen::Matrix3d r_base_imu = imu >= 0 ? md.oRf[imu] : Eigen::Matrix3d::Identity();
@@ -156,7 +156,11 @@ Eigen::Vector3d odometry_to_plan(const WalkingData& d, const Eigen::Vector3d& p)
 }
 
 void hand_position(const WalkingModel& m, const WalkingData& d, int side, double out[3]) {
-  const Eigen::Vector3d& p = d.ik.model_data.opf[m.hand_frame[side]];
+  // the IK's forward kinematics of the commanded q (body placements, plan frame)
+  const model::Model& r = *m.robot;
+  const int f = m.hand_frame[side], b = r.frame_body[f];
+  const model::Data& md = d.ik.model_data;
+  const Eigen::Vector3d p = md.oR[b] * r.frame_translation[f] + md.op[b];
   for (int i = 0; i < 3; ++i) out[i] = p[i];
 }
 
@@ -267,6 +271,7 @@ Status init_model(const WalkingConfig& config, const model::Model& robot,
   out.gripper[ik::kLeft] = out.ik.arm[ik::kLeft].gripper;
   out.hand_frame[ik::kRight] = out.ik.arm[ik::kRight].hand_frame;
   out.hand_frame[ik::kLeft] = out.ik.arm[ik::kLeft].hand_frame;
+  out.imu_frame = model::find_frame(robot, "CHEST_IMU");
   out.ahead_ticks = out.filter.window_ticks + 2;
   if (out.ahead_ticks >= kAheadTicks) return Status::capacity_exceeded;
   out.valid = true;

@@ -137,6 +137,7 @@ struct WalkingModel {
   double com_height = 0.0;     // [m] whole-body CoM height in half-sitting (the LIPM's)
   int gripper[2] = {-1, -1};   // [right, left] gripper joints
   int hand_frame[2] = {-1, -1};
+  int imu_frame = -1;          // CHEST_IMU, -1 if the model has none
   int ahead_ticks = 0;         // synthesis run-ahead (the filter window)
   bool valid = false;
 };
@@ -188,7 +189,8 @@ struct WalkingData {
   filter::FilterData filter;
   filter::FilterOutput filter_out;
   filter::UpperBodyTargets upper_now;
-  ik::IkData ik;
+  ik::IkData ik;                   // ik.model_data: FK of the commanded q (plan frame)
+  model::Data odometry_data;       // FK of the measured joints, base at the origin
   ik::IkTargets targets;
   model::ConfigVector q = model::ConfigVector::Zero();  // commanded configuration (base: planned)
   Odometry odometry;
