@@ -70,9 +70,15 @@ cat "$work/flash.out"
 grep -q "signature_invalid" "$work/flash.out" || fail "wrong signature not reported"
 flash 1 "$work/other.tbl"
 grep -q "model_mismatch" "$work/flash.out" || fail "other model not reported"
-"$cli" monitor --bus vcan4 --seconds 1.2 --plain > "$work/monitor.out"
+# The monitor shows the table frames it sees in its window; on a loaded host under UML a
+# window can pass before the next status frame arrives, so it looks again (up to 5 windows):
+# the check is what the monitor shows, not how fast the emulation runs.
+for attempt in 1 2 3 4 5; do
+  "$cli" monitor --bus vcan4 --seconds 1.2 --plain > "$work/monitor.out"
+  grep -q "table       active  slot B  generation 2" "$work/monitor.out" && break
+done
 grep "table " "$work/monitor.out" | tail -n 1
-grep -q "table       active  slot B  generation 2" "$work/monitor.out" || fail "monitor does not show slot B generation 2"
+grep -q "table       active  slot B  generation 2" "$work/monitor.out" || fail "monitor does not show slot B generation 2 (5 windows of 1.2 s)"
 
 kill -TERM $ctrl_pid; wait $ctrl_pid
 # Restart: the last activated table (v2, slot B) must be active again.
