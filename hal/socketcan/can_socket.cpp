@@ -4,6 +4,7 @@
 #include <linux/can.h>
 #include <linux/can/raw.h>
 #include <net/if.h>
+#include <poll.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -41,6 +42,12 @@ bool CanSocket::open(const char* ifname, const CanFilter* filters, int count, in
   const int rcvbuf = receive_buffer;
   if (::setsockopt(s, SOL_SOCKET, SO_RCVBUFFORCE, &rcvbuf, sizeof rcvbuf) != 0)
     ::setsockopt(s, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
+  // The send side likewise: a raw CAN frame holds its socket's send budget until the
+  // receivers have taken it, and an emulated kernel that runs its soft interrupts late
+  // (UML under load) otherwise refuses a tick's frames with EAGAIN.
+  const int sndbuf = receive_buffer;
+  if (::setsockopt(s, SOL_SOCKET, SO_SNDBUFFORCE, &sndbuf, sizeof sndbuf) != 0)
+    ::setsockopt(s, SOL_SOCKET, SO_SNDBUF, &sndbuf, sizeof sndbuf);
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
   addr.can_ifindex = ifr.ifr_ifindex;
@@ -147,8 +154,18 @@ int CanSocket::send_batch(const canopen::CanFrame* frames, int count) {
     msgs[i].msg_hdr.msg_iov = &iov[i];
     msgs[i].msg_hdr.msg_iovlen = 1;
   }
-  const int sent = ::sendmmsg(fd_, msgs, static_cast<unsigned>(count), MSG_DONTWAIT);
-  const int ok = sent < 0 ? 0 : sent;
+  int ok = 0;
+  // A short write means the kernel had no room at that instant: wait up to 1 ms for room
+  // once, then count what still did not go as dropped (the tick must not block).
+  for (int attempt = 0; attempt < 2 && ok < count; ++attempt) {
+    if (attempt > 0) {
+      pollfd p{fd_, POLLOUT, 0};
+      if (::poll(&p, 1, 1) <= 0) break;
+    }
+    const int sent = ::sendmmsg(fd_, msgs + ok, static_cast<unsigned>(count - ok), MSG_DONTWAIT);
+    if (sent <= 0) continue;
+    ok += sent;
+  }
   tx_frames_ += static_cast<std::uint64_t>(ok);
   tx_dropped_ += static_cast<std::uint64_t>(count - ok);
   return ok;

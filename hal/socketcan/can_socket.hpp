@@ -22,7 +22,7 @@ class CanSocket {
 
   // Opens and binds to `ifname`; receives only frames matching one of the filters (all
   // when count is 0). Returns false with errno set on failure.
-  // `receive_buffer` sizes the kernel queue [bytes]: large for the drive buses (a
+  // `receive_buffer` sizes the kernel queues, receive and send [bytes]: large for the drive buses (a
   // descheduled process loses nothing), small for an untrusted bus (a flood is dropped by
   // the kernel instead of delaying the frames behind it).
   bool open(const char* ifname, const CanFilter* filters = nullptr, int count = 0,
