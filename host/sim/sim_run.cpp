@@ -218,7 +218,11 @@ RunResult run_simulation(const RunConfig& config) {
     std::fprintf(log.get(),
                  ",ft_r.fx,ft_r.fy,ft_r.fz,ft_r.tx,ft_r.ty,ft_r.tz,ft_l.fx,ft_l.fy,ft_l.fz,ft_l.tx,ft_l.ty,ft_l.tz"
                  ",grf_r.fz,grf_l.fz,zmp_ref.x,zmp_ref.y,zmp.x,zmp.y,zmp_mb.x,zmp_mb.y,cop.x,cop.y,com.x,com.y,com.z"
-                 ",fz_sum,waist_z,tilt,fell\n");
+                 ",fz_sum,waist_z,tilt,fell");
+    // the controller's side (walks only; plan frame shifted to the world by the start offset)
+    std::fprintf(log.get(), ",state,com_plan.x,com_plan.y,com_target.x,com_target.y,ik_com_error,ik_status"
+                            ",hand_target_r.x,hand_target_r.y,hand_target_r.z,hand_target_l.x,hand_target_l.y,hand_target_l.z"
+                            ",hand_r.x,hand_r.y,hand_r.z,hand_l.x,hand_l.y,hand_l.z\n");
   }
   const std::vector<std::string> extra_frames = {sc.sole_frames[0], sc.sole_frames[1], sc.hand_frames[0], sc.hand_frames[1]};
   if (frames) {
@@ -449,7 +453,18 @@ RunResult run_simulation(const RunConfig& config) {
                    s.contact[0].force.z(), s.contact[1].force.z(), zmp_ref.x(), zmp_ref.y(), s.zmp_measured.x(),
                    s.zmp_measured.y(), observer.zmp_multibody.x(), observer.zmp_multibody.y(), s.cop_contact.x(),
                    s.cop_contact.y(), s.com.x(), s.com.y(), s.com.z(), s.vertical_force, s.waist_height);
-      std::fprintf(f, ",%.17g,%d\n", s.trunk_tilt, s.fell ? 1 : 0);
+      std::fprintf(f, ",%.17g,%d", s.trunk_tilt, s.fell ? 1 : 0);
+      const control::WalkingData& w = g_walk;
+      const double ox = plan_origin.x(), oy = plan_origin.y();
+      const Eigen::Vector3d hr = simulation.frame_pose(sc.hand_frames[0]).translation();
+      const Eigen::Vector3d hl = simulation.frame_pose(sc.hand_frames[1]).translation();
+      std::fprintf(f, ",%d,%.17g,%.17g,%.17g,%.17g,%.17g,%d", walk.enabled ? static_cast<int>(w.state) : -1,
+                   ox + w.wpg_out.com_pos[0], oy + w.wpg_out.com_pos[1], ox + w.targets.com_x, oy + w.targets.com_y,
+                   w.ik.com_error, static_cast<int>(w.ik_status));
+      for (const Eigen::Vector3d& h : {w.targets.right_hand, w.targets.left_hand})
+        std::fprintf(f, ",%.17g,%.17g,%.17g", ox + h.x(), oy + h.y(), h.z());
+      for (const Eigen::Vector3d& h : {hr, hl}) std::fprintf(f, ",%.17g,%.17g,%.17g", h.x(), h.y(), h.z());
+      std::fprintf(f, "\n");
     }
     if (frames && k % static_cast<std::uint64_t>(std::max(1, config.frames_every_ticks)) == 0) {
       std::FILE* f = frames.get();
