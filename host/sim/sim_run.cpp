@@ -179,6 +179,7 @@ RunResult run_simulation(const RunConfig& config) {
     throw std::runtime_error("posture size differs from the simulated joint count");
 
   RunResult result;
+  result.scene = sc.scene;
   File log, frames;
   if (!config.out_dir.empty()) {
     ::mkdir(config.out_dir.c_str(), 0755);  // exists already: fine; failures show on open
@@ -222,7 +223,8 @@ RunResult run_simulation(const RunConfig& config) {
     // the controller's side (walks only; plan frame shifted to the world by the start offset)
     std::fprintf(log.get(), ",state,com_plan.x,com_plan.y,com_target.x,com_target.y,ik_com_error,ik_status"
                             ",hand_target_r.x,hand_target_r.y,hand_target_r.z,hand_target_l.x,hand_target_l.y,hand_target_l.z"
-                            ",hand_r.x,hand_r.y,hand_r.z,hand_l.x,hand_l.y,hand_l.z\n");
+                            ",hand_r.x,hand_r.y,hand_r.z,hand_l.x,hand_l.y,hand_l.z"
+                            ",drawer_opening,object.x,object.y,object.z\n");
   }
   const std::vector<std::string> extra_frames = {sc.sole_frames[0], sc.sole_frames[1], sc.hand_frames[0], sc.hand_frames[1]};
   if (frames) {
@@ -464,7 +466,9 @@ RunResult run_simulation(const RunConfig& config) {
       for (const Eigen::Vector3d& h : {w.targets.right_hand, w.targets.left_hand})
         std::fprintf(f, ",%.17g,%.17g,%.17g", ox + h.x(), oy + h.y(), h.z());
       for (const Eigen::Vector3d& h : {hr, hl}) std::fprintf(f, ",%.17g,%.17g,%.17g", h.x(), h.y(), h.z());
-      std::fprintf(f, "\n");
+      const sim::Scene& scene = simulation.scene();
+      std::fprintf(f, ",%.17g,%.17g,%.17g,%.17g\n", scene.drawer_opening, scene.object_position.x(),
+                   scene.object_position.y(), scene.object_position.z());
     }
     if (frames && k % static_cast<std::uint64_t>(std::max(1, config.frames_every_ticks)) == 0) {
       std::FILE* f = frames.get();
@@ -556,6 +560,18 @@ void write_metrics(const RunConfig& config, const RunResult& r, const std::strin
   std::fprintf(o, "  \"hand_error_m\": {\"handle\": %s, \"object\": %s},\n",
                number(r.hand_error_handle_m, r.walk && r.hand_error_handle_m >= 0).c_str(),
                number(r.hand_error_object_m, r.walk && r.hand_error_object_m >= 0).c_str());
+  if (r.walk && r.scene.enabled) {
+    // the cabinet as built (docs/sim.md "Scene"), for the plots
+    const sim::SceneConfig& sc = r.scene;
+    std::fprintf(o, "  \"scene\": {\"drawer_front_x_m\": %s, \"lateral_offset_m\": %s, \"object_depth_m\": %s, "
+                    "\"drawer_top_height_m\": %s, \"drawer_height_m\": %s, \"drawer_width_m\": %s, \"drawer_depth_m\": %s, "
+                    "\"handle_height_below_top_m\": %s},\n",
+                 number(sc.drawer_distance).c_str(), number(sc.lateral_offset).c_str(), number(sc.object_depth).c_str(),
+                 number(sc.drawer_top_height).c_str(), number(sc.drawer_height).c_str(), number(sc.drawer_width).c_str(),
+                 number(sc.drawer_depth).c_str(), number(sc.handle_height_below_top).c_str());
+  } else {
+    std::fprintf(o, "  \"scene\": null,\n");
+  }
   std::fprintf(o, "  \"goal_verdict\": \"%s\",\n", r.goal_verdict.c_str());
   std::fprintf(o, "  \"replans\": %d,\n", r.replans);
   std::string states = "[";

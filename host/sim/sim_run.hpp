@@ -65,6 +65,7 @@ struct Statistics {  // fixed-bin percentiles of per-tick compute time
 };
 
 struct RunResult {
+  sim::SceneConfig scene;  // the scene as built (walks: the cabinet at the last goal)
   bool fell = false;
   double fall_time_s = -1.0;
   double simulated_s = 0.0;
