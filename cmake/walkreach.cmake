@@ -1,6 +1,6 @@
 # Shared CMake helpers for walkreach.
 
-# Flags every firmware target gets: the firmware rules (DESIGN.md "Fixed allocation,
+# Flags every firmware target gets: the firmware rules (README "Firmware rules,
 # enforced"). EIGEN_NO_MALLOC turns any Eigen heap allocation into an assertion.
 add_library(walkreach_firmware_flags INTERFACE)
 target_compile_options(walkreach_firmware_flags INTERFACE

@@ -1,4 +1,4 @@
-# Firmware: one folder per stage of the data flow (DESIGN.md). Each folder with a
+# Firmware: one folder per stage of the data flow (README "Architecture"). Each folder with a
 # CMakeLists.txt defines its library with walkreach_firmware_library().
 foreach(stage common tables model qp wpg planner primitives filter ik canopen control)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)

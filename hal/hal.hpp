@@ -1,5 +1,5 @@
-// The hardware abstraction the firmware runs against (DESIGN.md, STYLE.md "One HAL, a
-// lifecycle, typed returns"). Backends: mock (hal/mock), the in-process ODE simulator
+// The hardware abstraction the firmware runs against (README "Architecture"): one HAL, a
+// lifecycle, typed returns. Backends: mock (hal/mock), the in-process ODE simulator
 // (hal/sim) and SocketCAN CiA 402 drives (hal/socketcan).
 //
 // Real-time loop, per tick:  wait_next_tick(now) -> read(now, dt) -> controller -> write(now, dt)

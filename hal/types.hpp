@@ -40,7 +40,7 @@ struct JointCommand {
   bool enable = false;            // false: drives hold / stop (controlled stop)
 };
 
-// A task goal for the walking-and-reaching controller (DESIGN.md "CAN": the goal frame).
+// A task goal for the walking-and-reaching controller (docs/can.md "Node bus": the GOAL frame).
 struct Goal {
   double drawer_distance_m = 0.0;  // [m] from the pelvis to the drawer front, walking direction
   double lateral_offset_m = 0.0;   // [m] drawer centre, left positive

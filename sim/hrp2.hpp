@@ -11,8 +11,8 @@ namespace walkreach::sim {
 // The HRP-2 URDF of the source tree (sim/robot/hrp2.urdf).
 std::string default_hrp2_urdf();
 
-// Joint names in the model's joint order (ROBOT.md): RLEG_JOINT0-5, LLEG_JOINT0-5,
-// CHEST_JOINT0-1, HEAD_JOINT0-1, RARM_JOINT0-6, LARM_JOINT0-6.
+// Joint names in the model's joint order (docs/model.md "1. The URDF"): RLEG_JOINT0-5,
+// LLEG_JOINT0-5, CHEST_JOINT0-1, HEAD_JOINT0-1, RARM_JOINT0-6, LARM_JOINT0-6.
 const std::vector<std::string>& hrp2_joint_names();
 
 // Servo parameters per joint (docs/sim.md "Servo model"; the values are this project's

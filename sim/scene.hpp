@@ -1,4 +1,4 @@
-// The drawer scene of the task (PAPER.md Sec. 3.1): a cabinet with a prismatic drawer
+// The drawer scene of the task (paper Sec. 3.1): a cabinet with a prismatic drawer
 // and a handle, an object inside the drawer. World frame: the robot starts at the origin
 // facing +x; the drawer front faces the robot. [m], [kg].
 #pragma once

@@ -1,4 +1,4 @@
-# Tests. Labels: unit, sim, vcan, fuzz, bench (DESIGN.md, README "Tests").
+# Tests. Labels: unit, sim, vcan, fuzz, bench (README "Build presets").
 if(WALKREACH_BAREMETAL)
   add_subdirectory(baremetal)
   return()

@@ -45,7 +45,7 @@ LatencyHistogram g_wake;     // [us] wake latency after the deadline is not visi
 hal::SocketCanConfig g_config;
 char g_bus_list[256];
 
-// A/B slot images: static, 2 x 256 KiB + signature (DESIGN.md: table <= 256 KiB).
+// A/B slot images: static, 2 x 256 KiB + signature (a table is <= 256 KiB, docs/tables.md "Layout").
 std::uint8_t g_slot_a[capacity::kMaxFlashImageBytes];
 std::uint8_t g_slot_b[capacity::kMaxFlashImageBytes];
 

@@ -6,7 +6,7 @@
 //                        [--state-dir DIR] [--public-key HEX|FILE] [--model-hash HEX] [--seconds S]
 //                        [--rt-priority P] [--heartbeat-timeout-ms MS]
 //
-// Thin by design (STYLE.md "Thin app around pure libraries"): argument parsing, backend
+// Thin by design (a thin app around the pure firmware libraries): argument parsing, backend
 // selection, the loop, timing. Everything else is in the firmware libraries.
 #include <cstdio>
 #include <cstdlib>

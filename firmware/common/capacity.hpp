@@ -1,6 +1,6 @@
 // Fixed capacities of the walkreach firmware: every buffer in firmware/ is sized from
-// these constants, and every table is validated against them before use (DESIGN.md
-// "Fixed allocation, enforced"). Changing one changes the static RAM of the controller;
+// these constants, and every table is validated against them before use (README
+// "Firmware rules, enforced"). Changing one changes the static RAM of the controller;
 // the baremetal-check build prints the firmware core's static RAM (arm-none-eabi-size).
 #pragma once
 
@@ -34,7 +34,7 @@ inline constexpr int kMaxPhaseTableSize = 512;     // baked source samples per s
 inline constexpr int kMaxPelvisProfileSize = 128;  // pelvis velocity / yaw-rate samples per action
 
 // ---- tables (firmware/tables) ---------------------------------------------------------
-inline constexpr std::size_t kMaxTableBytes = 256 * 1024;  // DESIGN.md budget
+inline constexpr std::size_t kMaxTableBytes = 256 * 1024;  // total_size bound of docs/tables.md "Layout"
 inline constexpr int kMaxTableSections = 64;
 
 // ---- CAN (firmware/canopen, hal/socketcan; docs/can.md) -------------------------------

@@ -1,6 +1,6 @@
 // Status values shared by the firmware stages. Errors are values, never exceptions; every
-// value has a stable name for logs and status frames (DESIGN.md). Names never change and
-// numbers are never reused: append new values at the end.
+// value has a stable name for logs and status frames (README "Firmware rules, enforced").
+// Names never change and numbers are never reused: append new values at the end.
 #pragma once
 
 #include <cstdint>

@@ -1,9 +1,9 @@
-// The walking-and-reaching controller, one call per 5 ms tick (DESIGN.md "Data flow of one
+// The walking-and-reaching controller, one call per 5 ms tick (README "Data flow of one
 // 5 ms control tick"). Pure library: sensors and time come in, joint targets go out.
 //
 // Today it holds the posture it starts in, validates goals, and executes posture changes
 // (minimum jerk, velocity-limited). The planner, WPG, dynamic filter and IK stages are
-// added to tick() by the issues that build them; the interface stays.
+// added to tick() as they are built; the interface stays.
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,6 @@
-// Named HRP-2 postures in the model's joint order (ROBOT.md): RLEG_JOINT0-5, LLEG_JOINT0-5,
-// CHEST_JOINT0-1, HEAD_JOINT0-1, RARM_JOINT0-6, LARM_JOINT0-6. [rad]
+// Named HRP-2 postures in the model's joint order (docs/model.md "1. The URDF"):
+// RLEG_JOINT0-5, LLEG_JOINT0-5, CHEST_JOINT0-1, HEAD_JOINT0-1, RARM_JOINT0-6,
+// LARM_JOINT0-6. [rad]
 // The model table carries the same half-sitting configuration (from the URDF); this copy
 // serves the app before a model table is loaded, and tests compare the two.
 #pragma once

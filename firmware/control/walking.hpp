@@ -17,9 +17,9 @@
 //   standing -1-> walking -3-> reaching -4-> holding -5-> returning -6-> standing
 //   walking -2-> walking (goal changed: re-plan), any -7-> stopped (fault).
 //
-// Model / Data split (STYLE.md): WalkingModel is constant after init_model() (tables bound,
-// stage models built); WalkingData holds every state and workspace. No heap; every loop
-// bounded; time comes in as ticks.
+// Model / Data split (as firmware/model/model.hpp): WalkingModel is constant after
+// init_model() (tables bound, stage models built); WalkingData holds every state and
+// workspace. No heap; every loop bounded; time comes in as ticks.
 //
 // Frames: "odometry frame" (the controller's world): origin and axes of the pelvis ground
 // projection when the controller started; x forward, y left, z up. Every stage plans in

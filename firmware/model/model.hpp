@@ -1,4 +1,4 @@
-// The rigid-body model of the robot, Pinocchio-style (STYLE.md "Model / Data split"): a
+// The rigid-body model of the robot with Pinocchio's Model / Data split: a
 // constant `Model` (topology, placements, inertias, limits, frames; loaded from the model
 // table by load_model(), firmware/model/model_table.hpp) and a `Data` workspace holding
 // every buffer the algorithms need, sized at compile time. No heap, no exceptions.

@@ -1,5 +1,5 @@
 // Multibody ZMP on a horizontal ground plane from the base wrench of the floating-base
-// inverse dynamics (what the dynamic filter needs; PAPER.md Sec. 3.4, Kajita et al. 2003).
+// inverse dynamics (what the dynamic filter needs; paper Sec. 3.4, Kajita et al. 2003).
 // The RNEA base wrench is the total contact wrench the ground must supply for the motion
 // (q, v, a): moved to the world, the point of the plane z = ground_height about which its
 // horizontal moment vanishes is the ZMP (Sardain & Bessonnet 2004):

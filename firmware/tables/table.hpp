@@ -1,5 +1,5 @@
 // The table container: one binary format for every table the firmware loads (model,
-// primitives, preview-control gains, ...). DESIGN.md "Tables"; docs/tables.md documents
+// primitives, preview-control gains, ...). docs/tables.md documents
 // the byte layout. Parsed in place and validated before use; nothing is copied and
 // nothing is allocated.
 //

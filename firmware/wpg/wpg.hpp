@@ -27,9 +27,9 @@
 //   * Foot yaw is previewed outside the QP from omega_ref (Herdt Sec. IV), with the
 //     inter-foot (hip-yaw) limit.
 //
-// Model / Data split (STYLE.md): WpgModel is constant after init (from WpgConfig or a
-// table of kind wpg): everything that depends only on T, N, the CoM height and the weights
-// is computed there. WpgData holds the state and every per-tick buffer.
+// Model / Data split (as firmware/model/model.hpp): WpgModel is constant after init (from
+// WpgConfig or a table of kind wpg): everything that depends only on T, N, the CoM height
+// and the weights is computed there. WpgData holds the state and every per-tick buffer.
 //
 // Frames and units: world frame, x forward, y left, z up; [m], [s], [rad]. Velocity
 // references are in the trunk frame (yaw psi).
@@ -129,7 +129,7 @@ struct WpgConfig {
   double beta = 1e-6;                   // ZMP centring
   double gamma = 1e-5;                  // jerk
   double footstep_regularization = 1e-6;  // eps, toward the nominal footstep
-  // Feet (HRP-2 sole 0.2172 x 0.1380 m, ROBOT.md).
+  // Feet (HRP-2 sole 0.2172 x 0.1380 m, docs/model.md "Sources").
   double foot_length = 0.2172;          // [m]
   double foot_width = 0.1380;           // [m]
   double zmp_margin = 0.01;             // [m] security margin inside the sole

@@ -1,4 +1,4 @@
-// In-process simulation backend of the HAL (DESIGN.md "Simulate"): the firmware's tick loop
+// In-process simulation backend of the HAL (docs/sim.md): the firmware's tick loop
 // runs unchanged against sim::Simulation (the ODE model of HRP-2). Lockstep: every
 // wait_next_tick() advances the simulation by one control period (period / physics_dt
 // physics steps); the tick time is simulation time, so a run is independent of the host's

@@ -1,4 +1,4 @@
-# Demonstrations of the drawer task: CSV format and the seeded generator (issue 6).
+# Demonstrations of the drawer task: CSV format and the seeded generator (docs/primitives.md).
 # kdl_parser's CMake config pulls in ament (ROS 2), so its library is found directly.
 find_package(orocos_kdl REQUIRED)
 find_package(urdfdom REQUIRED)

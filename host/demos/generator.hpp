@@ -1,9 +1,10 @@
-// Seeded generator of drawer-task demonstrations (issue 6; Sec. 3.1 describes the human
-// data it stands in for). Trials are composed from gait-phase-locked waveforms with
-// per-trial and per-joint timing variability, minimum-jerk reaches whose end postures come
-// from inverse kinematics on the HRP-2 URDF (KDL), trunk and head motion and noise. They are
-// deliberately NOT drawn from an anechoic mixture: lags vary per trial, phase is warped,
-// amplitudes depend nonlinearly on step length, and reaches blend in with envelopes.
+// Seeded generator of drawer-task demonstrations (docs/primitives.md; paper Sec. 3.1
+// describes the human data it stands in for). Trials are composed from gait-phase-locked
+// waveforms with per-trial and per-joint timing variability, minimum-jerk reaches whose
+// end postures come from inverse kinematics on the HRP-2 URDF (KDL), trunk and head motion
+// and noise. They are deliberately NOT drawn from an anechoic mixture: lags vary per
+// trial, phase is warped, amplitudes depend nonlinearly on step length, and reaches blend
+// in with envelopes.
 #pragma once
 
 #include <cstdint>

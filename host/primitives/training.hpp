@@ -1,8 +1,8 @@
-// Host training of the primitives (issue 6): preprocessing (Sec. 3.2), anechoic demixing
-// with shared delays and step-wise regression (Sec. 3.3.1; Omlor & Giese 2011, in the
-// Fourier domain where a delay is a phase factor), PCA for comparison (Fig. 4), SVR maps
-// from oscillator state to source value (LIBSVM), LWLR memories, step-planner regression,
-// and the primitive table (firmware/primitives/primitive_model.hpp).
+// Host training of the primitives (docs/primitives.md): preprocessing (Sec. 3.2), anechoic
+// demixing with shared delays and step-wise regression (Sec. 3.3.1; Omlor & Giese 2011, in
+// the Fourier domain where a delay is a phase factor), PCA for comparison (Fig. 4), SVR
+// maps from oscillator state to source value (LIBSVM), LWLR memories, step-planner
+// regression, and the primitive table (firmware/primitives/primitive_model.hpp).
 #pragma once
 
 #include <complex>

@@ -113,7 +113,7 @@ struct RunResult {
 // missing URDF, non-positive duration, unwritable output directory).
 RunResult run_simulation(const RunConfig& config);
 
-// Writes metrics.json for a result (DESIGN.md "Simulation metrics" keys where applicable).
+// Writes metrics.json for a result (keys: docs/sim.md "Metrics").
 void write_metrics(const RunConfig& config, const RunResult& result, const std::string& path);
 
 }  // namespace walkreach::host

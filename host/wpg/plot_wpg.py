@@ -13,7 +13,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-FOOT_LENGTH, FOOT_WIDTH = 0.2172, 0.1380  # [m] HRP-2 sole (ROBOT.md)
+FOOT_LENGTH, FOOT_WIDTH = 0.2172, 0.1380  # [m] HRP-2 sole (docs/model.md "Sources")
 
 
 def read(path):

@@ -1,5 +1,5 @@
 /* Memory map of a Cortex-M7 class controller (e.g. 2 MiB flash, 1 MiB SRAM as on an
- * STM32H7); the firmware core's static RAM must fit the 1 MiB budget (DESIGN.md). No heap
+ * STM32H7); the firmware core's static RAM must fit the 1 MiB budget. No heap
  * region and no `end` symbol: nothing can grow one. */
 MEMORY {
   FLASH (rx) : ORIGIN = 0x08000000, LENGTH = 2M

@@ -1,6 +1,6 @@
 // Zero heap allocations in the CAN protocol path: 10,000 ticks of the controller node
 // under a goal flood, SDO block downloads of signed tables into the A/B slots with
-// Ed25519 verification, and the CiA 402 / PDO codecs (DESIGN.md "Fixed allocation,
+// Ed25519 verification, and the CiA 402 / PDO codecs (README "Firmware rules,
 // enforced"). Interposes malloc and operator new (hal/linux/heap_counter.cpp).
 #include <gtest/gtest.h>
 

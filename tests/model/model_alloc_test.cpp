@@ -1,5 +1,5 @@
-// Zero heap allocations in the model algorithms and the table loader (DESIGN.md "Fixed
-// allocation, enforced"), counted by interposing malloc / operator new over 10,000 calls.
+// Zero heap allocations in the model algorithms and the table loader (README "Firmware
+// rules, enforced"), counted by interposing malloc / operator new over 10,000 calls.
 #include <gtest/gtest.h>
 
 #include <memory>

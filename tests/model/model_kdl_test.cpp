@@ -16,7 +16,7 @@ namespace walkreach::model::test {
 namespace {
 
 constexpr int kStates = 1000;
-constexpr double kTolerance = 1e-9;  // relative (DESIGN issue 3)
+constexpr double kTolerance = 1e-9;  // ||ours - KDL||_inf / max(||KDL||_inf, 1) (docs/model.md "5. Tests")
 
 class ModelVsKdl : public ::testing::Test {
  protected:

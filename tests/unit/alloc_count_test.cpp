@@ -1,4 +1,4 @@
-// Zero heap allocations in the control path (DESIGN.md "Fixed allocation, enforced"):
+// Zero heap allocations in the control path (README "Firmware rules, enforced"):
 // 10,000 controller ticks against the mock HAL, with goal submissions (accepted and
 // rejected), posture changes, a controlled stop and table parses (a table swap) inside
 // the counted window.

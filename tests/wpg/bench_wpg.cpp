@@ -1,4 +1,4 @@
-// Benchmarks of the walking pattern generator (issue 4 budgets, DESIGN.md):
+// Benchmarks of the walking pattern generator (budgets: README "Performance"):
 //   QpSolve/walkreach      warm-started solve of the WPG QPs of a closed-loop walking
 //                          sequence (the previous tick's active set): median, max
 //   QpSolveCold/walkreach  the same QPs from an empty active set
