@@ -26,7 +26,7 @@ packages=(
   # fuzzing
   clang-14 libclang-rt-14-dev
   # plots
-  python3-matplotlib python3-numpy
+  python3-matplotlib python3-pil python3-numpy
 )
 
 missing=()
