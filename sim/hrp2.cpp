@@ -31,11 +31,16 @@ ServoParams hrp2_servo(const std::string& joint) {
   ServoParams p;
   auto is = [&](const char* prefix) { return joint.rfind(prefix, 0) == 0; };
   if (is("RLEG") || is("LLEG")) {
+    // kp: of the order of a size-32 harmonic drive's torsional stiffness (~5e4 N m/rad):
+    // HRP-2's position loop is stiffer than its gears, so the gear bounds the joint. With
+    // 5000 N m/rad the loaded hip and knee sagged in single support and the open-loop walk's
+    // steps came out 0.17-0.29 m for a planned 0.248 m (docs/control.md).
     // kd: the whole-body sway about the ankles (I ~ 57 kg x 0.8^2 m^2 ~ 36 kg m^2 against
-    // 2 x 5000 N m/rad) gets a damping ratio of about 0.5
-    p.kp = 5000.0, p.kd = 300.0, p.rotor_inertia = 0.5, p.viscous = 0.5, p.coulomb = 1.0;
+    // 2 x 5e4 N m/rad) gets a damping ratio of about 0.5
+    p.kp = 5.0e4, p.kd = 1000.0, p.rotor_inertia = 0.5, p.viscous = 0.5, p.coulomb = 1.0;
   } else if (is("CHEST")) {
-    p.kp = 5000.0, p.kd = 100.0, p.rotor_inertia = 0.5, p.viscous = 0.5, p.coulomb = 1.0;
+    // the upper body (~2.5 kg m^2 about the chest joints): damping ratio about 0.4
+    p.kp = 5.0e4, p.kd = 300.0, p.rotor_inertia = 0.5, p.viscous = 0.5, p.coulomb = 1.0;
   } else if (is("HEAD")) {
     p.kp = 300.0, p.kd = 6.0, p.rotor_inertia = 0.02, p.viscous = 0.05, p.coulomb = 0.1;
   } else if (joint == "RARM_JOINT6" || joint == "LARM_JOINT6") {  // gripper

@@ -576,7 +576,7 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
   for (int k = 0; k < 2; ++k)
     if (m.foot_body[k] >= 0)
       lowest = std::min(lowest, (body_poses_[static_cast<std::size_t>(m.foot_body[k])] * m.sole_in_body[k]).translation().z());
-  root.translation().z() = lowest < 1e9 ? -lowest : config_.initial_height;  // no soles: root at initial_height
+  root.translation().z() = lowest < 1e9 ? config_.initial_lift - lowest : config_.initial_height;  // no soles: root at initial_height
   forward_kinematics(robot_, root, m.q0.data(), body_poses_);
 
   // ---- ODE world ---------------------------------------------------------------------------

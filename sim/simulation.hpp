@@ -92,6 +92,7 @@ struct SimConfig {
   double initial_yaw = 0.0;               // [rad] of the root about z; the soles are put flat on z = 0
   double initial_height = 1.0;            // [m] root height when there are no sole frames
   bool fixed_root = false;                // root body welded to the world (test rigs, pendulums)
+  double initial_lift = 0.0;              // [m] the soles start this far above the ground (a hanging rig)
 
   // Frames (URDF link names; "" disables the feature). Feet: [0] right, [1] left.
   std::array<std::string, 2> sole_frames;      // sole centre, z up; foot box and ZMP

@@ -236,7 +236,8 @@ TEST(SimZmpModel, ball_compound_angles_and_rates_invert_the_hip_chain) {
 }
 
 // The URDF position limits hold on the ball-compound hips as they do on hinges: the robot
-// hanging (fixed root), one right-hip axis at a time commanded 0.3 rad past its lower limit
+// hanging 0.3 m above the ground (fixed root: a sole touching the ground would block the
+// hip roll with stiff leg servos), one right-hip axis at a time commanded 0.3 rad past its lower limit
 // (yaw and roll outwards, pitch forwards: away from the other leg). The drive clamps the
 // target to the range (software position limits) and the joint stop holds the overshoot.
 TEST(SimZmpModel, ball_compound_hips_stop_at_the_urdf_limits) {
@@ -245,6 +246,7 @@ TEST(SimZmpModel, ball_compound_hips_stop_at_the_urdf_limits) {
     for (int variant = 0; variant < 2; ++variant) {
       SimConfig config = hrp2_config();
       config.fixed_root = true;
+      config.initial_lift = 0.3;
       config.compound_joints = variant == 1;
       Simulation sim(config);
       const RobotDescription& robot = sim.robot();
