@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 
+#include "firmware/common/drawer_task.hpp"
+
 namespace walkreach::sim {
 
 struct SceneConfig {
@@ -12,15 +14,19 @@ struct SceneConfig {
   double drawer_distance = 2.0;   // [m] world x of the drawer front (closed) from the robot's start
   double lateral_offset = 0.0;    // [m] world y of the drawer centre (left positive)
   double object_depth = 0.2;      // [m] object centre behind the drawer front, clamped inside the drawer
-  double drawer_top_height = 0.78;  // [m] top of the drawer front
-  double drawer_height = 0.20;      // [m] front panel height
-  double drawer_width = 0.44;       // [m] outer width (y)
+  // defaults: the task geometry of firmware/common/drawer_task.hpp
+  double drawer_top_height = task::kDrawerTopHeight;  // [m] top of the drawer front
+  double drawer_height = task::kDrawerHeight;         // [m] front panel height
+  double drawer_width = task::kDrawerWidth;           // [m] outer width (y)
   double drawer_depth = 0.46;       // [m] inner depth (x)
   double drawer_mass = 2.0;         // [kg]
   double drawer_travel = 0.35;      // [m] maximal opening
   double drawer_friction = 5.0;     // [N] Coulomb friction of the slide
-  double handle_height_below_top = 0.07;  // [m] handle centre below the drawer top
-  double object_size = 0.06;        // [m] cube edge
+  double handle_height_below_top = task::kHandleBelowTop;  // [m] handle centre below the drawer top
+  double handle_lateral = task::kHandleLateral;        // [m] handle centre left of the drawer centre
+  double handle_protrusion = task::kHandleProtrusion;  // [m] handle centre in front of the drawer front
+  double object_lateral = task::kObjectLateral;        // [m] object centre left of the drawer centre
+  double object_size = task::kObjectSize;              // [m] cube edge
   double object_mass = 0.2;         // [kg]
   double mu = 0.8;                  // friction of object / drawer / hand contacts
 };

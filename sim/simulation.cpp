@@ -807,7 +807,7 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
     m.has_scene = true;
     m.scene.config = sc;
     const double d = sc.drawer_distance, yc = sc.lateral_offset, zt = sc.drawer_top_height, H = sc.drawer_height;
-    const double W = sc.drawer_width, D = sc.drawer_depth, wall = 0.015;
+    const double W = sc.drawer_width, D = sc.drawer_depth, wall = task::kDrawerWall;
     auto static_box = [&](double x0, double x1, double y0, double y1, double z0, double z1) {
       dGeomID g = dCreateBox(m.space, x1 - x0, y1 - y0, z1 - z0);
       dGeomSetPosition(g, 0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.5 * (z0 + z1));
@@ -838,10 +838,12 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
     drawer_box(d, d + D, yc - W / 2, yc - W / 2 + wall, zt - H, zt - 0.03);           // right wall
     drawer_box(d, d + D, yc + W / 2 - wall, yc + W / 2, zt - H, zt - 0.03);           // left wall
     drawer_box(d + D - wall, d + D, yc - W / 2, yc + W / 2, zt - H, zt - 0.03);       // back wall
-    const Eigen::Vector3d handle(d - 0.06, yc, zt - sc.handle_height_below_top);
-    drawer_box(handle.x() - 0.015, handle.x() + 0.015, yc - 0.06, yc + 0.06, handle.z() - 0.0125, handle.z() + 0.0125);
-    drawer_box(d - 0.045, d - 0.02, yc - 0.06, yc - 0.045, handle.z() - 0.0125, handle.z() + 0.0125);  // handle posts
-    drawer_box(d - 0.045, d - 0.02, yc + 0.045, yc + 0.06, handle.z() - 0.0125, handle.z() + 0.0125);
+    // handle bar 0.12 m wide on two posts from the front panel (d - 0.02) to the bar
+    const double hy = yc + sc.handle_lateral;
+    const Eigen::Vector3d handle(d - sc.handle_protrusion, hy, zt - sc.handle_height_below_top);
+    drawer_box(handle.x() - 0.015, handle.x() + 0.015, hy - 0.06, hy + 0.06, handle.z() - 0.0125, handle.z() + 0.0125);
+    drawer_box(handle.x() + 0.015, d - 0.02, hy - 0.06, hy - 0.045, handle.z() - 0.0125, handle.z() + 0.0125);  // posts
+    drawer_box(handle.x() + 0.015, d - 0.02, hy + 0.045, hy + 0.06, handle.z() - 0.0125, handle.z() + 0.0125);
     m.handle_in_drawer = handle - centre;
     m.slide = dJointCreateSlider(m.world, nullptr);
     dJointAttach(m.slide, m.drawer, nullptr);
@@ -858,7 +860,8 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
     dMass om;
     dMassSetBoxTotal(&om, sc.object_mass, s, s, s);
     dBodySetMass(m.object, &om);
-    dBodySetPosition(m.object, d + depth, yc, zt - H + wall + 0.5 * s + 1e-4);
+    const double oy = std::clamp(yc + sc.object_lateral, yc - 0.5 * W + wall + 0.5 * s, yc + 0.5 * W - wall - 0.5 * s);
+    dBodySetPosition(m.object, d + depth, oy, zt - H + wall + 0.5 * s + 1e-4);
     dGeomID og = dCreateBox(m.space, s, s, s);
     m.add_geom(og, GeomKind::object, -1);
     dGeomSetBody(og, m.object);

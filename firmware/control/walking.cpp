@@ -114,7 +114,16 @@ void update_odometry(const WalkingModel& m, WalkingData& d, const hal::SensorFra
   if (qi.norm() > 0.5 && std::isfinite(qi.norm())) {
     const Eigen::Matrix3d r_world_imu = qi.normalized().toRotationMatrix();
     const Eigen::Matrix3d r_base_imu = imu >= 0 ? md.oRf[imu] : Eigen::Matrix3d::Identity();
-    imu_yaw = yaw_of(r_world_imu * r_base_imu.transpose());
+    const Eigen::Matrix3d r_world_base = r_world_imu * r_base_imu.transpose();
+    imu_yaw = yaw_of(r_world_base);
+    // tilt: the rotation vector of the base orientation with its yaw taken out, world axes
+    const Eigen::AngleAxisd tilt(r_world_base * yaw_rotation(imu_yaw).transpose());
+    const Eigen::Vector3d tv = tilt.angle() * tilt.axis();
+    const Eigen::Vector3d w = r_world_imu * Eigen::Vector3d(s.imu.angular_velocity[0], s.imu.angular_velocity[1],
+                                                            s.imu.angular_velocity[2]);
+    const bool finite = std::isfinite(tv.x()) && std::isfinite(tv.y()) && std::isfinite(w.x()) && std::isfinite(w.y());
+    o.base_tilt[0] = finite ? tv.x() : 0.0, o.base_tilt[1] = finite ? tv.y() : 0.0;
+    o.base_tilt_rate[0] = finite ? w.x() : 0.0, o.base_tilt_rate[1] = finite ? w.y() : 0.0;
   }
   if (reset) o.imu_yaw_offset = imu_yaw;
   o.base_yaw = imu_yaw - o.imu_yaw_offset;
@@ -425,7 +434,11 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
   } else if (d.state == WalkState::returning) {
     const double u = min_jerk(d.state_tick * kDt / m.config.return_time);
     for (int j = 0; j < nj; ++j) up.posture[j] = d.return_from[j] + u * (m.half_sitting[7 + j] - d.return_from[j]);
-    if (u >= 1.0) raise(d, WalkEvent::returned);
+    if (u >= 1.0) {
+      raise(d, WalkEvent::returned);
+      // standing holds upper_last: from now on half-sitting, not the reach's posture
+      for (int j = 0; j < nj; ++j) d.upper_last[j] = m.half_sitting[7 + j];
+    }
   } else {
     for (int j = 0; j < nj; ++j) up.posture[j] = d.upper_last[j];
   }
@@ -440,10 +453,14 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
     if (d.state == WalkState::reaching) {
       // targets in the plan frame, from the goal in the odometry frame (docs/control.md)
       const double c = std::cos(d.goal_yaw), s = std::sin(d.goal_yaw);
-      const double hx = d.goal_drawer_x - c * m.config.handle_protrusion, hy = d.goal_drawer_y - s * m.config.handle_protrusion;
-      const Eigen::Vector3d handle = odometry_to_plan(d, Eigen::Vector3d(hx, hy, m.config.handle_height));
-      const Eigen::Vector3d object = odometry_to_plan(
-          d, Eigen::Vector3d(d.goal_drawer_x + c * d.goal_depth, d.goal_drawer_y + s * d.goal_depth, m.config.object_height));
+      // along the goal's x axis (c, s) and its left axis (-s, c)
+      const WalkingConfig& k = m.config;
+      const double hx = d.goal_drawer_x - c * k.handle_protrusion - s * k.handle_lateral;
+      const double hy = d.goal_drawer_y - s * k.handle_protrusion + c * k.handle_lateral;
+      const Eigen::Vector3d handle = odometry_to_plan(d, Eigen::Vector3d(hx, hy, k.handle_height));
+      const double ox = d.goal_drawer_x + c * d.goal_depth - s * k.object_lateral;
+      const double oy = d.goal_drawer_y + s * d.goal_depth + c * k.object_lateral;
+      const Eigen::Vector3d object = odometry_to_plan(d, Eigen::Vector3d(ox, oy, k.object_height));
       for (int i = 0; i < 3; ++i) d.handle[i] = handle[i], d.object[i] = object[i];
       hand_position(m, d, ik::kLeft, d.reach_start_hand[ik::kLeft]);
       hand_position(m, d, ik::kRight, d.reach_start_hand[ik::kRight]);

@@ -29,6 +29,7 @@
 #include <cstdint>
 
 #include "firmware/common/capacity.hpp"
+#include "firmware/common/drawer_task.hpp"
 #include "firmware/control/goal_check.hpp"
 #include "firmware/filter/dynamic_filter.hpp"
 #include "firmware/ik/ik.hpp"
@@ -91,11 +92,14 @@ enum class HandMode : std::uint8_t {
 };
 
 struct WalkingConfig {
-  // Scene geometry the goal frame does not carry (docs/control.md "Goal"): [m]
-  double handle_height = 0.71;     // handle centre above the ground
-  double handle_protrusion = 0.06; // handle centre in front of the drawer front
-  double object_height = 0.625;     // object centre above the ground
-  double pull_distance = 0.15;     // how far the left hand pulls the drawer
+  // Scene geometry the goal frame does not carry (docs/control.md "Goal"), the task's of
+  // firmware/common/drawer_task.hpp: [m], laterals left of the drawer's centre line
+  double handle_height = task::kHandleHeight;          // handle centre above the ground
+  double handle_protrusion = task::kHandleProtrusion;  // handle centre in front of the drawer front
+  double handle_lateral = task::kHandleLateral;
+  double object_height = task::kObjectHeight;          // object centre above the ground
+  double object_lateral = task::kObjectLateral;
+  double pull_distance = task::kDrawerPull;            // how far the left hand pulls the drawer
   // Reach schedule after the walk, [s] (docs/control.md "Reach").
   double approach_time = 1.0;      // left hand to the handle
   double grasp_time = 0.4;         // gripper closing
@@ -158,6 +162,8 @@ struct Odometry {
   double stance_position[3] = {}; // [m] stance sole, odometry frame
   int stance = 1;                 // ik::kRight / ik::kLeft
   double imu_yaw_offset = 0.0;    // [rad] IMU yaw at start
+  double base_tilt[2] = {};       // [rad] measured BODY tilt about world x, y (rotation vector, yaw removed)
+  double base_tilt_rate[2] = {};  // [rad/s] measured BODY angular velocity about world x, y
 };
 
 struct WalkingData {

@@ -18,6 +18,8 @@
 
 #include <Eigen/Dense>
 
+#include "firmware/common/drawer_task.hpp"
+
 namespace walkreach::demos {
 namespace {
 
@@ -25,10 +27,13 @@ constexpr double kPi = 3.14159265358979323846;
 
 // Scene constants (world frame, x toward the drawer; heights relative to the waist, which
 // stays near the half-sitting 0.6487 m while standing).
-constexpr double kDrawerPull = 0.20;       // [m] how far the left hand pulls the drawer out
-constexpr double kHandleProtrusion = 0.05; // [m] handle in front of the drawer front
-constexpr double kHandleY = 0.22, kHandleZ = 0.22;  // [m] BODY frame at the end of the approach
-constexpr double kObjectY = -0.20, kObjectZ = 0.14; // [m]
+// The task geometry is the one the simulator's scene and the controller use
+// (firmware/common/drawer_task.hpp); the subject's pelvis is on the drawer's centre line.
+constexpr double kWaist = 0.6487;          // [m] BODY origin above the ground, half-sitting
+constexpr double kDrawerPull = task::kDrawerPull;              // [m] how far the left hand pulls the drawer out
+constexpr double kHandleProtrusion = task::kHandleProtrusion;  // [m] handle in front of the drawer front
+constexpr double kHandleY = task::kHandleLateral, kHandleZ = task::kHandleHeight - kWaist;  // [m] BODY frame
+constexpr double kObjectY = task::kObjectLateral, kObjectZ = task::kObjectHeight - kWaist;  // [m]
 constexpr double kComfortReach = 0.48;     // [m] preferred pelvis-to-object distance at d = 0.195 m
 constexpr double kComfortDepthGain = 0.25; // reach grows with object depth (Sec. 3.3.2)
 

@@ -92,6 +92,10 @@ WALKREACH_COMMAND(sim, "sim",
     else if (h == "primitives") w.controller.hands = control::HandMode::primitives;
     else throw UsageError{"unknown --hands '" + h + "' (ik, primitives)"};
     w.max_duration_s = o.number("max-duration", 40.0);
+  } else {
+    for (const char* walk_only : {"depth", "lateral", "jump-at", "jump-to", "filter", "hands", "model", "table",
+                                  "max-duration"})
+      if (o.has(walk_only)) throw UsageError{std::string("--") + walk_only + " applies to the walk only (--distance D)"};
   }
 
   const host::RunResult r = host::run_simulation(rc);

@@ -224,7 +224,9 @@ RunResult run_simulation(const RunConfig& config) {
     std::fprintf(log.get(), ",state,com_plan.x,com_plan.y,com_target.x,com_target.y,ik_com_error,ik_status"
                             ",hand_target_r.x,hand_target_r.y,hand_target_r.z,hand_target_l.x,hand_target_l.y,hand_target_l.z"
                             ",hand_r.x,hand_r.y,hand_r.z,hand_l.x,hand_l.y,hand_l.z"
-                            ",drawer_opening,object.x,object.y,object.z\n");
+                            ",drawer_opening,object.x,object.y,object.z"
+                            ",base_tilt_est.x,base_tilt_est.y"
+                            ",odometry_base.x,odometry_base.y,odometry_base.yaw,base.x,base.y\n");
   }
   const std::vector<std::string> extra_frames = {sc.sole_frames[0], sc.sole_frames[1], sc.hand_frames[0], sc.hand_frames[1]};
   if (frames) {
@@ -467,8 +469,12 @@ RunResult run_simulation(const RunConfig& config) {
         std::fprintf(f, ",%.17g,%.17g,%.17g", ox + h.x(), oy + h.y(), h.z());
       for (const Eigen::Vector3d& h : {hr, hl}) std::fprintf(f, ",%.17g,%.17g,%.17g", h.x(), h.y(), h.z());
       const sim::Scene& scene = simulation.scene();
-      std::fprintf(f, ",%.17g,%.17g,%.17g,%.17g\n", scene.drawer_opening, scene.object_position.x(),
+      std::fprintf(f, ",%.17g,%.17g,%.17g,%.17g", scene.drawer_opening, scene.object_position.x(),
                    scene.object_position.y(), scene.object_position.z());
+      std::fprintf(f, ",%.17g,%.17g", w.odometry.base_tilt[0], w.odometry.base_tilt[1]);
+      // the odometry's pelvis (odometry frame = world shifted by the start offset) and the true one
+      std::fprintf(f, ",%.17g,%.17g,%.17g,%.17g,%.17g\n", ox + w.odometry.base_position[0], oy + w.odometry.base_position[1],
+                   w.odometry.base_yaw, s.root_pose.translation().x(), s.root_pose.translation().y());
     }
     if (frames && k % static_cast<std::uint64_t>(std::max(1, config.frames_every_ticks)) == 0) {
       std::FILE* f = frames.get();

@@ -26,9 +26,13 @@ TEST(SimScene, object_rests_in_the_drawer_at_the_configured_place) {
   for (int k = 0; k < 1000; ++k) ASSERT_TRUE(sim.step());
   const Scene& scene = sim.scene();
   EXPECT_NEAR(scene.object_position.x(), 1.5 + 0.25, 1e-3);
-  EXPECT_NEAR(scene.object_position.y(), 0.2, 1e-3);
+  EXPECT_NEAR(scene.object_position.y(), 0.2 + c.scene.object_lateral, 1e-3);
+  // the object rests on the drawer bottom at the task's height (firmware/common/drawer_task.hpp)
+  EXPECT_NEAR(scene.object_position.z(), task::kObjectHeight, 1e-3);
   EXPECT_NEAR(scene.drawer_opening, 0.0, 1e-6);  // closed, held by the slide friction
-  EXPECT_NEAR(scene.handle_position.x(), 1.5 - 0.06, 1e-6);
+  EXPECT_NEAR(scene.handle_position.x(), 1.5 - c.scene.handle_protrusion, 1e-6);
+  EXPECT_NEAR(scene.handle_position.y(), 0.2 + c.scene.handle_lateral, 1e-6);
+  EXPECT_NEAR(scene.handle_position.z(), task::kHandleHeight, 1e-6);
   EXPECT_FALSE(sim.sensors().fell);
   EXPECT_FALSE(sim.sensors().grasping[1]);
 }
@@ -42,8 +46,18 @@ TEST(SimScene, closed_left_hand_at_the_handle_grasps_and_pulls_the_drawer_open) 
   }
   SimConfig c = hrp2_config();
   c.scene.enabled = true;
-  c.scene.drawer_distance = hand.x() + 0.06;  // the handle bar is 6 cm in front of the drawer
-  c.scene.lateral_offset = hand.y();
+  // This test's own drawer, placed at the hand: narrow, with the handle in its middle
+  // (the task's wide drawer would stand where the robot's legs are) and the bar 6 cm in
+  // front, 7 cm below the top. (With the task's handle, 5 cm in front and 7.5 cm below,
+  // the same arm swing pulls 91 mm and its abrupt end at the ramp's end lets the object
+  // slide 17 mm on the drawer bottom: physical, but not what this checks.)
+  c.scene.drawer_width = 0.44;
+  c.scene.handle_lateral = 0.0;
+  c.scene.object_lateral = 0.0;
+  c.scene.handle_protrusion = 0.06;
+  c.scene.handle_height_below_top = 0.07;
+  c.scene.drawer_distance = hand.x() + c.scene.handle_protrusion;  // the handle bar in front of the drawer
+  c.scene.lateral_offset = hand.y() - c.scene.handle_lateral;
   c.scene.drawer_top_height = hand.z() + c.scene.handle_height_below_top;
   c.scene.object_depth = 0.2;
   Simulation sim(c);
