@@ -25,7 +25,8 @@ namespace {
 constexpr int kMaxContactFeedback = 512;   // contact joints with force feedback per step
 constexpr double kCoulombVelocityBand = 0.02;  // [rad/s] below: Coulomb friction as implicit viscous (stiction)
 
-enum class GeomKind : std::uint8_t { ground, robot, cabinet, drawer, object };
+// handle: the drawer's handle bar, its posts and the front panel (drawer body); see Impl::hand_link
+enum class GeomKind : std::uint8_t { ground, robot, cabinet, drawer, object, handle };
 
 struct GeomInfo {
   GeomKind kind = GeomKind::robot;
@@ -168,6 +169,7 @@ struct Simulation::Impl {
   Eigen::Isometry3d imu_in_body = Eigen::Isometry3d::Identity();
   Eigen::Vector3d imu_prev_velocity = Eigen::Vector3d::Zero();
   std::array<int, 2> hand_body = {-1, -1};
+  std::vector<char> hand_link;  // robot body: a hand's body or its gripper (no contact with what it grasps)
   std::array<Eigen::Isometry3d, 2> hand_in_body;
   std::array<int, 2> gripper = {-1, -1};  // joint order index
   std::array<dJointID, 2> grasp_joint = {nullptr, nullptr};
@@ -296,6 +298,11 @@ void Simulation::Impl::collide(dGeomID o1, dGeomID o2) {
     return (i1->kind == a && i2->kind == b) || (i1->kind == b && i2->kind == a);
   };
   if (pair_is(GeomKind::drawer, GeomKind::cabinet) || pair_is(GeomKind::drawer, GeomKind::ground)) return;
+  if (pair_is(GeomKind::handle, GeomKind::cabinet) || pair_is(GeomKind::handle, GeomKind::ground)) return;
+  if (pair_is(GeomKind::handle, GeomKind::robot) || pair_is(GeomKind::object, GeomKind::robot)) {
+    const int rb = r1 ? i1->body : i2->body;
+    if (rb >= 0 && static_cast<std::size_t>(rb) < hand_link.size() && hand_link[static_cast<std::size_t>(rb)]) return;
+  }
   if (b1 && b2 && dAreConnectedExcluding(b1, b2, dJointTypeContact)) return;  // jointed neighbours, grasps
 
   dContactGeom cg[8];
@@ -423,6 +430,14 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
       m.gripper[k] = static_cast<int>(it - config_.joint_names.begin());
     }
   }
+  // The fingers are not modelled (docs/sim.md "Scene and grasp"): the hand's and the
+  // gripper's collision boxes (the links' equivalent boxes, 5.6 x 7 x 14 cm at the wrist)
+  // are thicker than the fingers that close around the handle bar or the object, and do
+  // not collide with the bar, its posts, the drawer front they stand on, or the object.
+  m.hand_link.assign(robot_.bodies.size(), 0);
+  for (int k = 0; k < 2; ++k)
+    for (std::size_t b = 0; b < robot_.bodies.size() && m.hand_body[k] >= 0; ++b)
+      if (static_cast<int>(b) == m.hand_body[k] || robot_.bodies[b].parent == m.hand_body[k]) m.hand_link[b] = 1;
   m.imu_body = 0;  // no IMU frame: the root link origin
   if (!config_.imu_frame.empty()) {
     const Frame& imu = frame(config_.imu_frame, "IMU");
@@ -827,13 +842,14 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
     dMassSetBoxTotal(&dm, sc.drawer_mass, D + 0.02, W, H);
     dBodySetMass(m.drawer, &dm);
     dBodySetPosition(m.drawer, centre.x(), centre.y(), centre.z());
-    auto drawer_box = [&](double x0, double x1, double y0, double y1, double z0, double z1) {
+    auto drawer_box = [&](double x0, double x1, double y0, double y1, double z0, double z1,
+                          GeomKind kind = GeomKind::drawer) {
       dGeomID g = dCreateBox(m.space, x1 - x0, y1 - y0, z1 - z0);
-      m.add_geom(g, GeomKind::drawer, -1);
+      m.add_geom(g, kind, -1);
       dGeomSetBody(g, m.drawer);
       dGeomSetOffsetWorldPosition(g, 0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.5 * (z0 + z1));
     };
-    drawer_box(d - 0.02, d, yc - W / 2, yc + W / 2, zt - H, zt);                      // front panel
+    drawer_box(d - 0.02, d, yc - W / 2, yc + W / 2, zt - H, zt, GeomKind::handle);    // front panel
     drawer_box(d, d + D, yc - W / 2, yc + W / 2, zt - H, zt - H + wall);              // bottom
     drawer_box(d, d + D, yc - W / 2, yc - W / 2 + wall, zt - H, zt - 0.03);           // right wall
     drawer_box(d, d + D, yc + W / 2 - wall, yc + W / 2, zt - H, zt - 0.03);           // left wall
@@ -841,9 +857,12 @@ Simulation::Simulation(const SimConfig& config) : config_(config), impl_(std::ma
     // handle bar 0.12 m wide on two posts from the front panel (d - 0.02) to the bar
     const double hy = yc + sc.handle_lateral;
     const Eigen::Vector3d handle(d - sc.handle_protrusion, hy, zt - sc.handle_height_below_top);
-    drawer_box(handle.x() - 0.015, handle.x() + 0.015, hy - 0.06, hy + 0.06, handle.z() - 0.0125, handle.z() + 0.0125);
-    drawer_box(handle.x() + 0.015, d - 0.02, hy - 0.06, hy - 0.045, handle.z() - 0.0125, handle.z() + 0.0125);  // posts
-    drawer_box(handle.x() + 0.015, d - 0.02, hy + 0.045, hy + 0.06, handle.z() - 0.0125, handle.z() + 0.0125);
+    drawer_box(handle.x() - 0.015, handle.x() + 0.015, hy - 0.06, hy + 0.06, handle.z() - 0.0125, handle.z() + 0.0125,
+               GeomKind::handle);
+    drawer_box(handle.x() + 0.015, d - 0.02, hy - 0.06, hy - 0.045, handle.z() - 0.0125, handle.z() + 0.0125,
+               GeomKind::handle);  // posts
+    drawer_box(handle.x() + 0.015, d - 0.02, hy + 0.045, hy + 0.06, handle.z() - 0.0125, handle.z() + 0.0125,
+               GeomKind::handle);
     m.handle_in_drawer = handle - centre;
     m.slide = dJointCreateSlider(m.world, nullptr);
     dJointAttach(m.slide, m.drawer, nullptr);
@@ -1049,9 +1068,13 @@ void Simulation::update_grasps() {
       if ((hand - m.scene.handle_position).norm() < config_.grasp_radius) target = m.drawer;
       else if ((hand - m.scene.object_position).norm() < config_.grasp_radius) target = m.object;
       if (target) {
-        m.grasp_joint[k] = dJointCreateFixed(m.world, nullptr);
+        // A ball joint at the grasp frame: the fingers (not modelled) hold the bar or the
+        // object in place, but the hand may turn in them. The controller's hand tasks are
+        // positions only; a fixed joint made every change of hand orientation along the pull
+        // a fight between the stiff arm servos and the drawer's slide (docs/sim.md "Scene and grasp").
+        m.grasp_joint[k] = dJointCreateBall(m.world, nullptr);
         dJointAttach(m.grasp_joint[k], m.bodies[static_cast<std::size_t>(m.owner[static_cast<std::size_t>(m.hand_body[k])])], target);
-        dJointSetFixed(m.grasp_joint[k]);
+        dJointSetBallAnchor(m.grasp_joint[k], hand.x(), hand.y(), hand.z());
       }
     } else if (!closed && m.grasp_joint[k]) {
       dJointDestroy(m.grasp_joint[k]);

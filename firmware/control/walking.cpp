@@ -164,6 +164,18 @@ Eigen::Vector3d odometry_to_plan(const WalkingData& d, const Eigen::Vector3d& p)
   return sw + yaw_rotation(yaw_plan - yaw_odo) * (p - so);
 }
 
+// The hand as measured (the measured arm and chest joints), placed on the commanded base:
+// where the hand is relative to the body the IK commands (plan frame).
+void measured_hand_position(const WalkingModel& m, const WalkingData& d, int side, double out[3]) {
+  const model::Model& r = *m.robot;
+  const int f = m.hand_frame[side], b = r.frame_body[f];
+  const model::Data& md = d.odometry_data;  // FK of the measured joints, base at the origin
+  const Eigen::Vector3d in_base = md.oR[b] * r.frame_translation[f] + md.op[b];
+  const Eigen::Quaterniond base(d.q[6], d.q[3], d.q[4], d.q[5]);  // q: x y z, then qx qy qz qw
+  const Eigen::Vector3d p = Eigen::Vector3d(d.q[0], d.q[1], d.q[2]) + base.normalized() * in_base;
+  for (int i = 0; i < 3; ++i) out[i] = p[i];
+}
+
 void hand_position(const WalkingModel& m, const WalkingData& d, int side, double out[3]) {
   // the IK's forward kinematics of the commanded q (body placements, plan frame)
   const model::Model& r = *m.robot;
@@ -184,7 +196,17 @@ void reach_targets(const WalkingModel& m, WalkingData& d) {
   const double ax = -std::cos(d.goal_yaw), ay = -std::sin(d.goal_yaw);
   const double u = min_jerk(t / t1);
   d.hand_active[L] = c.hands == HandMode::ik;
-  for (int i = 0; i < 3; ++i) d.hand_target[L][i] = d.reach_start_hand[L][i] + u * (d.handle[i] - d.reach_start_hand[L][i]);
+  // Once the gripper closes, the hand is held by the handle: its task is anchored where the
+  // hand is measured to be (not where the odometry put the handle), so that the stiff arm
+  // servos do not push or pull the robot against the drawer by the odometry's error; the
+  // pull moves the anchor along the drawer axis.
+  if (t >= t1 && !d.grasp_anchored) {
+    measured_hand_position(m, d, L, d.grasp_anchor);
+    d.grasp_anchored = true;
+  }
+  for (int i = 0; i < 3; ++i)
+    d.hand_target[L][i] = d.grasp_anchored ? d.grasp_anchor[i]
+                                           : d.reach_start_hand[L][i] + u * (d.handle[i] - d.reach_start_hand[L][i]);
   d.hand_target[L][0] += ax * pull;
   d.hand_target[L][1] += ay * pull;
   d.gripper_target[L] = t >= t1 ? c.gripper_closed : d.gripper_open[L];
@@ -464,6 +486,7 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
       for (int i = 0; i < 3; ++i) d.handle[i] = handle[i], d.object[i] = object[i];
       hand_position(m, d, ik::kLeft, d.reach_start_hand[ik::kLeft]);
       hand_position(m, d, ik::kRight, d.reach_start_hand[ik::kRight]);
+      d.grasp_anchored = false;
     }
   }
   if (d.state == WalkState::reaching) reach_targets(m, d);

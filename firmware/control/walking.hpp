@@ -204,6 +204,8 @@ struct WalkingData {
   double reach_start_hand[2][3] = {};  // [m] hand positions when the reach began
   double handle[3] = {}, object[3] = {};  // [m] targets, odometry frame (at reach start)
   bool hand_active[2] = {false, false};
+  bool grasp_anchored = false;         // the left hand task anchored at the grasp
+  double grasp_anchor[3] = {};         // [m] plan frame: the measured left hand when the gripper closed
   double hand_target[2][3] = {};
   double gripper_target[2] = {0.0, 0.0};
   double gripper_open[2] = {0.0, 0.0};  // [rad] gripper angles at start
