@@ -214,13 +214,22 @@ void reach_targets(const WalkingModel& m, WalkingData& d) {
     hand_position(m, d, R, d.reach_start_hand[R]);  // where the right hand is when its reach begins
     d.hand_active[R] = false;
   } else {
-    const double v = min_jerk((t - t3) / c.reach_time);
+    // Over the drawer front and down to the object: to the via point above the front, then
+    // to the object where the pull put it, each half of reach_time minimum jerk.
+    const double v = (t - t3) / c.reach_time;
     d.hand_active[R] = c.hands == HandMode::ik;
+    double goal[3];
+    for (int i = 0; i < 3; ++i) goal[i] = d.object[i];
+    goal[0] += ax * c.pull_distance;
+    goal[1] += ay * c.pull_distance;
+    // the via point: 5 cm behind the pulled drawer's front, above its top
+    const double back = d.goal_depth - 0.05;
+    d.via[0] = goal[0] + ax * back, d.via[1] = goal[1] + ay * back;
+    d.via[2] = c.drawer_top_height + c.reach_clearance;
     for (int i = 0; i < 3; ++i) {
-      double goal = d.object[i];
-      if (i == 0) goal += ax * c.pull_distance;
-      if (i == 1) goal += ay * c.pull_distance;
-      d.hand_target[R][i] = d.reach_start_hand[R][i] + v * (goal - d.reach_start_hand[R][i]);
+      d.reach_end[i] = goal[i];
+      d.hand_target[R][i] = v < 0.5 ? d.reach_start_hand[R][i] + min_jerk(2.0 * v) * (d.via[i] - d.reach_start_hand[R][i])
+                                    : d.via[i] + min_jerk(2.0 * v - 1.0) * (goal[i] - d.via[i]);
     }
   }
   if (t >= t4) raise(d, WalkEvent::reach_done);
@@ -454,8 +463,25 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
     }
     for (int j = 0; j < nj; ++j) d.upper_last[j] = up.posture[j];
   } else if (d.state == WalkState::returning) {
-    const double u = min_jerk(d.state_tick * kDt / m.config.return_time);
-    for (int j = 0; j < nj; ++j) up.posture[j] = d.return_from[j] + u * (m.half_sitting[7 + j] - d.return_from[j]);
+    // the right hand back out over the drawer front first (its task still on), then the
+    // joint-space return to half-sitting from wherever the IK left the joints
+    const double t = d.state_tick * kDt;
+    const double lift = d.hand_active[ik::kRight] || !d.return_started ? m.config.lift_time : 0.0;
+    double u = 0.0;
+    if (t < lift && m.config.hands == HandMode::ik) {
+      const double w = min_jerk(t / lift);
+      for (int j = 0; j < nj; ++j) up.posture[j] = d.upper_last[j];
+      for (int i = 0; i < 3; ++i) d.hand_target[ik::kRight][i] = d.reach_end[i] + w * (d.via[i] - d.reach_end[i]);
+    } else {
+      if (!d.return_started) {
+        for (int j = 0; j < nj; ++j) d.return_from[j] = d.q[7 + j];
+        d.hand_active[ik::kRight] = false;
+        d.return_started = true;
+        d.return_start_tick = d.state_tick;
+      }
+      u = min_jerk((d.state_tick - d.return_start_tick) * kDt / m.config.return_time);
+      for (int j = 0; j < nj; ++j) up.posture[j] = d.return_from[j] + u * (m.half_sitting[7 + j] - d.return_from[j]);
+    }
     if (u >= 1.0) {
       raise(d, WalkEvent::returned);
       // standing holds upper_last: from now on half-sitting, not the reach's posture
@@ -494,7 +520,8 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
     raise(d, WalkEvent::hold_done);
     if (d.state == WalkState::returning) {
       for (int j = 0; j < nj; ++j) d.return_from[j] = d.q[7 + j];
-      d.hand_active[0] = d.hand_active[1] = false;
+      d.hand_active[ik::kLeft] = false;  // the right hand's task stays on for the lift
+      d.return_started = false;
       for (int side = 0; side < 2; ++side) d.gripper_target[side] = d.gripper_open[side];
     }
   }

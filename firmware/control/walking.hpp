@@ -100,6 +100,8 @@ struct WalkingConfig {
   double object_height = task::kObjectHeight;          // object centre above the ground
   double object_lateral = task::kObjectLateral;
   double pull_distance = task::kDrawerPull;            // how far the left hand pulls the drawer
+  double drawer_top_height = task::kDrawerTopHeight;   // the right hand goes in over the drawer front
+  double reach_clearance = 0.06;                       // [m] above the drawer front's top, on the way in and out
   // Reach schedule after the walk, [s] (docs/control.md "Reach").
   double approach_time = 1.0;      // left hand to the handle
   double grasp_time = 0.4;         // gripper closing
@@ -107,6 +109,7 @@ struct WalkingConfig {
   double reach_time = 1.2;         // right hand to the object
   double hold_time = 1.0;
   double return_time = 2.5;        // back to half-sitting
+  double lift_time = 0.8;          // before it: the right hand back out over the drawer front
   double gripper_closed = -0.3;    // [rad] gripper target when closed (sim grasp below 0)
   HandMode hands = HandMode::ik;
   filter::FilterConfig filter;
@@ -205,6 +208,10 @@ struct WalkingData {
   double handle[3] = {}, object[3] = {};  // [m] targets, odometry frame (at reach start)
   bool hand_active[2] = {false, false};
   bool grasp_anchored = false;         // the left hand task anchored at the grasp
+  double via[3] = {};                  // [m] plan frame: above the drawer front, the right hand's way in and out
+  double reach_end[3] = {};            // [m] plan frame: the right hand's target at the end of the reach
+  bool return_started = false;         // returning: the joint-space return began (after the lift)
+  std::uint32_t return_start_tick = 0; // state tick at which it began
   double grasp_anchor[3] = {};         // [m] plan frame: the measured left hand when the gripper closed
   double hand_target[2][3] = {};
   double gripper_target[2] = {0.0, 0.0};

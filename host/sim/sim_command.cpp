@@ -82,7 +82,7 @@ WALKREACH_COMMAND(sim, "sim",
       w.jump_to_m = o.number("jump-to");
       if (!(w.jump_at_s > w.goal_at_s) || !std::isfinite(w.jump_to_m)) throw UsageError{"--jump-at must be after 0.5 s"};
     }
-    const std::string f = o.get("filter", "full");
+    const std::string f = o.get("filter", "legs");  // docs/control.md "Filter mode of the walk"
     if (f == "full") w.controller.filter.mode = filter::FilterMode::full;
     else if (f == "legs") w.controller.filter.mode = filter::FilterMode::legs;
     else if (f == "off") w.controller.filter.mode = filter::FilterMode::off;

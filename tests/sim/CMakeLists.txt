@@ -23,6 +23,15 @@ if(WALKREACH_HOST_TOOLS)
            ${PROJECT_SOURCE_DIR}/sim/robot/hrp2.urdf ${CMAKE_CURRENT_BINARY_DIR}/walk_cli_test)
   set_tests_properties(walk_cli_test PROPERTIES LABELS sim TIMEOUT 600)
 
+  # the whole task on a set of goals, judged from the simulation (docs/control.md "Goal
+  # sets"). Not in the sanitizer builds: seven 20 s walks there take a quarter of an hour,
+  # and their unoptimized floating point walks a different (chaotic) trajectory.
+  if(NOT WALKREACH_SANITIZE)
+    add_test(NAME walk_goals_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/walk_goals_test.sh $<TARGET_FILE:walkreach>
+             ${PROJECT_SOURCE_DIR}/sim/robot/hrp2.urdf ${CMAKE_CURRENT_BINARY_DIR}/walk_goals_test)
+    set_tests_properties(walk_goals_test PROPERTIES LABELS sim TIMEOUT 900)
+  endif()
+
   if(TARGET wr_host_model)
     walkreach_benchmark(bench_sim SOURCES bench_sim.cpp LIBS wr_sim wr_host_model wr_model)
   endif()
