@@ -77,7 +77,13 @@ check(not stops, "never stopped or faulted (states %s%s)" % (sorted({s["state"] 
 print("tick period: median %(period_median)d us, p99 %(period_p99)d us, p99.9 %(period_p999)d us, max %(period_max).0f us, "
       "over 6 ms %(over_6ms)d of %(ticks)d; late ticks (>1 ms) %(late)d, missed deadlines %(missed)d" % nums)
 strict = os.environ.get("WALKREACH_VCAN_STRICT_TIMING") == "1"
-check(4500 <= nums["period_median"] <= 5500, "median period 5 ms +- 0.5 ms")
+# Under an emulator (the aarch64 build under qemu, inside UML, on a loaded host) the
+# controller's tick itself can take longer than 5 ms: the period is reported, the
+# functional result judged (WALKREACH_VCAN_EMULATED, set by the test script).
+if os.environ.get("WALKREACH_VCAN_EMULATED") == "1":
+    print("emulated controller: median period %d us reported, not judged" % nums["period_median"])
+else:
+    check(4500 <= nums["period_median"] <= 5500, "median period 5 ms +- 0.5 ms")
 if strict:
     check(nums["period_p99"] <= 7000, "p99 period <= 7 ms (strict)")
 lost_tpdo = sim["tpdo_sent"] - nums["tpdo_received"]

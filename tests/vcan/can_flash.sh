@@ -12,6 +12,8 @@ set -u
 ctrl=$1 sim=$2 cli=$3
 shift 3
 emu=("$@")
+# an emulated controller: its timing is reported, not judged (can_check_*.py)
+if [ ${#emu[@]} -gt 0 ]; then export WALKREACH_VCAN_EMULATED=1; fi
 here=$(cd "$(dirname "$0")" && pwd)
 # Work files and the host CLI in the guest's tmpfs: UML's kernel is not preemptive, and
 # every hostfs access (a log line, an exec) holds the one virtual CPU from the RT tasks.

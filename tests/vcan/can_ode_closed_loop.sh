@@ -12,6 +12,8 @@ set -u
 ctrl=$1 sim=$2
 shift 2
 emu=("$@")
+# an emulated controller: its timing is reported, not judged (can_check_*.py)
+if [ ${#emu[@]} -gt 0 ]; then export WALKREACH_VCAN_EMULATED=1; fi
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 shm=/dev/shm; [ -w /dev/shm ] || shm=/tmp
