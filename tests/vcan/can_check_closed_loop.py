@@ -2,6 +2,7 @@
 """Verdict of tests/vcan/can_closed_loop.sh (see there). Prints the measured figures."""
 import json
 import os
+import re
 import struct
 import sys
 
@@ -91,8 +92,25 @@ flood_rejects = [r for r in rejects if goal_flood["first_sequence"] is not None 
                  goal_flood["first_at"] <= r["t"] < random_flood["first_at"]]
 check(len(flood_rejects) > 0, "goal flood rate limited: %d REJECTs with reason 18 echoing goal flood sequences %d..%d "
       "while it ran" % (len(flood_rejects), goal_flood["first_sequence"], goal_flood["last_sequence"]))
-check(max([r["total"] for r in rejects] or [0]) > 20000, "reject_total counts the flood (%d)" %
-      max([r["total"] for r in rejects] or [0]))
+# The REJECT frames' running total is the controller's own count of refused frames, and
+# every node-bus frame the controller received got a verdict. How many flood frames it
+# receives at all depends on how fast it runs: natively (10,000 frames/s against at most
+# 25,600 handled per second) more than 20,000 of the 30,000; an emulated controller sees
+# fewer (the kernel queue drops the rest), so there only the accounting is judged.
+reject_max = max([r["total"] for r in rejects] or [0])
+m = re.search(r"node bus: (\d+) frames received, (\d+) rejected, (\d+) goals accepted", ctrl)
+if m:
+    received, rejected, accepted = (int(g) for g in m.groups())
+    check(reject_max == rejected, "the REJECT total on the bus (%d) is the controller's count of refused frames (%d)" %
+          (reject_max, rejected))
+    check(received - rejected - accepted <= 8, "every received node-bus frame got a verdict: %d received, %d rejected, "
+          "%d goals accepted (the rest: accepted commands)" % (received, rejected, accepted))
+else:
+    check(False, "the controller's node-bus summary line")
+if os.environ.get("WALKREACH_VCAN_EMULATED") == "1":
+    print("emulated controller: reject_total %d reported (the flood sent 30,000 goal frames)" % reject_max)
+else:
+    check(reject_max > 20000, "reject_total counts the flood (%d)" % reject_max)
 # At most one REJECT frame per tick: the flood does not turn into a reply flood.
 if len(rejects) > 1:
     span = rejects[-1]["t"] - rejects[0]["t"]
