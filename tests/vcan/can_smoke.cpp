@@ -46,9 +46,11 @@ int main(int argc, char** argv) {
   std::printf("sent 321#0102030405060708 on %s\n", ifname);
   std::fflush(stdout);
 
+  // The reply is sent when candump has seen 0x321 (smoke.sh): 10 s covers a loaded host
+  // under UML and qemu.
   pollfd p{s, POLLIN, 0};
-  if (poll(&p, 1, 3000) != 1) {
-    std::fprintf(stderr, "no frame 0x322 within 3 s\n");
+  if (poll(&p, 1, 10000) != 1) {
+    std::fprintf(stderr, "no frame 0x322 within 10 s\n");
     return 1;
   }
   can_frame rx{};

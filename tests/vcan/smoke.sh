@@ -10,7 +10,9 @@ dump=$(mktemp)
 candump -n 1 -L vcan0,321:7FF > "$dump" &
 dump_pid=$!
 sleep 0.2
-( sleep 1.0; cansend vcan0 322#CAFEF00D ) &
+# The reply goes out once candump has seen 0x321, i.e. once the binary's socket is bound and
+# it is waiting: a fixed delay raced a binary that qemu on a loaded host had not started yet.
+( for _ in $(seq 1 300); do grep -q '321#' "$dump" && break; sleep 0.05; done; cansend vcan0 322#CAFEF00D ) &
 "${emulator[@]}" "$binary" vcan0
 binary_status=$?
 wait
