@@ -119,11 +119,8 @@ void update_odometry(const WalkingModel& m, WalkingData& d, const hal::SensorFra
     // tilt: the rotation vector of the base orientation with its yaw taken out, world axes
     const Eigen::AngleAxisd tilt(r_world_base * yaw_rotation(imu_yaw).transpose());
     const Eigen::Vector3d tv = tilt.angle() * tilt.axis();
-    const Eigen::Vector3d w = r_world_imu * Eigen::Vector3d(s.imu.angular_velocity[0], s.imu.angular_velocity[1],
-                                                            s.imu.angular_velocity[2]);
-    const bool finite = std::isfinite(tv.x()) && std::isfinite(tv.y()) && std::isfinite(w.x()) && std::isfinite(w.y());
+    const bool finite = std::isfinite(tv.x()) && std::isfinite(tv.y());
     o.base_tilt[0] = finite ? tv.x() : 0.0, o.base_tilt[1] = finite ? tv.y() : 0.0;
-    o.base_tilt_rate[0] = finite ? w.x() : 0.0, o.base_tilt_rate[1] = finite ? w.y() : 0.0;
   }
   if (reset) o.imu_yaw_offset = imu_yaw;
   o.base_yaw = imu_yaw - o.imu_yaw_offset;
@@ -167,10 +164,8 @@ Eigen::Vector3d odometry_to_plan(const WalkingData& d, const Eigen::Vector3d& p)
 // The hand as measured (the measured arm and chest joints), placed on the commanded base:
 // where the hand is relative to the body the IK commands (plan frame).
 void measured_hand_position(const WalkingModel& m, const WalkingData& d, int side, double out[3]) {
-  const model::Model& r = *m.robot;
-  const int f = m.hand_frame[side], b = r.frame_body[f];
-  const model::Data& md = d.odometry_data;  // FK of the measured joints, base at the origin
-  const Eigen::Vector3d in_base = md.oR[b] * r.frame_translation[f] + md.op[b];
+  // the odometry's frame placements: FK of the measured joints, base at the origin
+  const Eigen::Vector3d& in_base = d.odometry_data.opf[m.hand_frame[side]];
   const Eigen::Quaterniond base(d.q[6], d.q[3], d.q[4], d.q[5]);  // q: x y z, then qx qy qz qw
   const Eigen::Vector3d p = Eigen::Vector3d(d.q[0], d.q[1], d.q[2]) + base.normalized() * in_base;
   for (int i = 0; i < 3; ++i) out[i] = p[i];

@@ -166,7 +166,6 @@ struct Odometry {
   int stance = 1;                 // ik::kRight / ik::kLeft
   double imu_yaw_offset = 0.0;    // [rad] IMU yaw at start
   double base_tilt[2] = {};       // [rad] measured BODY tilt about world x, y (rotation vector, yaw removed)
-  double base_tilt_rate[2] = {};  // [rad/s] measured BODY angular velocity about world x, y
 };
 
 struct WalkingData {
