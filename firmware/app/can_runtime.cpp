@@ -301,7 +301,10 @@ int run_can(const CanRuntimeOptions& options) {
               "queue (flood)\n",
               node.frames_received(), node.rejects(), node.goals_accepted(),
               static_cast<unsigned long long>(node_tx_dropped + node_bus.tx_dropped()), node_bus.rx_overflow());
-  backend.shutdown();
+  const hal::ShutdownDrain drained = backend.shutdown();
+  std::printf("shutdown: %s after %.0f ms of draining\n",
+              drained.drives_stopped ? "every drive heard reported NMT stopped" : "not every drive reported stopped",
+              static_cast<double>(drained.waited_us) * 1e-3);
   for (int b = 0; b < g_config.bus_count; ++b) {
     const hal::BusCounters c = backend.bus_counters(b);
     int drives = 0;
@@ -315,8 +318,10 @@ int run_can(const CanRuntimeOptions& options) {
                 c.rx_overflow, 100.0 * static_cast<double>(c.tx_bits + c.rx_bits) / (elapsed_s * 1e6),
                 100.0 * canopen::worst_case_load(traffic));
   }
-  std::printf("sync %llu, rpdo sent %llu, tpdo received %llu\n", static_cast<unsigned long long>(backend.sync_count()),
+  std::printf("sync %llu, rpdo sent %llu (send dropped %llu), tpdo received %llu\n",
+              static_cast<unsigned long long>(backend.sync_count()),
               static_cast<unsigned long long>(backend.rpdo_sent_total()),
+              static_cast<unsigned long long>(backend.rpdo_send_dropped_total()),
               static_cast<unsigned long long>(backend.tpdo_received_total()));
   std::fflush(stdout);
   return hal_errors == 0 ? 0 : 1;

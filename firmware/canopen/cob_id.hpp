@@ -22,6 +22,11 @@ inline constexpr std::uint32_t kHeartbeatBase = 0x700;
 
 inline constexpr std::uint8_t kMaxNodeId = 127;
 
+// The function code of a standard COB-ID: a PDO of a drive node 1..127.
+inline constexpr bool is_function(std::uint32_t cob_id, std::uint32_t base) {
+  return cob_id > base && cob_id <= base + kMaxNodeId;
+}
+
 // ---- the controller node, on the node bus ----------------------------------------------
 inline constexpr std::uint8_t kControllerNodeId = 0x10;
 inline constexpr std::uint32_t kGoalId = kRpdo1Base + kControllerNodeId;       // 0x210 host -> controller

@@ -193,6 +193,12 @@ bool HeartbeatConsumer::all_in(NmtState state) const {
   return true;
 }
 
+bool HeartbeatConsumer::all_alive_in(NmtState state) const {
+  for (int i = 0; i < count_; ++i)
+    if (nodes_[i].heard && !nodes_[i].lost && nodes_[i].state != state) return false;
+  return true;
+}
+
 NmtState HeartbeatConsumer::state_of(std::uint8_t node_id) const {
   const int i = index_of(node_id);
   return i < 0 ? NmtState::boot_up : nodes_[i].state;

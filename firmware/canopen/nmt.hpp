@@ -70,6 +70,7 @@ class HeartbeatConsumer {
 
   bool all_heard() const;                  // every node sent at least one heartbeat
   bool all_in(NmtState state) const;
+  bool all_alive_in(NmtState state) const;  // every node heard and not lost is in `state`
   NmtState state_of(std::uint8_t node_id) const;
   bool heard(std::uint8_t node_id) const;
 

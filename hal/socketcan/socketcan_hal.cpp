@@ -83,7 +83,18 @@ void SocketCanHal::flush() {
   for (int b = 0; b < config_.bus_count; ++b) {
     if (tx_count_[b] == 0) continue;
     const int sent = sockets_[b].send_batch(tx_queue_[b], tx_count_[b]);
-    for (int i = 0; i < sent; ++i) bits_[b].tx_bits += canopen::exact_frame_bits(tx_queue_[b][i]);
+    // RPDOs are counted when the kernel took them, and apart when it had no room, so that a
+    // frame lost between the two ends can be told from one never sent (docs/can.md).
+    for (int i = 0; i < tx_count_[b]; ++i) {
+      const CanFrame& f = tx_queue_[b][i];
+      const bool rpdo = !f.extended && canopen::is_function(f.id, canopen::kRpdo1Base);
+      if (i < sent) {
+        bits_[b].tx_bits += canopen::exact_frame_bits(f);
+        rpdo_sent_ += rpdo ? 1 : 0;
+      } else {
+        rpdo_send_dropped_ += rpdo ? 1 : 0;
+      }
+    }
     tx_count_[b] = 0;
   }
 }
@@ -268,7 +279,6 @@ void SocketCanHal::send_rpdos(Cia402Goal goal) {
     c.x6040_controlword = step.controlword;
     c.x607a_target_position = d.target;
     send(d.bus, canopen::encode_rpdo1(d.node, c));
-    ++rpdo_sent_;
   }
 }
 
@@ -338,21 +348,27 @@ HalStatus SocketCanHal::clear_fault() {
   return HalStatus::ok;
 }
 
-void SocketCanHal::shutdown(std::uint32_t drain_us) {
+ShutdownDrain SocketCanHal::shutdown(std::uint32_t limit_us) {
   for (int b = 0; b < config_.bus_count; ++b)
     if (sockets_[b].is_open()) send(b, canopen::encode_nmt(canopen::NmtCommand::stop, 0));
   flush();
-  // Drain until the buses have been quiet for drain_us (frames still in flight from a
-  // drive that was descheduled are counted, not lost), at most 2 s.
-  const std::uint64_t hard_stop = now_monotonic_us() + 2000000;
-  std::uint64_t quiet_since = now_monotonic_us();
-  std::uint64_t seen = tpdo_received_total();
-  while (now_monotonic_us() < hard_stop && now_monotonic_us() - quiet_since < drain_us) {
+  // A drive handles its bus's frames in order: it answers every SYNC sent before the NMT
+  // stop, then reports "stopped" in its next heartbeat, sent on the same bus after those
+  // TPDOs. Draining until every drive still heard reports stopped therefore counts every
+  // TPDO of a drive that is behind (descheduled under load), instead of calling it lost
+  // (docs/can.md "Frame accounting"). A drive that is lost is not waited for.
+  ShutdownDrain result;
+  const std::uint64_t start = now_monotonic_us();
+  while (now_monotonic_us() - start < limit_us) {
     sleep_until_us(now_monotonic_us() + 5000);
     drain(now_monotonic_us());
-    const std::uint64_t n = tpdo_received_total();
-    if (n != seen) seen = n, quiet_since = now_monotonic_us();
+    if (heartbeat_.all_alive_in(canopen::NmtState::stopped)) {
+      result.drives_stopped = true;
+      break;
+    }
   }
+  result.waited_us = now_monotonic_us() - start;
+  return result;
 }
 
 HalStatus SocketCanHal::wait_next_tick(std::uint64_t& now_us) {

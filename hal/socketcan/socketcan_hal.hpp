@@ -58,6 +58,12 @@ struct DriveDiagnostics {
   std::uint32_t tpdo_missing_ticks = 0;  // reads with no fresh TPDO from this drive
 };
 
+// How shutdown() ended: every drive still heard reported stopped, after waited_us.
+struct ShutdownDrain {
+  bool drives_stopped = false;
+  std::uint64_t waited_us = 0;
+};
+
 struct BusCounters {
   std::uint64_t tx_frames = 0;
   std::uint64_t tx_dropped = 0;
@@ -88,8 +94,9 @@ class SocketCanHal final : public HardwareInterface {
   // Resume after a stop: fault reset (15) on faulted drives, targets re-seeded from the
   // actual positions. Only while active, and refused (device_fault) while a drive is silent.
   HalStatus clear_fault();
-  // NMT stop to every drive, then drains the buses until they were quiet for `drain_us`.
-  void shutdown(std::uint32_t drain_us = 300000);
+  // NMT stop to every drive, then drains the buses until every drive still heard has
+  // reported NMT stopped (all its TPDOs are in), at most `limit_us`.
+  ShutdownDrain shutdown(std::uint32_t limit_us = 10000000);
 
   std::uint32_t late_ticks() const { return late_ticks_; }
   std::uint32_t missed_deadlines() const { return missed_deadlines_; }
@@ -97,7 +104,8 @@ class SocketCanHal final : public HardwareInterface {
   const DriveDiagnostics& drive(int joint) const { return drives_[joint].diag; }
   BusCounters bus_counters(int bus) const;
   std::uint64_t tpdo_received_total() const;
-  std::uint64_t rpdo_sent_total() const { return rpdo_sent_; }
+  std::uint64_t rpdo_sent_total() const { return rpdo_sent_; }            // taken by the kernel
+  std::uint64_t rpdo_send_dropped_total() const { return rpdo_send_dropped_; }  // kernel queue full
   const char* last_error() const { return last_error_; }
 
  private:
@@ -148,6 +156,7 @@ class SocketCanHal final : public HardwareInterface {
   std::uint32_t missed_deadlines_ = 0;
   std::uint64_t sync_count_ = 0;
   std::uint64_t rpdo_sent_ = 0;
+  std::uint64_t rpdo_send_dropped_ = 0;
   std::uint32_t sdo_pending_ = 0;  // bitmask of joints awaiting an SDO response
   bool sdo_failed_ = false;
   const char* last_error_ = "";

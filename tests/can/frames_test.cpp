@@ -96,6 +96,32 @@ TEST(HeartbeatConsumer, silent_node_is_lost_once_after_the_consumer_time) {
   EXPECT_EQ(c.on_heartbeat(1, NmtState::pre_operational, 400000).kind, HeartbeatEventKind::left_operational);
 }
 
+TEST(HeartbeatConsumer, shutdown_waits_for_every_node_still_heard_and_skips_lost_ones) {
+  HeartbeatConsumer c;
+  const std::uint8_t nodes[] = {1, 2, 3};
+  ASSERT_TRUE(c.configure(nodes, 3, 300000));
+  EXPECT_TRUE(c.all_alive_in(NmtState::stopped));  // nobody heard yet: nothing to wait for
+  for (std::uint8_t n : nodes) c.on_heartbeat(n, NmtState::operational, 0);
+  c.on_heartbeat(1, NmtState::stopped, 200000);
+  c.on_heartbeat(2, NmtState::stopped, 200000);
+  EXPECT_FALSE(c.all_alive_in(NmtState::stopped));  // node 3 still operational
+  EXPECT_FALSE(c.all_in(NmtState::stopped));
+  EXPECT_EQ(c.process(300001).node_id, 3);           // node 3 goes silent: lost
+  EXPECT_TRUE(c.all_alive_in(NmtState::stopped));   // a lost node is not waited for
+  EXPECT_FALSE(c.all_in(NmtState::stopped));
+  c.on_heartbeat(3, NmtState::pre_operational, 400000);  // heard again, not stopped
+  EXPECT_FALSE(c.all_alive_in(NmtState::stopped));
+}
+
+TEST(CobId, is_function_takes_node_ids_1_to_127_of_its_base_only) {
+  EXPECT_TRUE(is_function(0x181, kTpdo1Base));
+  EXPECT_TRUE(is_function(0x1FF, kTpdo1Base));
+  EXPECT_FALSE(is_function(0x180, kTpdo1Base));  // node 0 is not a node
+  EXPECT_FALSE(is_function(0x200, kTpdo1Base));
+  EXPECT_TRUE(is_function(0x201, kRpdo1Base));
+  EXPECT_FALSE(is_function(0x181, kRpdo1Base));
+}
+
 TEST(Emcy, decodes_code_register_and_manufacturer_bytes) {
   Emergency e;
   ASSERT_EQ(decode_emcy(frame(0x083, {0x11, 0x86, 0x80, 1, 2, 3, 4, 5}), e), FrameStatus::ok);

@@ -61,12 +61,42 @@ def controller_numbers(text):
     m = re.search(r"late ticks \(>1 ms\) (\d+), missed deadlines (\d+)", text)
     if m:
         nums.update(late=int(m.group(1)), missed=int(m.group(2)))
-    m = re.search(r"sync (\d+), rpdo sent (\d+), tpdo received (\d+)", text)
+    m = re.search(r"sync (\d+), rpdo sent (\d+) \(send dropped (\d+)\), tpdo received (\d+)", text)
     if m:
-        nums.update(sync=int(m.group(1)), rpdo_sent=int(m.group(2)), tpdo_received=int(m.group(3)))
+        nums.update(sync=int(m.group(1)), rpdo_sent=int(m.group(2)), rpdo_send_dropped=int(m.group(3)),
+                    tpdo_received=int(m.group(4)))
+    nums["drained"] = re.search(r"shutdown: every drive heard reported NMT stopped", text) is not None
     nums["loads"] = [(b, float(meas), float(comp)) for b, meas, comp in
                      re.findall(r"bus (\S+): .*measured load ([\d.]+) %, worst-case computed ([\d.]+) %", text)]
     return nums
+
+
+def judge_frames(sim, runs, check, emulated):
+    """Frame accounting between walkreach-sim (sim.json) and one or more controller runs
+    (controller_numbers of each), docs/can.md "Frame accounting". Both ends count a PDO
+    when the kernel took it and apart when its queue was full. A frame lost between the
+    two ends is a failure always. A frame the sender's kernel had no room for is judged
+    only natively: under an emulator on a loaded host the kernel's soft interrupts run
+    late and the send queues fill; those drops are printed."""
+    tpdo_received = sum(r["tpdo_received"] for r in runs)
+    rpdo_sent = sum(r["rpdo_sent"] for r in runs)
+    rpdo_dropped = sum(r["rpdo_send_dropped"] for r in runs)
+    print("frames: TPDO sent %d (send dropped %d) received %d; RPDO sent %d (send dropped %d) received %d" %
+          (sim["tpdo_sent"], sim["tpdo_send_dropped"], tpdo_received, rpdo_sent, rpdo_dropped, sim["rpdo_received"]))
+    for b in sim["buses"]:
+        print("drives bus %(name)s: rx %(rx_frames)d tx %(tx_frames)d frames, tx dropped %(tx_dropped)d, "
+              "rx overflow %(rx_overflow)d" % b)
+    check(all(r["drained"] for r in runs), "every controller run drained until each drive reported NMT stopped")
+    check(sim["tpdo_sent"] == tpdo_received and rpdo_sent == sim["rpdo_received"],
+          "frames lost between sender and receiver: TPDO %d, RPDO %d" %
+          (sim["tpdo_sent"] - tpdo_received, rpdo_sent - sim["rpdo_received"]))
+    if emulated:
+        print("emulated controller: send drops reported, not judged (TPDO %d, RPDO %d)" %
+              (sim["tpdo_send_dropped"], rpdo_dropped))
+    else:
+        check(sim["tpdo_send_dropped"] == 0 and rpdo_dropped == 0,
+              "no frame refused by a full send queue: TPDO %d, RPDO %d" % (sim["tpdo_send_dropped"], rpdo_dropped))
+    check(all(b["rx_overflow"] == 0 for b in sim["buses"]), "no kernel receive overflow in the virtual drives")
 
 
 if __name__ == "__main__":

@@ -143,12 +143,7 @@ try:
 except OSError:
     load = "?"
 print("guest load average %s (the host's load is not visible from inside UML)" % load)
-lost_tpdo = sim["tpdo_sent"] - nums["tpdo_received"]
-lost_rpdo = nums["rpdo_sent"] - sim["rpdo_received"]
-print("frames: TPDO sent %d received %d; RPDO sent %d received %d" %
-      (sim["tpdo_sent"], nums["tpdo_received"], nums["rpdo_sent"], sim["rpdo_received"]))
-check(lost_tpdo == 0 and lost_rpdo == 0, "frames lost: TPDO %d, RPDO %d" % (lost_tpdo, lost_rpdo))
-check(all(b["rx_overflow"] == 0 for b in sim["buses"]), "no kernel receive overflow in the virtual drives")
+can_check.judge_frames(sim, [nums], check, os.environ.get("WALKREACH_VCAN_EMULATED") == "1")
 for (name, measured, computed), b in zip(nums["loads"], sim["buses"]):
     print("bus %s: %d drives, load measured %.1f %% (controller) / %.1f %% (drives), computed worst case %.1f %%" %
           (name, b["drives"], measured, 100 * b["measured_load"], computed))

@@ -51,15 +51,8 @@ for line in run1.splitlines():
         print("measured: " + line)
 sim = json.load(open(os.path.join(work, "sim.json")))
 nums2 = can_check.controller_numbers(run2)
-lost_tpdo = sim["tpdo_sent"] - nums["tpdo_received"] - nums2["tpdo_received"]
-lost_rpdo = nums["rpdo_sent"] + nums2["rpdo_sent"] - sim["rpdo_received"]
-for b in sim["buses"]:
-    print("sim bus %(name)s: rx %(rx_frames)d tx %(tx_frames)d frames, syncs %(syncs)d, rx overflow %(rx_overflow)d" % b)
-print("sim: rpdo received %d, tpdo sent %d; controller runs: rpdo sent %d + %d, tpdo received %d + %d, sync %d + %d" % (
-    sim["rpdo_received"], sim["tpdo_sent"], nums["rpdo_sent"], nums2["rpdo_sent"], nums["tpdo_received"],
-    nums2["tpdo_received"], nums["sync"], nums2["sync"]))
 for line in (run1 + run2).splitlines():
     if line.startswith("bus "):
         print("controller " + line)
-check(lost_tpdo == 0 and lost_rpdo == 0, "frames lost over both runs: TPDO %d, RPDO %d" % (lost_tpdo, lost_rpdo))
+can_check.judge_frames(sim, [nums, nums2], check, os.environ.get("WALKREACH_VCAN_EMULATED") == "1")
 sys.exit(1 if errors else 0)

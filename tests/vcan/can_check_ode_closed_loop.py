@@ -86,10 +86,5 @@ else:
     check(4500 <= nums["period_median"] <= 5500, "median period 5 ms +- 0.5 ms")
 if strict:
     check(nums["period_p99"] <= 7000, "p99 period <= 7 ms (strict)")
-lost_tpdo = sim["tpdo_sent"] - nums["tpdo_received"]
-lost_rpdo = nums["rpdo_sent"] - sim["rpdo_received"]
-print("frames: TPDO sent %d received %d; RPDO sent %d received %d" %
-      (sim["tpdo_sent"], nums["tpdo_received"], nums["rpdo_sent"], sim["rpdo_received"]))
-check(lost_tpdo == 0 and lost_rpdo == 0, "frames lost: TPDO %d, RPDO %d" % (lost_tpdo, lost_rpdo))
-check(all(b["rx_overflow"] == 0 for b in sim["buses"]), "no kernel receive overflow in the virtual drives")
+can_check.judge_frames(sim, [nums], check, os.environ.get("WALKREACH_VCAN_EMULATED") == "1")
 sys.exit(1 if errors else 0)

@@ -88,13 +88,13 @@ struct VirtualDrive {
   std::uint64_t last_sync_us = 0;
   bool silent = false;
   bool fault_pending = false;
-  std::uint64_t rpdo_received = 0, tpdo_sent = 0, syncs_without_rpdo = 0;
+  std::uint64_t rpdo_received = 0, syncs_without_rpdo = 0;
   std::uint32_t transitions = 0;  // bit n: transition n taken at least once
 };
 
 struct Bus {
   hal::CanSocket socket;
-  std::uint64_t rx_frames = 0, tx_frames = 0, bits = 0, syncs = 0;
+  std::uint64_t rx_frames = 0, tx_frames = 0, tx_dropped = 0, bits = 0, syncs = 0;
   std::uint64_t first_sync_us = 0, last_sync_us = 0, bits_at_first_sync = 0;
   std::uint64_t worst_bits = 0;
 };
@@ -113,6 +113,7 @@ std::uint64_t g_max_loop_gap_us = 0;
 std::uint64_t g_started_us = 0;  // first NMT start: fault injection times count from here
 Bus g_buses[4];
 int g_bus_count = 4;
+std::uint64_t g_tpdo_sent = 0, g_tpdo_send_dropped = 0;  // TPDO1 taken by the kernel / refused (queue full)
 
 #ifdef WALKREACH_SIM_ODE
 // The ODE robot: one simulation for all 30 drives. Buffers are sized at start: nothing is
@@ -172,10 +173,20 @@ void flush_all() {
   for (int b = 0; b < g_bus_count; ++b) {
     if (g_queued[b] == 0) continue;
     const int sent = g_buses[b].socket.send_batch(g_queue[b], g_queued[b]);
-    for (int i = 0; i < sent; ++i) {
+    // TPDOs are counted when the kernel took them, and apart when it had no room: a frame
+    // lost between the two ends is then told from one never sent (docs/can.md).
+    for (int i = 0; i < g_queued[b]; ++i) {
+      const CanFrame& f = g_queue[b][i];
+      const bool tpdo = !f.extended && canopen::is_function(f.id, canopen::kTpdo1Base);
+      if (i >= sent) {
+        ++g_buses[b].tx_dropped;
+        g_tpdo_send_dropped += tpdo ? 1 : 0;
+        continue;
+      }
       ++g_buses[b].tx_frames;
-      g_buses[b].bits += canopen::exact_frame_bits(g_queue[b][i]);
-      g_buses[b].worst_bits += canopen::worst_case_frame_bits(g_queue[b][i].dlc);
+      g_buses[b].bits += canopen::exact_frame_bits(f);
+      g_buses[b].worst_bits += canopen::worst_case_frame_bits(f.dlc);
+      g_tpdo_sent += tpdo ? 1 : 0;
     }
     g_queued[b] = 0;
   }
@@ -231,7 +242,6 @@ void send_tpdo1(VirtualDrive& d) {
   const double permille = std::clamp(std::round(d.tau / kRatedTorque * 1000.0), -32767.0, 32767.0);
   fb.x6077_torque_actual = static_cast<std::int16_t>(permille);
   send(d.bus, canopen::encode_tpdo1(d.node, fb));
-  ++d.tpdo_sent;
 }
 
 void on_sync(int b, std::uint64_t t) {
@@ -385,17 +395,19 @@ void write_report(const char* path, std::uint64_t started_us) {
     for (const VirtualDrive& d : g_drives) drives += d.bus == b;
     std::fprintf(out,
                  "    {\"name\": \"%s\", \"drives\": %d, \"rx_frames\": %llu, \"tx_frames\": %llu, \"syncs\": %llu, "
-                 "\"sync_rate_hz\": %.2f, \"measured_load\": %.4f, \"rx_overflow\": %u}%s\n",
+                 "\"sync_rate_hz\": %.2f, \"measured_load\": %.4f, \"rx_overflow\": %u, \"tx_dropped\": %llu}%s\n",
                  bus.socket.name(), drives, static_cast<unsigned long long>(bus.rx_frames),
                  static_cast<unsigned long long>(bus.tx_frames), static_cast<unsigned long long>(bus.syncs),
                  window > 0 ? static_cast<double>(bus.syncs - 1) / window : 0.0, load, bus.socket.rx_overflow(),
-                 b + 1 < g_bus_count ? "," : "");
+                 static_cast<unsigned long long>(bus.tx_dropped), b + 1 < g_bus_count ? "," : "");
   }
-  std::uint64_t rpdo = 0, tpdo = 0, missing = 0;
-  for (const VirtualDrive& d : g_drives) rpdo += d.rpdo_received, tpdo += d.tpdo_sent, missing += d.syncs_without_rpdo;
-  std::fprintf(out, "  ],\n  \"rpdo_received\": %llu,\n  \"tpdo_sent\": %llu,\n  \"syncs_without_rpdo\": %llu,\n",
-               static_cast<unsigned long long>(rpdo), static_cast<unsigned long long>(tpdo),
-               static_cast<unsigned long long>(missing));
+  std::uint64_t rpdo = 0, missing = 0;
+  for (const VirtualDrive& d : g_drives) rpdo += d.rpdo_received, missing += d.syncs_without_rpdo;
+  std::fprintf(out,
+               "  ],\n  \"rpdo_received\": %llu,\n  \"tpdo_sent\": %llu,\n  \"tpdo_send_dropped\": %llu,\n"
+               "  \"syncs_without_rpdo\": %llu,\n",
+               static_cast<unsigned long long>(rpdo), static_cast<unsigned long long>(g_tpdo_sent),
+               static_cast<unsigned long long>(g_tpdo_send_dropped), static_cast<unsigned long long>(missing));
   // Producer side of the heartbeat: the longest interval between two heartbeats a drive
   // sent (before it was silenced) and the longest gap of the drives' loop.
   std::uint64_t hb_gap = 0;
