@@ -1,7 +1,9 @@
 # Host tools: one CLI, `walkreach`. Each host folder adds its sources (and commands) to
 # the walkreach executable or builds a library the CLI links.
-add_library(wr_host_common STATIC common/table_file.cpp)
-target_link_libraries(wr_host_common PUBLIC wr_tables walkreach_host_flags)
+# JSON the tools write and read: nlohmann/json (docs/host.md "Files the tools write").
+find_package(nlohmann_json 3.11 REQUIRED)
+add_library(wr_host_common STATIC common/table_file.cpp common/json_file.cpp common/csv_writer.cpp)
+target_link_libraries(wr_host_common PUBLIC wr_tables walkreach_host_flags nlohmann_json::nlohmann_json)
 
 add_executable(walkreach cli/main.cpp cli/table_check.cpp)
 target_link_libraries(walkreach PRIVATE wr_host_common walkreach_host_flags)

@@ -14,6 +14,8 @@ packages=(
   libsvm-dev
   # reference dynamics for tests
   liborocos-kdl-dev libkdl-parser-dev
+  # host tools: JSON files
+  nlohmann-json3-dev
   # table signatures (Ed25519)
   libsodium-dev
   # tests and benchmarks

@@ -139,7 +139,7 @@ int run_can(const CanRuntimeOptions& options) {
                   slots.active_generation(), slots.active_crc(), slots.active_table()->header().total_size);
     else
       std::printf("active table: none\n");
-    sdo.init(canopen::kControllerNodeId, &slots);
+    sdo.init(canopen::kControllerNodeId, &slots, options.sdo_timeout_ms * 1000u);
   }
   std::uint32_t flash_events = slots.events();
   double flash_started = 0.0;

@@ -13,8 +13,9 @@ struct CanRuntimeOptions {
   const char* public_key = nullptr;               // hex Ed25519 public key or a file holding it
   std::uint64_t model_hash = 0;                   // tables must be made for this model
   double seconds = 0.0;                           // 0: until SIGINT/SIGTERM
-  int rt_priority = 0;
-  std::uint32_t heartbeat_timeout_ms = 400;       // drive heartbeat consumer time (4 producer periods)                            // SCHED_FIFO priority of the tick loop; 0: normal
+  int rt_priority = 0;                            // SCHED_FIFO priority of the tick loop; 0: normal
+  std::uint32_t heartbeat_timeout_ms = 400;       // drive heartbeat consumer time (4 producer periods)
+  std::uint32_t sdo_timeout_ms = 1000;            // SDO server: a transfer idle this long is aborted
 };
 
 int run_can(const CanRuntimeOptions& options);

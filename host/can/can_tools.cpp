@@ -51,6 +51,11 @@ bool HostBus::receive(canopen::CanFrame& frame, double timeout_s) {
   }
 }
 
+bool HostBus::receive_until(canopen::CanFrame& frame, double deadline) {
+  const double left = deadline - now_s();
+  return receive(frame, left > 0.0 ? left : 0.0);
+}
+
 std::vector<std::uint8_t> read_hex_file(const std::string& path, std::size_t bytes) {
   std::ifstream in(path);
   if (!in) throw CanToolError("cannot read key file '" + path + "'");

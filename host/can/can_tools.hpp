@@ -23,6 +23,10 @@ class HostBus {
   int send_many(const canopen::CanFrame* frames, int count);
   // Next frame within timeout_s; false on timeout.
   bool receive(canopen::CanFrame& frame, double timeout_s);
+  // A frame already queued, or one arriving before `deadline` (now_s() clock). Queued frames
+  // are read even after the deadline: a tool descheduled past its deadline (a loaded host,
+  // UML's one CPU shared with real-time processes) still sees the answers that came in time.
+  bool receive_until(canopen::CanFrame& frame, double deadline);
   int fd() const { return socket_.fd(); }
 
  private:

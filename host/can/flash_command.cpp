@@ -87,7 +87,7 @@ WALKREACH_COMMAND(can_flash, "flash",
     canopen::CanFrame r;
     bool answered = false;
     const double until = host::now_s() + timeout;
-    while (!answered && host::now_s() < until && bus.receive(r, until - host::now_s())) {
+    while (!answered && bus.receive_until(r, until)) {
       if (r.id != canopen::kControllerSdoTx) continue;
       answered = true;
       canopen::CanFrame out[128];
@@ -114,7 +114,7 @@ WALKREACH_COMMAND(can_flash, "flash",
   const double verdict_timeout = o.number("verdict-timeout", 30.0);
   const double until = host::now_s() + verdict_timeout;
   bool confirmed = false;
-  while (host::now_s() < until && bus.receive(r, until - host::now_s())) {
+  while (bus.receive_until(r, until)) {
     if (r.id == canopen::kControllerSdoTx && !confirmed) {
       std::uint32_t v;
       canopen::SdoAbort abort;

@@ -33,7 +33,7 @@ WALKREACH_COMMAND(can_goal, "goal",
     canopen::NodeStatus st;
     const double until = host::now_s() + 0.5;
     goal.sequence = 1;
-    while (host::now_s() < until && bus.receive(f, until - host::now_s()))
+    while (bus.receive_until(f, until))
       if (canopen::decode_status(f, st) == canopen::FrameStatus::ok) {
         goal.sequence = static_cast<std::uint16_t>(st.goal_sequence + 1);
         break;
@@ -43,7 +43,7 @@ WALKREACH_COMMAND(can_goal, "goal",
   bus.send(frame);
   const double until = host::now_s() + timeout;
   canopen::CanFrame f;
-  while (host::now_s() < until && bus.receive(f, until - host::now_s())) {
+  while (bus.receive_until(f, until)) {
     canopen::NodeStatus st;
     canopen::RejectReport rej;
     if (canopen::decode_status(f, st) == canopen::FrameStatus::ok && (st.flags & canopen::kFlagHasGoal) &&

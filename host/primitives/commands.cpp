@@ -13,6 +13,8 @@
 #include "firmware/planner/planner.hpp"
 #include "firmware/primitives/synthesis.hpp"
 #include "host/cli/command.hpp"
+#include "host/common/csv_writer.hpp"
+#include "host/common/json_file.hpp"
 #include "host/common/table_file.hpp"
 #include "host/primitives/model_check.hpp"
 #include "host/primitives/training.hpp"
@@ -98,10 +100,7 @@ WALKREACH_COMMAND(train, "train",
                opt.k2, opt.full_body ? ", full body" : "");
   const auto res = primitives::train(trials, limits, hash, opt);
   host::write_file_atomic(o.get("out"), res.table);
-  if (o.has("summary")) {
-    std::ofstream js(o.get("summary"));
-    js << res.summary_json;
-  }
+  if (o.has("summary")) host::write_json(o.get("summary"), res.summary);
   const auto& dm = res.demixing;
   std::printf("primitive table %s: %zu bytes, model hash %016" PRIx64 ", %.2f s\n", o.get("out").c_str(),
               res.table.size(), hash, res.seconds);
@@ -112,35 +111,38 @@ WALKREACH_COMMAND(train, "train",
     // Fig. 4 and Fig. 5: Q against the number of sources for 3+2, 4+3, 5+4, and the sources.
     const std::string pd = o.get("plots");
     ::mkdir(pd.c_str(), 0755);
-    std::ofstream q(pd + "/q_vs_sources.csv");
-    q << "config,total_sources,action,q_anechoic,q_pca\n";
+    host::CsvWriter q(pd + "/q_vs_sources.csv", {"config", "total_sources", "action", "q_anechoic", "q_pca"});
     const auto data = primitives::preprocess(trials, opt);
     for (auto [k1, k2] : {std::pair{3, 2}, std::pair{4, 3}, std::pair{5, 4}}) {
       primitives::TrainOptions po = opt;
       po.k1 = k1, po.k2 = k2;
       po.progress = nullptr;
       const auto d = (k1 == opt.k1 && k2 == opt.k2) ? dm : primitives::demix(data, po);
-      for (int a = 0; a < 3; ++a)
-        q << k1 << "+" << k2 << "," << 1 + (a == 0 ? k1 : k1 + k2) << "," << a + 1 << "," << d.Q[a] << "," << d.Q_pca[a]
-          << "\n";
+      for (int a = 0; a < 3; ++a) {
+        q.cell(std::to_string(k1) + "+" + std::to_string(k2)).cell(1 + (a == 0 ? k1 : k1 + k2)).cell(a + 1);
+        q.cells({d.Q[a], d.Q_pca[a]}).end_row();
+      }
       std::fprintf(stderr, "  %d+%d: Q anechoic %.4f %.4f %.4f | PCA %.4f %.4f %.4f\n", k1, k2, d.Q[0], d.Q[1], d.Q[2],
                    d.Q_pca[0], d.Q_pca[1], d.Q_pca[2]);
     }
-    std::ofstream pc(pd + "/q_pca_curve.csv");
-    pc << "components,action,q_pca\n";
-    for (int c = 1; c <= 10; ++c)
-      for (int a = 1; a <= 3; ++a) pc << c << "," << a << "," << primitives::pca_q(data, a, c) << "\n";
-    std::ofstream s(pd + "/sources.csv");
-    s << "t_s";
-    for (int j = 0; j < opt.k1 + opt.k2; ++j) s << ",s" << j + 1;
-    s << ",s0\n";
-    for (int n = 0; n <= 200; ++n) {
-      const double t = dm.period * n / 200;
-      s << t;
-      for (int j = 0; j < opt.k1 + opt.k2; ++j) s << "," << dm.source(j, t);
-      s << "," << std::cos(3.14159265358979323846 * t / dm.period) << "\n";
+    {
+      host::CsvWriter pc(pd + "/q_pca_curve.csv", {"components", "action", "q_pca"});
+      for (int c = 1; c <= 10; ++c)
+        for (int a = 1; a <= 3; ++a) pc.cell(c).cell(a).cell(primitives::pca_q(data, a, c)).end_row();
     }
-    s.close();
+    {
+      std::vector<std::string> columns = {"t_s"};
+      for (int j = 0; j < opt.k1 + opt.k2; ++j) columns.push_back("s" + std::to_string(j + 1));
+      columns.push_back("s0");
+      host::CsvWriter s(pd + "/sources.csv", columns);
+      for (int n = 0; n <= 200; ++n) {
+        const double t = dm.period * n / 200;
+        s.cell(t);
+        for (int j = 0; j < opt.k1 + opt.k2; ++j) s.cell(dm.source(j, t));
+        s.cell(std::cos(3.14159265358979323846 * t / dm.period)).end_row();
+      }
+    }
+    q.close();
     run_plot("plot_training.py", pd);
   }
   return 0;
@@ -189,35 +191,32 @@ WALKREACH_COMMAND(plan, "plan",
   const double jump_to = o.number("jump-to", goal.distance);
   const std::string dir = o.get("out");
   ::mkdir(dir.c_str(), 0755);
-  std::ofstream csv(dir + "/trajectory.csv");
-  csv << "time_s,action_index,action,v_ref_mps,omega_ref_radps,pelvis_x_m";
+  std::vector<std::string> columns = {"time_s", "action_index", "action", "v_ref_mps", "omega_ref_radps", "pelvis_x_m"};
   const auto& names = demos::hrp2_joint_names();
   for (int i = 0; i < model.nj; ++i) {
     if (model.joint_index[i] >= names.size())
       throw std::runtime_error("table drives joint index " + std::to_string(model.joint_index[i]) + ", the model has " +
                                std::to_string(names.size()) + " joints");
-    csv << "," << names[model.joint_index[i]];
+    columns.push_back(names[model.joint_index[i]]);
   }
-  csv << "\n";
+  host::CsvWriter csv(dir + "/trajectory.csv", columns);
   const int first_normal = data.plan.normal_steps;
-  std::string initial_plan;
-  auto plan_json = [&](const planner::Plan& p) {
-    std::ostringstream js;
-    js << "{\"normal_steps\": " << p.normal_steps << ", \"reach_m\": " << p.reach << ", \"standoff_m\": " << p.standoff
-       << ", \"duration_s\": " << p.total_ticks * 0.005 << ", \"actions\": [";
+  auto plan_json = [](const planner::Plan& p) {
+    host::Json actions = host::Json::array(), footsteps = host::Json::array();
     for (int c = 0; c < p.count; ++c)
-      js << (c ? ", " : "") << "{\"action\": " << static_cast<int>(p.actions[c].action)
-         << ", \"step_length_m\": " << p.actions[c].step_length
-         << ", \"start_x_m\": " << p.actions[c].start_x << ", \"start_s\": " << p.actions[c].start_tick * 0.005 << "}";
-    js << "], \"footsteps\": [";
+      actions.push_back({{"action", static_cast<int>(p.actions[c].action)},
+                         {"step_length_m", p.actions[c].step_length},
+                         {"start_x_m", p.actions[c].start_x},
+                         {"start_s", p.actions[c].start_tick * 0.005}});
     for (int f = 0; f < p.footstep_count; ++f)
-      js << (f ? ", " : "") << "{\"side\": \"" << walkreach::name(p.footsteps[f].side)
-         << "\", \"t_s\": " << p.footsteps[f].time
-         << ", \"x_m\": " << p.footsteps[f].x << ", \"y_m\": " << p.footsteps[f].y << "}";
-    js << "]}";
-    return js.str();
+      footsteps.push_back({{"side", walkreach::name(p.footsteps[f].side)},
+                           {"t_s", p.footsteps[f].time},
+                           {"x_m", p.footsteps[f].x},
+                           {"y_m", p.footsteps[f].y}});
+    return host::Json{{"normal_steps", p.normal_steps}, {"reach_m", p.reach}, {"standoff_m", p.standoff},
+                      {"duration_s", p.total_ticks * 0.005}, {"actions", actions}, {"footsteps", footsteps}};
   };
-  initial_plan = plan_json(data.plan);
+  const host::Json initial_plan = plan_json(data.plan);
   bool jumped = false;
   const auto t0 = std::chrono::steady_clock::now();
   while (!primitives::finished(data)) {
@@ -234,20 +233,22 @@ WALKREACH_COMMAND(plan, "plan",
     }
     const double t = data.tick * 0.005;
     primitives::synthesize_tick(model, data);
-    csv << t << "," << data.action_index << "," << static_cast<int>(data.plan.actions[data.action_index].action) << ","
-        << data.v_ref << "," << data.omega_ref << "," << data.pelvis_x;
-    for (int i = 0; i < model.nj; ++i) csv << "," << data.q[i];
-    csv << "\n";
+    csv.cell(t).cell(data.action_index).cell(static_cast<int>(data.plan.actions[data.action_index].action));
+    csv.cells({data.v_ref, data.omega_ref, data.pelvis_x});
+    for (int i = 0; i < model.nj; ++i) csv.cell(data.q[i]);
+    csv.end_row();
   }
   const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   csv.close();
-  std::ofstream js(dir + "/plan.json");
-  js << "{\n  \"goal\": {\"distance_m\": " << goal.distance << ", \"depth_m\": " << goal.depth << "},\n";
-  if (jumped) js << "  \"jump\": {\"at_s\": " << jump_at << ", \"to_m\": " << jump_to << "},\n";
-  js << "  \"initial_plan\": " << initial_plan << ",\n  \"plan\": " << plan_json(data.plan)
-     << ",\n  \"rate_limited_ticks\": " << data.rate_limited_ticks << ",\n  \"position_limited_ticks\": "
-     << data.position_limited_ticks << ",\n  \"synthesis_us\": " << us << "\n}\n";
-  js.close();
+  host::Json doc;
+  doc["goal"] = {{"distance_m", goal.distance}, {"depth_m", goal.depth}};
+  if (jumped) doc["jump"] = {{"at_s", jump_at}, {"to_m", jump_to}};
+  doc["initial_plan"] = initial_plan;
+  doc["plan"] = plan_json(data.plan);
+  doc["rate_limited_ticks"] = data.rate_limited_ticks;
+  doc["position_limited_ticks"] = data.position_limited_ticks;
+  doc["synthesis_us"] = us;
+  host::write_json(dir + "/plan.json", doc);
   std::printf("plan: %d normal steps%s, reach %.3f m, %u ticks (%.1f s), synthesized and written in %.0f us\n",
               data.plan.normal_steps, jumped ? (" (" + std::to_string(first_normal) + " before the jump)").c_str() : "",
               data.plan.reach, data.plan.total_ticks, data.plan.total_ticks * 0.005, us);

@@ -105,11 +105,6 @@ SourceFit fit_source(const Demixing& dm, int j, int phase_size) {
   return best;
 }
 
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
 
 }  // namespace
 
@@ -297,32 +292,40 @@ TrainResult train(const std::vector<demos::Trial>& trials, const std::vector<dem
   res.table = tb.finish(tables::TableKind::primitives, kPrimitiveTableVersion, model_hash, label);
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  std::ostringstream js;
-  js << "{\n  \"sources\": \"" << o.k1 << "+" << o.k2 << "\",\n  \"full_body\": " << (o.full_body ? "true" : "false")
-     << ",\n  \"examples\": " << ds.examples.size() << ",\n  \"instances\": " << ds.instances.size()
-     << ",\n  \"joints\": " << nj << ",\n  \"Q_anechoic\": {";
-  for (int a = 0; a < 3; ++a) js << (a ? ", " : "") << "\"action" << a + 1 << "\": " << num(dm.Q[a]);
-  js << "},\n  \"Q_pca\": {";
-  for (int a = 0; a < 3; ++a) js << (a ? ", " : "") << "\"action" << a + 1 << "\": " << num(dm.Q_pca[a]);
-  js << "},\n  \"Q_pca_temporal\": {";
-  for (int a = 0; a < 3; ++a) js << (a ? ", " : "") << "\"action" << a + 1 << "\": " << num(dm.Q_pca_temporal[a]);
-  js << "},\n  \"pca_components\": [" << 1 + o.k1 << ", " << 1 + J << ", " << 1 + J << "],\n  \"svr\": [";
+  host::Json& js = res.summary;
+  auto per_action = [](const double* q) {
+    return host::Json{{"action1", q[0]}, {"action2", q[1]}, {"action3", q[2]}};
+  };
+  js["sources"] = std::to_string(o.k1) + "+" + std::to_string(o.k2);
+  js["full_body"] = o.full_body;
+  js["examples"] = ds.examples.size();
+  js["instances"] = ds.instances.size();
+  js["joints"] = nj;
+  js["Q_anechoic"] = per_action(dm.Q);
+  js["Q_pca"] = per_action(dm.Q_pca);
+  js["Q_pca_temporal"] = per_action(dm.Q_pca_temporal);
+  js["pca_components"] = {1 + o.k1, 1 + J, 1 + J};
   double bake = 0;
+  host::Json svr = host::Json::array();
   for (int j = 0; j < J; ++j) {
     const auto& s = res.sources[j];
     bake = std::max(bake, s.bake_max);
-    js << (j ? ",\n    " : "\n    ") << "{\"source\": " << j + 1 << ", \"gamma\": " << s.gamma << ", \"support_vectors\": " << s.support_vectors
-       << ", \"fit_rms\": " << num(s.fit_rms) << ", \"fit_max\": " << num(s.fit_max)
-       << ", \"offcycle_max\": " << num(s.offcycle_max) << ", \"bake_max\": " << num(s.bake_max) << "}";
+    svr.push_back({{"source", j + 1}, {"gamma", s.gamma}, {"support_vectors", s.support_vectors},
+                   {"fit_rms", s.fit_rms}, {"fit_max", s.fit_max}, {"offcycle_max", s.offcycle_max},
+                   {"bake_max", s.bake_max}});
   }
-  js << "\n  ],\n  \"bake_error_max\": " << num(bake) << ",\n  \"phase_table_size\": " << o.phase_size
-     << ",\n  \"lwlr_memory\": [" << memory[0].size() << ", " << memory[1].size() << ", " << memory[2].size()
-     << "],\n  \"planner\": {\"reach0_m\": " << num(res.planner[0]) << ", \"reach_per_depth\": " << num(res.planner[1])
-     << ", \"reach_per_step_m\": " << num(res.planner[2]) << ", \"l1_nominal_m\": " << num(res.planner[4])
-     << ", \"l2_nominal_m\": " << num(res.planner[7]) << "},\n  \"table_bytes\": " << res.table.size()
-     << ",\n  \"model_hash\": \"" << std::hex << model_hash << std::dec << "\",\n  \"training_seconds\": "
-     << num(res.seconds) << "\n}\n";
-  res.summary_json = js.str();
+  js["svr"] = svr;
+  js["bake_error_max"] = bake;
+  js["phase_table_size"] = o.phase_size;
+  js["lwlr_memory"] = {memory[0].size(), memory[1].size(), memory[2].size()};
+  js["planner"] = {{"reach0_m", res.planner[0]}, {"reach_per_depth", res.planner[1]},
+                   {"reach_per_step_m", res.planner[2]}, {"l1_nominal_m", res.planner[4]},
+                   {"l2_nominal_m", res.planner[7]}};
+  js["table_bytes"] = res.table.size();
+  char hash[17];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(model_hash));
+  js["model_hash"] = hash;
+  js["training_seconds"] = res.seconds;
   return res;
 }
 

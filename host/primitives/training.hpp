@@ -13,6 +13,7 @@
 
 #include <Eigen/Dense>
 
+#include "host/common/json_file.hpp"
 #include "host/demos/demo_format.hpp"
 #include "host/demos/generator.hpp"
 
@@ -102,7 +103,7 @@ struct TrainResult {
   std::vector<std::uint8_t> table;
   double planner[16] = {};
   double seconds = 0;
-  std::string summary_json;
+  host::Json summary;  // the --summary file (docs/primitives.md)
 };
 
 TrainResult train(const std::vector<demos::Trial>& trials, const std::vector<demos::JointLimit>& limits,

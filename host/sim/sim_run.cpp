@@ -14,6 +14,8 @@
 #include "firmware/control/walking.hpp"
 #include "firmware/model/model.hpp"
 #include "firmware/primitives/primitive_model.hpp"
+#include "host/common/csv_writer.hpp"
+#include "host/common/json_file.hpp"
 #include "host/common/table_file.hpp"
 #include "host/model/urdf_model.hpp"
 #include "hal/sim/sim_hal.hpp"
@@ -91,19 +93,6 @@ class Observer final : public hal::SimHal::StepObserver {
   std::vector<double> q_robot_, limits_;
 };
 
-struct FileCloser {
-  void operator()(std::FILE* f) const {
-    if (f) std::fclose(f);
-  }
-};
-using File = std::unique_ptr<std::FILE, FileCloser>;
-
-File open_out(const std::string& path) {
-  File f(std::fopen(path.c_str(), "w"));
-  if (!f) throw std::runtime_error("cannot write '" + path + "'");
-  return f;
-}
-
 LatencyHistogram g_tick_us;  // 160 KiB: static
 
 // The walking controller's model and data: large, fixed-size, static (firmware style).
@@ -180,14 +169,12 @@ RunResult run_simulation(const RunConfig& config) {
 
   RunResult result;
   result.scene = sc.scene;
-  File log, frames;
+  std::unique_ptr<CsvWriter> log, frames;
   if (!config.out_dir.empty()) {
     ::mkdir(config.out_dir.c_str(), 0755);  // exists already: fine; failures show on open
     result.log_path = config.out_dir + "/log.csv";
     result.frames_path = config.out_dir + "/frames.csv";
     result.metrics_path = config.out_dir + "/metrics.json";
-    log = open_out(result.log_path);
-    frames = open_out(result.frames_path);
   }
 
   sim::Simulation simulation(sc);
@@ -211,35 +198,31 @@ RunResult run_simulation(const RunConfig& config) {
   controller = control::Controller{};
   if (controller.configure(cc) != Status::ok) throw std::runtime_error("controller configuration rejected");
 
-  // log headers
-  if (log) {
-    std::fprintf(log.get(), "t");
-    for (const char* block : {"q_ref", "q", "tau"})
-      for (const std::string& n : sc.joint_names) std::fprintf(log.get(), ",%s.%s", block, n.c_str());
-    std::fprintf(log.get(),
-                 ",ft_r.fx,ft_r.fy,ft_r.fz,ft_r.tx,ft_r.ty,ft_r.tz,ft_l.fx,ft_l.fy,ft_l.fz,ft_l.tx,ft_l.ty,ft_l.tz"
-                 ",grf_r.fz,grf_l.fz,zmp_ref.x,zmp_ref.y,zmp.x,zmp.y,zmp_mb.x,zmp_mb.y,cop.x,cop.y,com.x,com.y,com.z"
-                 ",fz_sum,waist_z,tilt,fell");
-    // the controller's side (walks only; plan frame shifted to the world by the start offset)
-    std::fprintf(log.get(), ",state,com_plan.x,com_plan.y,com_target.x,com_target.y,ik_com_error,ik_status"
-                            ",hand_target_r.x,hand_target_r.y,hand_target_r.z,hand_target_l.x,hand_target_l.y,hand_target_l.z"
-                            ",hand_r.x,hand_r.y,hand_r.z,hand_l.x,hand_l.y,hand_l.z"
-                            ",drawer_opening,object.x,object.y,object.z"
-                            ",base_tilt_est.x,base_tilt_est.y"
-                            ",odometry_base.x,odometry_base.y,odometry_base.yaw,base.x,base.y\n");
-  }
+  // log.csv and frames.csv columns (docs/sim.md "log.csv", "frames.csv")
   const std::vector<std::string> extra_frames = {sc.sole_frames[0], sc.sole_frames[1], sc.hand_frames[0], sc.hand_frames[1]};
-  if (frames) {
-    std::fprintf(frames.get(), "# names");
-    for (const sim::Body& b : robot.bodies) std::fprintf(frames.get(), ",%s", b.name.c_str());
-    for (const std::string& f : extra_frames) std::fprintf(frames.get(), ",%s", f.c_str());
-    std::fprintf(frames.get(), "\n# parents");
-    for (const sim::Body& b : robot.bodies) std::fprintf(frames.get(), ",%d", b.parent);
-    for (const std::string& f : extra_frames) std::fprintf(frames.get(), ",%d", robot.find_frame(f)->body);
-    std::fprintf(frames.get(), "\nt");
+  if (!config.out_dir.empty()) {
+    std::vector<std::string> columns = {"t"};
+    for (const char* block : {"q_ref", "q", "tau"})
+      for (const std::string& n : sc.joint_names) columns.push_back(std::string(block) + "." + n);
+    for (const char* c :
+         {"ft_r.fx", "ft_r.fy", "ft_r.fz", "ft_r.tx", "ft_r.ty", "ft_r.tz", "ft_l.fx", "ft_l.fy", "ft_l.fz", "ft_l.tx",
+          "ft_l.ty", "ft_l.tz", "grf_r.fz", "grf_l.fz", "zmp_ref.x", "zmp_ref.y", "zmp.x", "zmp.y", "zmp_mb.x", "zmp_mb.y",
+          "cop.x", "cop.y", "com.x", "com.y", "com.z", "fz_sum", "waist_z", "tilt", "fell",
+          // the controller's side (walks only; plan frame shifted to the world by the start offset)
+          "state", "com_plan.x", "com_plan.y", "com_target.x", "com_target.y", "ik_com_error", "ik_status",
+          "hand_target_r.x", "hand_target_r.y", "hand_target_r.z", "hand_target_l.x", "hand_target_l.y",
+          "hand_target_l.z", "hand_r.x", "hand_r.y", "hand_r.z", "hand_l.x", "hand_l.y", "hand_l.z", "drawer_opening",
+          "object.x", "object.y", "object.z", "base_tilt_est.x", "base_tilt_est.y", "odometry_base.x",
+          "odometry_base.y", "odometry_base.yaw", "base.x", "base.y"})
+      columns.push_back(c);
+    log = std::make_unique<CsvWriter>(result.log_path, columns);
+    std::string names = "names", parents = "parents";
+    for (const sim::Body& b : robot.bodies) names += "," + b.name, parents += "," + std::to_string(b.parent);
+    for (const std::string& f : extra_frames) names += "," + f, parents += "," + std::to_string(robot.find_frame(f)->body);
+    std::vector<std::string> frame_columns = {"t"};
     for (std::size_t i = 0; i < robot.bodies.size() + extra_frames.size(); ++i)
-      std::fprintf(frames.get(), ",x%zu,y%zu,z%zu", i, i, i);
-    std::fprintf(frames.get(), "\n");
+      for (const char* axis : {"x", "y", "z"}) frame_columns.push_back(axis + std::to_string(i));
+    frames = std::make_unique<CsvWriter>(result.frames_path, frame_columns, std::vector<std::string>{names, parents});
   }
   std::vector<Eigen::Isometry3d> extra_in_body;
   std::vector<int> extra_body;
@@ -446,48 +429,47 @@ RunResult run_simulation(const RunConfig& config) {
     }
 
     if (log) {
-      std::FILE* f = log.get();
-      std::fprintf(f, "%.17g", s.time);
+      CsvWriter& f = *log;
+      f.cell(s.time);
       for (const std::vector<double>* v : {&s.q_ref, &s.q, &s.tau})
-        for (double x : *v) std::fprintf(f, ",%.17g", x);
-      for (const auto& w : s.ft)
-        std::fprintf(f, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", w.force.x(), w.force.y(), w.force.z(), w.torque.x(),
-                     w.torque.y(), w.torque.z());
-      std::fprintf(f, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g",
-                   s.contact[0].force.z(), s.contact[1].force.z(), zmp_ref.x(), zmp_ref.y(), s.zmp_measured.x(),
-                   s.zmp_measured.y(), observer.zmp_multibody.x(), observer.zmp_multibody.y(), s.cop_contact.x(),
-                   s.cop_contact.y(), s.com.x(), s.com.y(), s.com.z(), s.vertical_force, s.waist_height);
-      std::fprintf(f, ",%.17g,%d", s.trunk_tilt, s.fell ? 1 : 0);
+        for (double x : *v) f.cell(x);
+      for (const auto& w : s.ft) f.cells({w.force.x(), w.force.y(), w.force.z(), w.torque.x(), w.torque.y(), w.torque.z()});
+      f.cells({s.contact[0].force.z(), s.contact[1].force.z(), zmp_ref.x(), zmp_ref.y(), s.zmp_measured.x(),
+               s.zmp_measured.y(), observer.zmp_multibody.x(), observer.zmp_multibody.y(), s.cop_contact.x(),
+               s.cop_contact.y(), s.com.x(), s.com.y(), s.com.z(), s.vertical_force, s.waist_height, s.trunk_tilt});
+      f.cell(s.fell ? 1 : 0);
       const control::WalkingData& w = g_walk;
       const double ox = plan_origin.x(), oy = plan_origin.y();
       const Eigen::Vector3d hr = simulation.frame_pose(sc.hand_frames[0]).translation();
       const Eigen::Vector3d hl = simulation.frame_pose(sc.hand_frames[1]).translation();
-      std::fprintf(f, ",%d,%.17g,%.17g,%.17g,%.17g,%.17g,%d", walk.enabled ? static_cast<int>(w.state) : -1,
-                   ox + w.wpg_out.com_pos[0], oy + w.wpg_out.com_pos[1], ox + w.targets.com_x, oy + w.targets.com_y,
-                   w.ik.com_error, static_cast<int>(w.ik_status));
-      for (const Eigen::Vector3d& h : {w.targets.right_hand, w.targets.left_hand})
-        std::fprintf(f, ",%.17g,%.17g,%.17g", ox + h.x(), oy + h.y(), h.z());
-      for (const Eigen::Vector3d& h : {hr, hl}) std::fprintf(f, ",%.17g,%.17g,%.17g", h.x(), h.y(), h.z());
+      f.cell(walk.enabled ? static_cast<int>(w.state) : -1);
+      f.cells({ox + w.wpg_out.com_pos[0], oy + w.wpg_out.com_pos[1], ox + w.targets.com_x, oy + w.targets.com_y,
+               w.ik.com_error});
+      f.cell(static_cast<int>(w.ik_status));
+      for (const Eigen::Vector3d& h : {w.targets.right_hand, w.targets.left_hand}) f.cells({ox + h.x(), oy + h.y(), h.z()});
+      for (const Eigen::Vector3d& h : {hr, hl}) f.cells({h.x(), h.y(), h.z()});
       const sim::Scene& scene = simulation.scene();
-      std::fprintf(f, ",%.17g,%.17g,%.17g,%.17g", scene.drawer_opening, scene.object_position.x(),
-                   scene.object_position.y(), scene.object_position.z());
-      std::fprintf(f, ",%.17g,%.17g", w.odometry.base_tilt[0], w.odometry.base_tilt[1]);
+      f.cells({scene.drawer_opening, scene.object_position.x(), scene.object_position.y(), scene.object_position.z()});
+      f.cells({w.odometry.base_tilt[0], w.odometry.base_tilt[1]});
       // the odometry's pelvis (odometry frame = world shifted by the start offset) and the true one
-      std::fprintf(f, ",%.17g,%.17g,%.17g,%.17g,%.17g\n", ox + w.odometry.base_position[0], oy + w.odometry.base_position[1],
-                   w.odometry.base_yaw, s.root_pose.translation().x(), s.root_pose.translation().y());
+      f.cells({ox + w.odometry.base_position[0], oy + w.odometry.base_position[1], w.odometry.base_yaw,
+               s.root_pose.translation().x(), s.root_pose.translation().y()});
+      f.end_row();
     }
     if (frames && k % static_cast<std::uint64_t>(std::max(1, config.frames_every_ticks)) == 0) {
-      std::FILE* f = frames.get();
-      std::fprintf(f, "%.17g", s.time);
+      CsvWriter& f = *frames;
+      f.cell(s.time);
       for (const Eigen::Isometry3d& p : simulation.body_poses())
-        std::fprintf(f, ",%.6f,%.6f,%.6f", p.translation().x(), p.translation().y(), p.translation().z());
+        f.cells({p.translation().x(), p.translation().y(), p.translation().z()});
       for (std::size_t i = 0; i < extra_frames.size(); ++i) {
         const Eigen::Vector3d p = simulation.body_poses()[static_cast<std::size_t>(extra_body[i])] * extra_in_body[i].translation();
-        std::fprintf(f, ",%.6f,%.6f,%.6f", p.x(), p.y(), p.z());
+        f.cells({p.x(), p.y(), p.z()});
       }
-      std::fprintf(f, "\n");
+      f.end_row();
     }
   }
+  if (log) log->close();
+  if (frames) frames->close();
   result.wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
   hal.deactivate();
 
@@ -537,85 +519,66 @@ RunResult run_simulation(const RunConfig& config) {
 }
 
 void write_metrics(const RunConfig& config, const RunResult& r, const std::string& path) {
-  File f = open_out(path);
-  std::FILE* o = f.get();
-  std::fprintf(o, "{\n");
-  std::fprintf(o, "  \"fell\": %s,\n", r.fell ? "true" : "false");
-  std::fprintf(o, "  \"fall_time_s\": %s,\n", r.fell ? std::to_string(r.fall_time_s).c_str() : "null");
-  // a number, or null when not measured (negative sentinel) or not finite (docs/sim.md "metrics.json")
-  auto number = [](double v, bool measured = true) {
-    char b[40];
-    if (!measured || !std::isfinite(v)) return std::string("null");
-    std::snprintf(b, sizeof b, "%.6g", v);
-    return std::string(b);
-  };
-  auto list = [&](const std::vector<double>& v) {
-    std::string t = "[";
-    for (std::size_t i = 0; i < v.size(); ++i) t += (i ? ", " : "") + number(v[i]);
-    return t + "]";
-  };
-  std::fprintf(o, "  \"reached\": %s,\n", r.walk ? (r.reached ? "true" : "false") : "null");
-  std::fprintf(o, "  \"steps_m\": %s,\n", r.walk ? list(r.steps_m).c_str() : "null");
-  std::fprintf(o, "  \"planned_steps_m\": %s,\n", r.walk ? list(r.planned_steps_m).c_str() : "null");
-  std::fprintf(o, "  \"landings_x_m\": %s,\n", r.walk ? list(r.landings_x).c_str() : "null");
-  std::fprintf(o, "  \"planned_landings_x_m\": %s,\n", r.walk ? list(r.planned_landings_x).c_str() : "null");
-  std::fprintf(o, "  \"reach_distance_m\": %s,\n", number(r.reach_distance_m, r.walk && r.reach_distance_m >= 0).c_str());
-  std::fprintf(o, "  \"planned_reach_m\": %s,\n", number(r.planned_reach_m, r.walk && r.planned_reach_m >= 0).c_str());
-  std::fprintf(o, "  \"drawer_opening_m\": %s,\n", number(r.drawer_opening_m, r.walk).c_str());
-  std::fprintf(o, "  \"handle_grasped\": %s,\n", r.walk ? (r.handle_grasped ? "true" : "false") : "null");
-  std::fprintf(o, "  \"hand_error_m\": {\"handle\": %s, \"object\": %s},\n",
-               number(r.hand_error_handle_m, r.walk && r.hand_error_handle_m >= 0).c_str(),
-               number(r.hand_error_object_m, r.walk && r.hand_error_object_m >= 0).c_str());
+  // null: not measured (not a walk, or a negative "none" sentinel) or not finite
+  // (docs/sim.md "metrics.json")
+  auto walk_number = [&](double v, bool measured = true) { return number_or_null(v, r.walk && measured); };
+  auto walk_bool = [&](bool v) { return r.walk ? Json(v) : Json(nullptr); };
+  auto walk_list = [&](const std::vector<double>& v) { return r.walk ? Json(v) : Json(nullptr); };
+  Json m;
+  m["fell"] = r.fell;
+  m["fall_time_s"] = number_or_null(r.fall_time_s, r.fell);
+  m["reached"] = walk_bool(r.reached);
+  m["steps_m"] = walk_list(r.steps_m);
+  m["planned_steps_m"] = walk_list(r.planned_steps_m);
+  m["landings_x_m"] = walk_list(r.landings_x);
+  m["planned_landings_x_m"] = walk_list(r.planned_landings_x);
+  m["reach_distance_m"] = walk_number(r.reach_distance_m, r.reach_distance_m >= 0);
+  m["planned_reach_m"] = walk_number(r.planned_reach_m, r.planned_reach_m >= 0);
+  m["drawer_opening_m"] = walk_number(r.drawer_opening_m);
+  m["handle_grasped"] = walk_bool(r.handle_grasped);
+  m["hand_error_m"] = {{"handle", walk_number(r.hand_error_handle_m, r.hand_error_handle_m >= 0)},
+                       {"object", walk_number(r.hand_error_object_m, r.hand_error_object_m >= 0)}};
   if (r.walk && r.scene.enabled) {
     // the cabinet as built (docs/sim.md "Scene"), for the plots
     const sim::SceneConfig& sc = r.scene;
-    std::fprintf(o, "  \"scene\": {\"drawer_front_x_m\": %s, \"lateral_offset_m\": %s, \"object_depth_m\": %s, "
-                    "\"drawer_top_height_m\": %s, \"drawer_height_m\": %s, \"drawer_width_m\": %s, \"drawer_depth_m\": %s, "
-                    "\"handle_height_below_top_m\": %s},\n",
-                 number(sc.drawer_distance).c_str(), number(sc.lateral_offset).c_str(), number(sc.object_depth).c_str(),
-                 number(sc.drawer_top_height).c_str(), number(sc.drawer_height).c_str(), number(sc.drawer_width).c_str(),
-                 number(sc.drawer_depth).c_str(), number(sc.handle_height_below_top).c_str());
+    m["scene"] = {{"drawer_front_x_m", sc.drawer_distance},     {"lateral_offset_m", sc.lateral_offset},
+                  {"object_depth_m", sc.object_depth},          {"drawer_top_height_m", sc.drawer_top_height},
+                  {"drawer_height_m", sc.drawer_height},        {"drawer_width_m", sc.drawer_width},
+                  {"drawer_depth_m", sc.drawer_depth},          {"handle_height_below_top_m", sc.handle_height_below_top}};
   } else {
-    std::fprintf(o, "  \"scene\": null,\n");
+    m["scene"] = nullptr;
   }
-  std::fprintf(o, "  \"goal_verdict\": \"%s\",\n", r.goal_verdict.c_str());
-  std::fprintf(o, "  \"replans\": %d,\n", r.replans);
-  std::string states = "[";
-  for (std::size_t i = 0; i < r.state_sequence.size(); ++i) states += (i ? ", \"" : "\"") + r.state_sequence[i] + "\"";
-  std::fprintf(o, "  \"state_sequence\": %s],\n", states.c_str());
-  std::fprintf(o, "  \"zmp_error_rms_mm\": {\"x\": %.4f, \"y\": %.4f},\n", r.zmp_error_rms_mm[0], r.zmp_error_rms_mm[1]);
-  std::fprintf(o, "  \"zmp_reference\": \"%s\",\n", r.walk ? "wpg" : "com_ground_projection");
-  std::fprintf(o, "  \"zmp_multibody_error_rms_mm\": %s,\n",
-               r.walk ? ("{\"x\": " + number(r.zmp_multibody_error_rms_mm[0]) + ", \"y\": " + number(r.zmp_multibody_error_rms_mm[1]) + "}").c_str() : "null");
-  std::fprintf(o, "  \"zmp_support_margin_min_mm\": %s,\n", number(r.zmp_support_margin_min_mm, r.walk).c_str());
-  std::fprintf(o, "  \"back_in_half_sitting\": %s,\n", r.walk ? (r.back_in_half_sitting ? "true" : "false") : "null");
-  std::fprintf(o, "  \"final_joint_error_rad\": %s,\n", number(r.final_joint_error_rad, r.walk).c_str());
-  std::fprintf(o, "  \"zmp_lateral_std_mm\": %.4f,\n", r.zmp_lateral_std_mm);
-  std::fprintf(o, "  \"zmp_multibody_rms_mm\": %.4f,\n", r.zmp_multibody_rms_mm);
-  std::fprintf(o, "  \"force_sum_error_max_pct\": %.5f,\n", r.force_sum_error_max_pct);
-  std::fprintf(o, "  \"ankle_pitch_torque_peak_Nm\": %.4f,\n", r.ankle_pitch_torque_peak_Nm);
-  std::fprintf(o, "  \"grf_peak_N\": %.4f,\n", r.grf_peak_N);
-  std::fprintf(o, "  \"torque_limit_ratio_max\": %.5f,\n", r.torque_limit_ratio_max);
-  std::fprintf(o, "  \"torque_saturated_steps\": %llu,\n", static_cast<unsigned long long>(r.torque_saturated_steps));
-  std::fprintf(o, "  \"tick_us\": {\"median\": %.1f, \"p99\": %.1f, \"max\": %.1f},\n", r.tick_us.median, r.tick_us.p99,
-               r.tick_us.max);
-  if (r.heap_counted) {
-    std::fprintf(o, "  \"heap_allocations\": %llu,\n", static_cast<unsigned long long>(r.heap_allocations));
-    std::fprintf(o, "  \"sim_heap_allocations\": %llu,\n", static_cast<unsigned long long>(r.sim_heap_allocations));
-  } else {
-    std::fprintf(o, "  \"heap_allocations\": null,\n  \"sim_heap_allocations\": null,\n");
-  }
-  std::fprintf(o, "  \"ticks\": %llu,\n", static_cast<unsigned long long>(r.ticks));
-  std::fprintf(o, "  \"simulated_s\": %.6f,\n", r.simulated_s);
-  std::fprintf(o, "  \"real_time_factor\": %.3f,\n", r.real_time_factor);
-  std::fprintf(o, "  \"posture\": \"%s\",\n", config.posture.c_str());
-  std::fprintf(o, "  \"motion\": \"%s\",\n", name(config.motion));
-  std::fprintf(o, "  \"stepper\": \"%s\",\n", sim::name(config.sim.stepper));
-  if (config.sim.stepper == sim::Stepper::quick_step)
-    std::fprintf(o, "  \"quick_iterations\": %d,\n", config.sim.quick_iterations);
-  std::fprintf(o, "  \"physics_dt_s\": %.6f,\n", config.sim.physics_dt);
-  std::fprintf(o, "  \"control_period_s\": %.6f\n", capacity::kControlPeriodUs * 1e-6);
-  std::fprintf(o, "}\n");
+  m["goal_verdict"] = r.goal_verdict;
+  m["replans"] = r.replans;
+  m["state_sequence"] = r.state_sequence;
+  m["zmp_error_rms_mm"] = {{"x", r.zmp_error_rms_mm[0]}, {"y", r.zmp_error_rms_mm[1]}};
+  m["zmp_reference"] = r.walk ? "wpg" : "com_ground_projection";
+  m["zmp_multibody_error_rms_mm"] =
+      r.walk ? Json{{"x", r.zmp_multibody_error_rms_mm[0]}, {"y", r.zmp_multibody_error_rms_mm[1]}} : Json(nullptr);
+  m["zmp_support_margin_min_mm"] = walk_number(r.zmp_support_margin_min_mm);
+  m["back_in_half_sitting"] = walk_bool(r.back_in_half_sitting);
+  m["final_joint_error_rad"] = walk_number(r.final_joint_error_rad);
+  m["zmp_lateral_std_mm"] = r.zmp_lateral_std_mm;
+  m["zmp_multibody_rms_mm"] = r.zmp_multibody_rms_mm;
+  m["force_sum_error_max_pct"] = r.force_sum_error_max_pct;
+  m["ankle_pitch_torque_peak_Nm"] = r.ankle_pitch_torque_peak_Nm;
+  m["grf_peak_N"] = r.grf_peak_N;
+  m["torque_limit_ratio_max"] = r.torque_limit_ratio_max;
+  m["torque_saturated_steps"] = r.torque_saturated_steps;
+  m["tick_us"] = {{"median", r.tick_us.median}, {"p99", r.tick_us.p99}, {"max", r.tick_us.max}};
+  // null under sanitizers, whose allocator the counter cannot see (docs/sim.md)
+  m["heap_allocations"] = r.heap_counted ? Json(r.heap_allocations) : Json(nullptr);
+  m["sim_heap_allocations"] = r.heap_counted ? Json(r.sim_heap_allocations) : Json(nullptr);
+  m["ticks"] = r.ticks;
+  m["simulated_s"] = r.simulated_s;
+  m["real_time_factor"] = r.real_time_factor;
+  m["posture"] = config.posture;
+  m["motion"] = name(config.motion);
+  m["stepper"] = sim::name(config.sim.stepper);
+  if (config.sim.stepper == sim::Stepper::quick_step) m["quick_iterations"] = config.sim.quick_iterations;
+  m["physics_dt_s"] = config.sim.physics_dt;
+  m["control_period_s"] = capacity::kControlPeriodUs * 1e-6;
+  write_json(path, m);
 }
 
 }  // namespace walkreach::host

@@ -17,6 +17,8 @@
 #include "firmware/wpg/wpg.hpp"
 #include "firmware/wpg/wpg_table.hpp"
 #include "host/cli/command.hpp"
+#include "host/common/csv_writer.hpp"
+#include "host/common/json_file.hpp"
 #include "host/common/table_file.hpp"
 
 #ifndef WALKREACH_SOURCE_DIR
@@ -86,12 +88,12 @@ WALKREACH_COMMAND(wpg_run, "wpg",
   wpg::init(*model, *data);
   wpg::request_start(*data);
   make_dir(dir);
-  std::ofstream csv(dir + "/wpg.csv");
-  std::ofstream steps(dir + "/footsteps.csv");
-  csv << "time_s,com_x_m,com_y_m,com_z_m,com_vx_mps,com_vy_mps,com_ax_mps2,com_ay_mps2,zmp_x_m,zmp_y_m,"
-         "left_x_m,left_y_m,left_z_m,left_yaw_rad,right_x_m,right_y_m,right_z_m,right_yaw_rad,phase,step,"
-         "trunk_yaw_rad,status,qp_status,qp_iterations,zmp_margin_m\n";
-  steps << "step,foot,x_m,y_m,yaw_rad,time_s\n";
+  host::CsvWriter csv(dir + "/wpg.csv",
+                     {"time_s", "com_x_m", "com_y_m", "com_z_m", "com_vx_mps", "com_vy_mps", "com_ax_mps2", "com_ay_mps2",
+                      "zmp_x_m", "zmp_y_m", "left_x_m", "left_y_m", "left_z_m", "left_yaw_rad", "right_x_m", "right_y_m",
+                      "right_z_m", "right_yaw_rad", "phase", "step", "trunk_yaw_rad", "status", "qp_status",
+                      "qp_iterations", "zmp_margin_m"});
+  host::CsvWriter steps(dir + "/footsteps.csv", {"step", "foot", "x_m", "y_m", "yaw_rad", "time_s"});
   wpg::WpgOutput out;
   int failures = 0, prev_step = 0, max_iterations = 0;
   double min_margin = 1e9;
@@ -104,34 +106,27 @@ WALKREACH_COMMAND(wpg_run, "wpg",
     const double margin = wpg::current_support_polygon(*model, *data).margin(out.zmp[0], out.zmp[1]);
     min_margin = std::min(min_margin, margin);
     max_iterations = std::max(max_iterations, out.qp_iterations);
-    char line[640];
-    std::snprintf(line, sizeof line,
-                  "%.3f,%.6f,%.6f,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%s,%d,%.6f,"
-                  "%s,%s,%d,%.6f\n",
-                  out.time, out.com_pos[0], out.com_pos[1], out.com_pos[2], out.com_vel[0], out.com_vel[1],
-                  out.com_acc[0], out.com_acc[1], out.zmp[0], out.zmp[1], out.left.x, out.left.y, out.left.z,
-                  out.left.yaw, out.right.x, out.right.y, out.right.z, out.right.yaw, wpg::name(out.phase),
-                  out.step_index, out.trunk_yaw, wpg::name(st), qp::name(out.qp_status), out.qp_iterations, margin);
-    csv << line;
+    csv.cells({out.time, out.com_pos[0], out.com_pos[1], out.com_pos[2], out.com_vel[0], out.com_vel[1], out.com_acc[0],
+               out.com_acc[1], out.zmp[0], out.zmp[1], out.left.x, out.left.y, out.left.z, out.left.yaw, out.right.x,
+               out.right.y, out.right.z, out.right.yaw});
+    csv.cell(wpg::name(out.phase)).cell(out.step_index).cell(out.trunk_yaw).cell(wpg::name(st));
+    csv.cell(qp::name(out.qp_status)).cell(out.qp_iterations).cell(margin).end_row();
     if (out.step_index != prev_step) {
       const bool left = data->support == wpg::Foot::left;
       const wpg::FootPose& f = left ? out.left : out.right;
-      std::snprintf(line, sizeof line, "%d,%s,%.6f,%.6f,%.6f,%.3f\n", out.step_index, left ? "left" : "right", f.x,
-                    f.y, f.yaw, out.time);
-      steps << line;
+      steps.cell(out.step_index).cell(left ? "left" : "right").cells({f.x, f.y, f.yaw, out.time}).end_row();
       prev_step = out.step_index;
     }
   }
-  std::ofstream metrics(dir + "/metrics.json");
-  char json[512];
-  std::snprintf(json, sizeof json,
-                "{\n  \"duration_s\": %.3f,\n  \"steps\": %d,\n  \"non_ok_ticks\": %d,\n  \"zmp_min_margin_m\": %.6f,\n"
-                "  \"qp_iterations_max\": %d,\n  \"final_com_x_m\": %.6f,\n  \"final_com_y_m\": %.6f\n}\n",
-                duration, out.step_index, failures, min_margin, max_iterations, out.com_pos[0], out.com_pos[1]);
-  metrics << json;
   csv.close();
   steps.close();
-  metrics.close();
+  host::write_json(dir + "/metrics.json", host::Json{{"duration_s", duration},
+                                                      {"steps", out.step_index},
+                                                      {"non_ok_ticks", failures},
+                                                      {"zmp_min_margin_m", min_margin},
+                                                      {"qp_iterations_max", max_iterations},
+                                                      {"final_com_x_m", out.com_pos[0]},
+                                                      {"final_com_y_m", out.com_pos[1]}});
   std::printf("wpg: %d ticks, %d steps, %d non-ok ticks, min ZMP margin %.1f mm -> %s/wpg.csv\n", ticks,
               out.step_index, failures, 1e3 * min_margin, dir.c_str());
   if (!o.has("no-plot")) {

@@ -24,7 +24,15 @@ cp "$cli" "$work/walkreach" && cli="$work/walkreach"
 model=a1b2c3d4e5f60718
 . "$here/can_rt_setup.sh"
 dropped_before=$(softnet_dropped)
-fail() { echo "FAIL: $*"; for f in "$work"/ctrl*.out "$work/sim.out"; do echo "--- $f"; cat "$f"; done; exit 1; }
+ctrl_pid=
+# On a failure the controller is stopped first, so that its summary (node-bus frames
+# received and dropped, tick periods) is in the output.
+fail() {
+  echo "FAIL: $*"
+  if [ -n "$ctrl_pid" ] && kill -TERM "$ctrl_pid" 2>/dev/null; then wait "$ctrl_pid" 2>/dev/null; fi
+  for f in "$work"/ctrl*.out "$work/sim.out"; do echo "--- $f"; cat "$f"; done
+  exit 1
+}
 
 "$cli" keygen --out "$work/test" > /dev/null || fail "keygen"
 "$cli" keygen --out "$work/other" > /dev/null || fail "keygen"
@@ -32,8 +40,15 @@ fail() { echo "FAIL: $*"; for f in "$work"/ctrl*.out "$work/sim.out"; do echo "-
 "$cli" can test-table --model-hash $model --bytes 100000 --label v2 --out "$work/v2.tbl" || fail "table"
 "$cli" can test-table --model-hash 0123456789abcdef --bytes 20000 --label other-model --out "$work/other.tbl" || fail "table"
 
+# SDO timeouts: the host tool (normal priority) shares UML's one CPU with the FIFO
+# controller and drives, which on a loaded host can fill that CPU: the tool was starved past
+# the default 1 s server timeout in mid-transfer while the controller's ticks ran on time
+# (docs/can.md "Flashing a table"). A separate computer on the bus is not starved by the
+# robot, so the tests give the server 5 s and the tool 10 s; the 1 s default is tested in
+# sdo_server_test.
 start_controller() {  # $1: output file
-  "${emu[@]}" "$ctrl" --hal socketcan --rt-priority 50 --heartbeat-timeout-ms 1000 --state-dir "$state" --public-key "$work/test.pub" \
+  "${emu[@]}" "$ctrl" --hal socketcan --rt-priority 50 --heartbeat-timeout-ms 1000 --sdo-timeout-ms 5000 \
+    --state-dir "$state" --public-key "$work/test.pub" \
     --model-hash $model > "$1" 2>&1 &
   ctrl_pid=$!
   for _ in $(seq 1 150); do grep -q "backend socketcan" "$1" && return 0; sleep 0.1; done
@@ -50,7 +65,7 @@ sleep 0.5
 
 flash() {  # expected-exit args...
   local expected=$1; shift
-  "$cli" flash --bus vcan4 --key "$work/test.key" --no-progress "$@" > "$work/flash.out" 2>&1
+  "$cli" flash --bus vcan4 --key "$work/test.key" --no-progress --timeout 10 "$@" > "$work/flash.out" 2>&1
   local rc=$?
   cat "$work/flash.out"
   [ $rc -eq "$expected" ] || fail "walkreach flash $* exit $rc, expected $expected"
@@ -63,10 +78,10 @@ grep -q "activated in slot B" "$work/flash.out" || fail "v2 not in slot B"
 "$cli" flash --bus vcan4 --key "$work/test.key" --cut-after 300 "$work/v2.tbl" > "$work/cut.out" 2> "$work/progress.err"
 [ $? -eq 3 ] || fail "cut flash did not stop"
 tr '\r' '\n' < "$work/progress.err" | tail -n 2
-sleep 1.5   # the controller's SDO timeout (1 s) aborts the half transfer
+sleep 5.5   # the controller's SDO timeout (5 s here) aborts the half transfer
 flash 1 --flip-byte 300 "$work/v1.tbl"
 grep -q "table_invalid (table status crc_mismatch)" "$work/flash.out" || fail "flipped byte not reported as crc_mismatch"
-"$cli" flash --bus vcan4 --key "$work/other.key" --no-progress "$work/v1.tbl" > "$work/flash.out" 2>&1
+"$cli" flash --bus vcan4 --key "$work/other.key" --no-progress --timeout 10 "$work/v1.tbl" > "$work/flash.out" 2>&1
 [ $? -eq 1 ] || fail "wrong signature accepted"
 cat "$work/flash.out"
 grep -q "signature_invalid" "$work/flash.out" || fail "wrong signature not reported"
