@@ -164,13 +164,18 @@ void SocketCanHal::handle(int bus, const CanFrame& f, std::uint64_t now_us) {
   }
 }
 
-void SocketCanHal::drain(std::uint64_t now_us) {
+void SocketCanHal::drain() {
   for (int b = 0; b < config_.bus_count; ++b) {
     // Bounded: a babbling bus cannot hold the tick (the kernel queue absorbs the rest).
     CanFrame frames[CanSocket::kBatch];
     for (int round = 0; round < 4; ++round) {
       const int n = sockets_[b].receive_batch(frames, CanSocket::kBatch);
-      for (int i = 0; i < n; ++i) handle(b, frames[i], now_us);
+      // Stamped with a clock read after the receive returned: every frame of the batch
+      // was in the queue by then. A clock read before it (the tick's) would date frames
+      // that arrived during a stall of this process before the stall (docs/can.md
+      // "Supervision").
+      const std::uint64_t received_us = now_monotonic_us();
+      for (int i = 0; i < n; ++i) handle(b, frames[i], received_us);
       if (n < CanSocket::kBatch) break;
     }
   }
@@ -195,7 +200,7 @@ bool SocketCanHal::sdo_write_all(std::uint16_t index, std::uint8_t sub, std::uin
   const std::uint64_t until = now_monotonic_us() + 1000000;
   while (sdo_pending_ != 0 && now_monotonic_us() < until) {
     sleep_until_us(now_monotonic_us() + 2000);
-    drain(now_monotonic_us());
+    drain();
   }
   return sdo_pending_ == 0 && !sdo_failed_;
 }
@@ -226,7 +231,7 @@ HalStatus SocketCanHal::configure() {
   while (!heartbeat_.all_heard() && t < boot_deadline) {
     sleep_until_us(next_grid_point(t, now_monotonic_us(), 5000));
     t = now_monotonic_us();
-    drain(t);
+    drain();
   }
   if (!heartbeat_.all_heard()) {
     last_error_ = "not every drive booted (no boot-up or heartbeat)";
@@ -250,7 +255,7 @@ HalStatus SocketCanHal::configure() {
     send_sync();
     sleep_until_us(next_grid_point(t, now_monotonic_us(), config_.period_us));
     t = now_monotonic_us();
-    drain(t);
+    drain();
     all = true;
     for (int j = 0; j < config_.joint_count; ++j) all = all && drives_[j].ever;
   }
@@ -296,7 +301,7 @@ HalStatus SocketCanHal::run_state_machine(Cia402Goal goal, std::uint32_t timeout
     send_sync();
     sleep_until_us(next_grid_point(t, now_monotonic_us(), config_.period_us));
     t = now_monotonic_us();
-    drain(t);
+    drain();
   }
   return HalStatus::timeout;
 }
@@ -361,7 +366,7 @@ ShutdownDrain SocketCanHal::shutdown(std::uint32_t limit_us) {
   const std::uint64_t start = now_monotonic_us();
   while (now_monotonic_us() - start < limit_us) {
     sleep_until_us(now_monotonic_us() + 5000);
-    drain(now_monotonic_us());
+    drain();
     if (heartbeat_.all_alive_in(canopen::NmtState::stopped)) {
       result.drives_stopped = true;
       break;
@@ -409,8 +414,9 @@ HalStatus SocketCanHal::wait_next_tick(std::uint64_t& now_us) {
 HalStatus SocketCanHal::read(std::uint64_t now_us, std::uint32_t dt_us, SensorFrame& out) {
   (void)dt_us;
   if (lifecycle_ == Lifecycle::unconfigured) return HalStatus::wrong_state;
-  drain(now_us + start_us_);
-  const canopen::HeartbeatEvent lost = heartbeat_.process(now_us + start_us_);
+  drain();
+  // Timeouts judged on a clock read after the drain, never before a frame's stamp.
+  const canopen::HeartbeatEvent lost = heartbeat_.process(now_monotonic_us());
   if (lost.kind == canopen::HeartbeatEventKind::lost) raise(RobotFault::heartbeat_lost, lost.node_id);
   out.stamp_us = now_us;
   out.joint_count = config_.joint_count;

@@ -126,7 +126,7 @@ class SocketCanHal final : public HardwareInterface {
 
   std::uint64_t now_monotonic_us() const;
   void sleep_until_us(std::uint64_t t);
-  void drain(std::uint64_t now_us);
+  void drain();  // every drive bus, bounded; frames stamped when received
   void handle(int bus, const canopen::CanFrame& frame, std::uint64_t now_us);
   void raise(canopen::RobotFault fault, std::uint8_t node);
   void send(int bus, const canopen::CanFrame& frame);  // queued; flush() sends

@@ -40,7 +40,12 @@ run_case() {  # name controller-seconds drive-bus-candump-filter sim-args...
   local ctrl_pid=$!
   for _ in $(seq 1 150); do grep -q "backend socketcan" "$work/$name.ctrl.out" && break; sleep 0.1; done
   if [ "$name" = stall ]; then
-    sleep 1
+    # Stopped while it ticks: once its first STATUS frame is on the bus (on a loaded host
+    # the start-up, drive boot and SDO configuration, took longer than a fixed 1 s, and a
+    # stop that fell into it tested nothing), then 0.5 s more. candump -n 1 exits on that
+    # frame (the logging candump's file is block-buffered and cannot be polled).
+    timeout 30 candump -n 1 vcan4,190:7FF > /dev/null || fail "stall: no STATUS frame within 30 s"
+    sleep 0.5
     kill -STOP $ctrl_pid
     sleep $(( 2 * timeout_ms / 1000 ))
     kill -CONT $ctrl_pid
