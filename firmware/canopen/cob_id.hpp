@@ -27,6 +27,16 @@ inline constexpr bool is_function(std::uint32_t cob_id, std::uint32_t base) {
   return cob_id > base && cob_id <= base + kMaxNodeId;
 }
 
+// Frame accounting of one flushed batch (docs/can.md "Frame accounting"): of `queued`
+// frames the kernel took the first `sent`; adds the standard frames of function `base`
+// to `taken` or `refused`.
+template <typename Frame>
+constexpr void count_function(const Frame* frames, int queued, int sent, std::uint32_t base, std::uint64_t& taken,
+                              std::uint64_t& refused) {
+  for (int i = 0; i < queued; ++i)
+    if (!frames[i].extended && is_function(frames[i].id, base)) ++(i < sent ? taken : refused);
+}
+
 // ---- the controller node, on the node bus ----------------------------------------------
 inline constexpr std::uint8_t kControllerNodeId = 0x10;
 inline constexpr std::uint32_t kGoalId = kRpdo1Base + kControllerNodeId;       // 0x210 host -> controller

@@ -85,16 +85,8 @@ void SocketCanHal::flush() {
     const int sent = sockets_[b].send_batch(tx_queue_[b], tx_count_[b]);
     // RPDOs are counted when the kernel took them, and apart when it had no room, so that a
     // frame lost between the two ends can be told from one never sent (docs/can.md).
-    for (int i = 0; i < tx_count_[b]; ++i) {
-      const CanFrame& f = tx_queue_[b][i];
-      const bool rpdo = !f.extended && canopen::is_function(f.id, canopen::kRpdo1Base);
-      if (i < sent) {
-        bits_[b].tx_bits += canopen::exact_frame_bits(f);
-        rpdo_sent_ += rpdo ? 1 : 0;
-      } else {
-        rpdo_send_dropped_ += rpdo ? 1 : 0;
-      }
-    }
+    canopen::count_function(tx_queue_[b], tx_count_[b], sent, canopen::kRpdo1Base, rpdo_sent_, rpdo_send_dropped_);
+    for (int i = 0; i < sent; ++i) bits_[b].tx_bits += canopen::exact_frame_bits(tx_queue_[b][i]);
     tx_count_[b] = 0;
   }
 }

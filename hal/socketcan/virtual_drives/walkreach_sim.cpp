@@ -94,7 +94,7 @@ struct VirtualDrive {
 
 struct Bus {
   hal::CanSocket socket;
-  std::uint64_t rx_frames = 0, tx_frames = 0, tx_dropped = 0, bits = 0, syncs = 0;
+  std::uint64_t rx_frames = 0, tx_frames = 0, bits = 0, syncs = 0;
   std::uint64_t first_sync_us = 0, last_sync_us = 0, bits_at_first_sync = 0;
   std::uint64_t worst_bits = 0;
 };
@@ -175,18 +175,11 @@ void flush_all() {
     const int sent = g_buses[b].socket.send_batch(g_queue[b], g_queued[b]);
     // TPDOs are counted when the kernel took them, and apart when it had no room: a frame
     // lost between the two ends is then told from one never sent (docs/can.md).
-    for (int i = 0; i < g_queued[b]; ++i) {
-      const CanFrame& f = g_queue[b][i];
-      const bool tpdo = !f.extended && canopen::is_function(f.id, canopen::kTpdo1Base);
-      if (i >= sent) {
-        ++g_buses[b].tx_dropped;
-        g_tpdo_send_dropped += tpdo ? 1 : 0;
-        continue;
-      }
+    canopen::count_function(g_queue[b], g_queued[b], sent, canopen::kTpdo1Base, g_tpdo_sent, g_tpdo_send_dropped);
+    for (int i = 0; i < sent; ++i) {
       ++g_buses[b].tx_frames;
-      g_buses[b].bits += canopen::exact_frame_bits(f);
-      g_buses[b].worst_bits += canopen::worst_case_frame_bits(f.dlc);
-      g_tpdo_sent += tpdo ? 1 : 0;
+      g_buses[b].bits += canopen::exact_frame_bits(g_queue[b][i]);
+      g_buses[b].worst_bits += canopen::worst_case_frame_bits(g_queue[b][i].dlc);
     }
     g_queued[b] = 0;
   }
@@ -399,7 +392,7 @@ void write_report(const char* path, std::uint64_t started_us) {
                  bus.socket.name(), drives, static_cast<unsigned long long>(bus.rx_frames),
                  static_cast<unsigned long long>(bus.tx_frames), static_cast<unsigned long long>(bus.syncs),
                  window > 0 ? static_cast<double>(bus.syncs - 1) / window : 0.0, load, bus.socket.rx_overflow(),
-                 static_cast<unsigned long long>(bus.tx_dropped), b + 1 < g_bus_count ? "," : "");
+                 static_cast<unsigned long long>(bus.socket.tx_dropped()), b + 1 < g_bus_count ? "," : "");
   }
   std::uint64_t rpdo = 0, missing = 0;
   for (const VirtualDrive& d : g_drives) rpdo += d.rpdo_received, missing += d.syncs_without_rpdo;
