@@ -14,8 +14,8 @@ packages=(
   libsvm-dev
   # reference dynamics for tests
   liborocos-kdl-dev libkdl-parser-dev
-  # host tools: JSON files
-  nlohmann-json3-dev
+  # host tools: JSON files, command line
+  nlohmann-json3-dev libcli11-dev
   # table signatures (Ed25519)
   libsodium-dev
   # tests and benchmarks

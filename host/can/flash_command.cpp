@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <cstdio>
 #include <cstring>
+#include <memory>
+#include <string>
 
 #include "firmware/canopen/cob_id.hpp"
 #include "firmware/canopen/node_frames.hpp"
@@ -35,14 +37,17 @@ void progress(std::uint32_t done, std::uint32_t total, double started) {
                total ? 100.0 * done / total : 100.0, done, total, host::now_s() - started);
 }
 
-}  // namespace
+struct FlashOptions {
+  std::string bus, key, file;
+  long cut_after = -1;  // fault injection for tests: stop sending after this many frames
+  long flip_byte = -1;  // fault injection for tests: corrupt this byte of the image after signing
+  double timeout_s = 2.0;
+  double verdict_timeout_s = 30.0;
+  bool no_progress = false;
+};
 
-WALKREACH_COMMAND(can_flash, "flash",
-                  "--bus IF --key SECRET_KEY_FILE FILE  sign a table and flash it over CAN into the inactive A/B slot") {
-  cli::Options o(args, {"no-progress"});
-  o.only({"bus", "key", "cut-after", "flip-byte", "timeout", "verdict-timeout", "no-progress"});
-  if (o.positional().size() != 1) throw cli::UsageError{"give exactly one table FILE"};
-  const std::string path = o.positional()[0];
+int flash(const FlashOptions& o) {
+  const std::string& path = o.file;
   std::vector<std::uint8_t> table = host::read_table_file(path);
   tables::TableView view;
   const tables::TableStatus ts = view.parse(table.data(), table.size());
@@ -51,22 +56,22 @@ WALKREACH_COMMAND(can_flash, "flash",
   table.resize(view.header().total_size);
 
   if (sodium_init() < 0) throw host::CanToolError("libsodium failed to initialise");
-  std::vector<std::uint8_t> secret = host::read_hex_file(o.get("key"), crypto_sign_SECRETKEYBYTES);
+  std::vector<std::uint8_t> secret = host::read_hex_file(o.key, crypto_sign_SECRETKEYBYTES);
   std::uint8_t signature[crypto_sign_BYTES];
   crypto_sign_detached(signature, nullptr, table.data(), table.size(), secret.data());
   sodium_memzero(secret.data(), secret.size());
   std::vector<std::uint8_t> image = table;
   image.insert(image.end(), signature, signature + sizeof signature);
-  if (o.has("flip-byte")) {  // fault injection for tests: corrupt the image after signing
-    const auto at = static_cast<std::size_t>(o.number("flip-byte"));
+  if (o.flip_byte >= 0) {
+    const auto at = static_cast<std::size_t>(o.flip_byte);
     if (at >= image.size()) throw cli::UsageError{"--flip-byte beyond the image"};
     image[at] ^= 0x01;
   }
-  const long cut_after = o.has("cut-after") ? static_cast<long>(o.number("cut-after")) : -1;
-  const double timeout = o.number("timeout", 2.0);
-  const bool show = !o.has("no-progress");
+  const long cut_after = o.cut_after;
+  const double timeout = o.timeout_s;
+  const bool show = !o.no_progress;
 
-  host::HostBus bus(o.get("bus"));
+  host::HostBus bus(o.bus);
   const double started = host::now_s();
   canopen::SdoBlockDownload client;
   canopen::CanFrame first;
@@ -111,7 +116,7 @@ WALKREACH_COMMAND(can_flash, "flash",
 
   bus.send(canopen::sdo_expedited_write(canopen::kControllerNodeId, canopen::x1f51_program_control, 1, 1, 1));
   canopen::CanFrame r;
-  const double verdict_timeout = o.number("verdict-timeout", 30.0);
+  const double verdict_timeout = o.verdict_timeout_s;
   const double until = host::now_s() + verdict_timeout;
   bool confirmed = false;
   while (bus.receive_until(r, until)) {
@@ -144,13 +149,10 @@ WALKREACH_COMMAND(can_flash, "flash",
   return 1;
 }
 
-WALKREACH_COMMAND(can_keygen, "keygen", "--out PREFIX  make an Ed25519 key pair for table signing (PREFIX.pub, PREFIX.key)") {
-  cli::Options o(args);
-  o.only({"out"});
+int keygen(const std::string& prefix) {
   if (sodium_init() < 0) throw host::CanToolError("libsodium failed to initialise");
   std::uint8_t pk[crypto_sign_PUBLICKEYBYTES], sk[crypto_sign_SECRETKEYBYTES];
   crypto_sign_keypair(pk, sk);
-  const std::string prefix = o.get("out");
   const std::string pub = host::to_hex(pk, sizeof pk) + "\n";
   const std::string key = host::to_hex(sk, sizeof sk) + "\n";
   host::write_file_atomic(prefix + ".pub", std::vector<std::uint8_t>(pub.begin(), pub.end()));
@@ -162,25 +164,49 @@ WALKREACH_COMMAND(can_keygen, "keygen", "--out PREFIX  make an Ed25519 key pair 
   return 0;
 }
 
-WALKREACH_COMMAND(can_test_table, "can test-table",
-                  "--model-hash HEX --out FILE [--bytes N] [--label L]  write a filler table for flashing tests") {
-  cli::Options o(args);
-  o.only({"model-hash", "out", "bytes", "label"});
-  const std::string hash_text = o.get("model-hash");
-  char* end = nullptr;
-  errno = 0;
-  const std::uint64_t model_hash = std::strtoull(hash_text.c_str(), &end, 16);
-  if (hash_text.empty() || *end != '\0' || errno != 0 || hash_text[0] == '-')
-    throw cli::UsageError{"option --model-hash: not a 64-bit hexadecimal number: '" + hash_text + "'"};
-  const double bytes_wanted = o.number("bytes", 20000);
-  if (!(bytes_wanted >= 8 && bytes_wanted <= static_cast<double>(capacity::kMaxTableBytes)))
-    throw cli::UsageError{"option --bytes: must be between 8 and " + std::to_string(capacity::kMaxTableBytes)};
-  const auto bytes = static_cast<std::size_t>(bytes_wanted);
-  std::vector<double> values(bytes / 8);
+struct TestTableOptions {
+  std::uint64_t model_hash = 0;
+  std::string out, label = "can test table";
+  std::size_t bytes = 20000;
+};
+
+int test_table(const TestTableOptions& o) {
+  std::vector<double> values(o.bytes / 8);
   for (std::size_t i = 0; i < values.size(); ++i) values[i] = 0.001 * static_cast<double>(i);
   host::TableBuilder b;
   b.add_f64(0xCA00, values);  // filler: flashing tests only
-  host::write_file_atomic(o.get("out"),
-                          b.finish(tables::TableKind::primitives, 0, model_hash, o.get("label", "can test table")));
+  host::write_file_atomic(o.out, b.finish(tables::TableKind::primitives, 0, o.model_hash, o.label));
   return 0;
+}
+
+}  // namespace
+
+WALKREACH_COMMAND(can_flash, "flash", "sign a table and flash it over CAN into the controller's inactive A/B slot") {
+  auto o = std::make_shared<FlashOptions>();
+  app.add_option("FILE", o->file, "the table to flash")->required();
+  app.add_option("--bus", o->bus, "CAN interface, e.g. vcan0")->required();
+  app.add_option("--key", o->key, "the Ed25519 secret key file (walkreach keygen)")->required();
+  app.add_option("--cut-after", o->cut_after, "tests: stop the transfer after N frames")->check(CLI::Range(0L, 1000000L));
+  app.add_option("--flip-byte", o->flip_byte, "tests: corrupt byte N of the image after signing")
+      ->check(CLI::Range(0L, static_cast<long>(capacity::kMaxFlashImageBytes)));
+  cli::add_number(app, "--timeout", o->timeout_s, "wait this long for each SDO answer [s]")->check(CLI::Range(1e-3, 3600.0));
+  cli::add_number(app, "--verdict-timeout", o->verdict_timeout_s, "wait this long for the activation verdict [s]")
+      ->check(CLI::Range(1e-3, 3600.0));
+  app.add_flag("--no-progress", o->no_progress, "no progress bar on stderr");
+  return [o] { return flash(*o); };
+}
+
+WALKREACH_COMMAND(can_keygen, "keygen", "make an Ed25519 key pair for table signing (PREFIX.pub, PREFIX.key)") {
+  auto prefix = std::make_shared<std::string>();
+  app.add_option("--out", *prefix, "PREFIX of the two files")->required();
+  return [prefix] { return keygen(*prefix); };
+}
+
+WALKREACH_COMMAND(can_test_table, "can test-table", "write a filler table for flashing tests") {
+  auto o = std::make_shared<TestTableOptions>();
+  cli::add_hex(app, "--model-hash", o->model_hash, "the model hash the table claims")->required();
+  app.add_option("--out", o->out, "the table file to write")->required();
+  app.add_option("--bytes", o->bytes, "payload size")->check(CLI::Range(std::size_t{8}, capacity::kMaxTableBytes));
+  app.add_option("--label", o->label, "the table's label");
+  return [o] { return test_table(*o); };
 }

@@ -2,6 +2,8 @@
 // the STATUS / REJECT frames (docs/can.md).
 #include <cmath>
 #include <cstdio>
+#include <memory>
+#include <string>
 
 #include "firmware/canopen/cob_id.hpp"
 #include "firmware/canopen/node_frames.hpp"
@@ -10,23 +12,24 @@
 
 using namespace walkreach;
 
-WALKREACH_COMMAND(can_goal, "goal",
-                  "--bus IF --distance D --depth d [--lateral y] [--sequence N]  send a goal (metres) to the controller") {
-  cli::Options o(args);
-  o.only({"bus", "distance", "depth", "lateral", "sequence", "timeout"});
+namespace {
+
+struct GoalOptions {
+  std::string bus;
   hal::Goal goal;
-  goal.drawer_distance_m = o.number("distance");
-  goal.object_depth_m = o.number("depth");
-  goal.lateral_offset_m = o.number("lateral", 0.0);
-  const double timeout = o.number("timeout", 1.0);
+  double timeout_s = 1.0;
+  int sequence = -1;  // -1: the next after the controller's active goal
+};
+
+int send_goal(const GoalOptions& o) {
+  hal::Goal goal = o.goal;
+  const double timeout = o.timeout_s;
   canopen::CanFrame frame;
   if (canopen::encode_goal(goal, frame) != canopen::FrameStatus::ok)
     throw cli::UsageError{"goal does not fit the GOAL frame (each value within +-32.767 m)"};
-  host::HostBus bus(o.get("bus"));
-  if (o.has("sequence")) {
-    const double s = o.number("sequence");
-    if (s < 0 || s > 65535 || s != std::floor(s)) throw cli::UsageError{"--sequence must be an integer 0..65535"};
-    goal.sequence = static_cast<std::uint16_t>(s);
+  host::HostBus bus(o.bus);
+  if (o.sequence >= 0) {
+    goal.sequence = static_cast<std::uint16_t>(o.sequence);
   } else {
     // The next sequence after the active goal's (from a STATUS frame), so it is not stale.
     canopen::CanFrame f;
@@ -58,7 +61,21 @@ WALKREACH_COMMAND(can_goal, "goal",
       return 1;
     }
   }
-  std::fprintf(stderr, "walkreach goal: no answer from the controller on %s within %.1f s\n", o.get("bus").c_str(),
+  std::fprintf(stderr, "walkreach goal: no answer from the controller on %s within %.1f s\n", o.bus.c_str(),
                timeout);
   return 1;
+}
+
+}  // namespace
+
+WALKREACH_COMMAND(can_goal, "goal", "send a goal (metres, relative to the pelvis) to the controller") {
+  auto o = std::make_shared<GoalOptions>();
+  app.add_option("--bus", o->bus, "CAN interface, e.g. vcan0")->required();
+  cli::add_number(app, "--distance", o->goal.drawer_distance_m, "distance to the drawer [m]")->required();
+  cli::add_number(app, "--depth", o->goal.object_depth_m, "depth of the object in the drawer [m]")->required();
+  cli::add_number(app, "--lateral", o->goal.lateral_offset_m, "lateral offset of the drawer, +y left [m]");
+  app.add_option("--sequence", o->sequence, "goal sequence number (default: the next after the active goal's)")
+      ->check(CLI::Range(0, 65535));
+  cli::add_number(app, "--timeout", o->timeout_s, "wait this long for the verdict [s]")->check(CLI::Range(1e-3, 3600.0));
+  return [o] { return send_goal(*o); };
 }

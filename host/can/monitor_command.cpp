@@ -27,14 +27,8 @@ std::string mm(std::int16_t decimm) {
   return b;
 }
 
-}  // namespace
-
-WALKREACH_COMMAND(can_monitor, "monitor", "--bus IF [--seconds S] [--plain]  live view of the controller's CAN frames") {
-  cli::Options o(args, {"plain"});
-  o.only({"bus", "seconds", "plain"});
-  const double seconds = o.number("seconds", 0.0);
-  const bool plain = o.has("plain");
-  host::HostBus bus(o.get("bus"));
+int monitor(const std::string& bus_name, double seconds, bool plain) {
+  host::HostBus bus(bus_name);
   canopen::NodeStatus status{};
   canopen::NodeTelemetry telemetry{};
   canopen::FlashReport flash{};
@@ -86,7 +80,7 @@ WALKREACH_COMMAND(can_monitor, "monitor", "--bus IF [--seconds S] [--plain]  liv
                     tables::name(static_cast<tables::TableStatus>(flash.detail)));
     else
       std::snprintf(line[3], sizeof line[3], "table       (no FLASH frame yet)");
-    std::snprintf(line[4], sizeof line[4], "bus         %s  %lu frames seen  STATUS %.1f s ago", o.get("bus").c_str(),
+    std::snprintf(line[4], sizeof line[4], "bus         %s  %lu frames seen  STATUS %.1f s ago", bus_name.c_str(),
                   frames, last_status > 0 ? t - last_status : NAN);
     if (plain) {
       std::printf("%8.3f %s\n%8s %s\n%8s %s\n%8s %s\n", t - started, line[0], "", line[1], "", line[2], "", line[3]);
@@ -98,4 +92,19 @@ WALKREACH_COMMAND(can_monitor, "monitor", "--bus IF [--seconds S] [--plain]  liv
     std::fflush(stdout);
   }
   return 0;
+}
+
+}  // namespace
+
+WALKREACH_COMMAND(can_monitor, "monitor", "live view of the controller's CAN frames") {
+  struct Options {
+    std::string bus;
+    double seconds = 0.0;
+    bool plain = false;
+  };
+  auto o = std::make_shared<Options>();
+  app.add_option("--bus", o->bus, "CAN interface, e.g. vcan0")->required();
+  cli::add_number(app, "--seconds", o->seconds, "stop after this many seconds (0: run until Ctrl-C)");
+  app.add_flag("--plain", o->plain, "one block of lines per second instead of a redrawn screen (for logs)");
+  return [o] { return monitor(o->bus, o->seconds, o->plain); };
 }

@@ -3,17 +3,17 @@
 // prints the content.
 #include <cinttypes>
 #include <cstdio>
+#include <memory>
+#include <string>
 
 #include "firmware/tables/table.hpp"
 #include "host/cli/command.hpp"
 #include "host/common/table_file.hpp"
 
-WALKREACH_COMMAND(table_check, "table check", "FILE  validate a table and print what it holds") {
+namespace {
+
+int check_table(const std::string& path) {
   using namespace walkreach;
-  cli::Options options(args);
-  options.only({});
-  if (options.positional().size() != 1) throw cli::UsageError{"expected exactly one FILE"};
-  const std::string path = options.positional()[0];
   const std::vector<std::uint8_t> image = host::read_table_file(path);
   tables::TableView view;
   const tables::TableStatus status = view.parse(image.data(), image.size());
@@ -40,4 +40,12 @@ WALKREACH_COMMAND(table_check, "table check", "FILE  validate a table and print 
     }
   }
   return 0;
+}
+
+}  // namespace
+
+WALKREACH_COMMAND(table_check, "table check", "validate a table and print what it holds") {
+  auto file = std::make_shared<std::string>();
+  app.add_option("FILE", *file, "the table file")->required();
+  return [file] { return check_table(*file); };
 }

@@ -1,20 +1,16 @@
-// walkreach demos generate --out DIR [--seed N] [--trials N] [--urdf FILE]
+// walkreach demos generate: seeded synthetic demonstrations of the drawer task (docs/primitives.md).
 #include <cstdio>
+#include <memory>
+#include <string>
 #include <sys/stat.h>
 
 #include "host/cli/command.hpp"
 #include "host/demos/generator.hpp"
 
-WALKREACH_COMMAND(demos_generate, "demos generate",
-                  "--out DIR [--seed N] [--trials N] [--urdf FILE]  write seeded drawer-task demonstrations (CSV)") {
+namespace {
+
+int generate(const std::string& out, const walkreach::demos::GeneratorOptions& g) {
   using namespace walkreach;
-  cli::Options o(args);
-  o.only({"out", "seed", "trials", "urdf"});
-  demos::GeneratorOptions g;
-  const std::string out = o.get("out");
-  g.seed = static_cast<std::uint64_t>(o.number("seed", 6));
-  g.trials = static_cast<int>(o.number("trials", 10));
-  g.urdf = o.get("urdf", g.urdf);
   ::mkdir(out.c_str(), 0755);
   demos::GeneratorReport rep;
   const auto trials = demos::generate_demonstrations(g, &rep);
@@ -30,4 +26,19 @@ WALKREACH_COMMAND(demos_generate, "demos generate",
               trials.size(), out.c_str(), 1e3 * rep.max_left_hand_error_m, 1e3 * rep.max_right_hand_error_m,
               rep.max_limit_violation_rad);
   return 0;
+}
+
+}  // namespace
+
+WALKREACH_COMMAND(demos_generate, "demos generate", "write seeded drawer-task demonstrations (CSV, one per trial)") {
+  struct Options {
+    std::string out;
+    walkreach::demos::GeneratorOptions generator;
+  };
+  auto o = std::make_shared<Options>();
+  app.add_option("--out", o->out, "the directory to write")->required();
+  app.add_option("--seed", o->generator.seed, "random seed");
+  app.add_option("--trials", o->generator.trials, "number of trials")->check(CLI::Range(1, 1000));
+  app.add_option("--urdf", o->generator.urdf, "the robot's URDF");
+  return [o] { return generate(o->out, o->generator); };
 }

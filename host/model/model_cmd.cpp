@@ -2,6 +2,8 @@
 // `walkreach table check FILE` (docs/model.md).
 #include <cinttypes>
 #include <cstdio>
+#include <memory>
+#include <string>
 
 #include "firmware/model/com.hpp"
 #include "firmware/model/kinematics.hpp"
@@ -60,24 +62,27 @@ const bool registered = host::register_table_describer(tables::TableKind::model,
 
 }  // namespace
 
-WALKREACH_COMMAND(model_build, "model build", "--urdf FILE --out FILE  build the model table from a URDF") {
+WALKREACH_COMMAND(model_build, "model build", "build the model table from a URDF") {
   using namespace walkreach;
   (void)registered;
-  cli::Options options(args);
-  options.only({"urdf", "out", "label"});
-  if (!options.positional().empty()) throw cli::UsageError{"unexpected argument '" + options.positional()[0] + "'"};
-  const std::string urdf_path = options.get("urdf");
-  const std::string out = options.get("out");
-  {  // errors: host::UrdfError / TableFileError, one line, printed by the CLI's main
-    const host::RobotDescription robot = host::parse_urdf_file(urdf_path);
-    const std::vector<std::uint8_t> image = host::build_model_table(robot, options.get("label", ""));
-    host::load_model_image(image, out);  // the firmware loader accepts what we wrote
-    host::write_file_atomic(out, image);
+  struct Options {
+    std::string urdf, out, label;
+  };
+  auto o = std::make_shared<Options>();
+  app.add_option("--urdf", o->urdf, "the robot's URDF")->required();
+  app.add_option("--out", o->out, "the model table to write")->required();
+  app.add_option("--label", o->label, "the table's label");
+  return [o] {
+    // errors: host::UrdfError / TableFileError, one line, printed by the CLI's main
+    const host::RobotDescription robot = host::parse_urdf_file(o->urdf);
+    const std::vector<std::uint8_t> image = host::build_model_table(robot, o->label);
+    host::load_model_image(image, o->out);  // the firmware loader accepts what we wrote
+    host::write_file_atomic(o->out, image);
     tables::TableView view;
     view.parse(image.data(), image.size());
     std::printf("%s: model table, %d joints, %zu frames, %.4f kg, %zu bytes, model hash %016" PRIx64 "%s\n",
-                out.c_str(), robot.joint_count(), robot.frames.size(), robot.total_mass(), image.size(),
+                o->out.c_str(), robot.joint_count(), robot.frames.size(), robot.total_mass(), image.size(),
                 view.header().model_hash, robot.has_half_sitting ? "" : " (no half_sitting configuration)");
-  }
-  return 0;
+    return 0;
+  };
 }

@@ -6,6 +6,7 @@
 #include <cinttypes>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -15,6 +16,7 @@
 #include "host/cli/command.hpp"
 #include "host/common/csv_writer.hpp"
 #include "host/common/json_file.hpp"
+#include "host/common/plot_script.hpp"
 #include "host/common/table_file.hpp"
 #include "host/primitives/model_check.hpp"
 #include "host/primitives/training.hpp"
@@ -52,20 +54,20 @@ bool describe_primitives(const tables::TableView& view, std::string& error) {
 const bool registered_describer = host::register_table_describer(tables::TableKind::primitives, &describe_primitives);
 
 void run_plot(const std::string& script, const std::string& dir) {
-  const std::string cmd = "/usr/bin/python3 " + source_path("host/primitives/" + script) + " " + dir;
-  if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "warning: %s failed (plots not written)\n", script.c_str());
+  const host::PlotResult plotted = host::run_plot_script("host/primitives/" + script, dir);
+  if (plotted != host::PlotResult::written)
+    std::fprintf(stderr, "warning: %s: plots not written (%s)\n", script.c_str(), host::name(plotted));
 }
 
-}  // namespace
+struct TrainCommandOptions {
+  std::string demos, sources = "4+3", out, summary, model, urdf, plots;
+  bool full_body = false;
+};
 
-WALKREACH_COMMAND(train, "train",
-                  "--demos DIR --sources K1+K2 --out FILE [--summary FILE.json] [--model MODEL_TABLE] [--urdf FILE] "
-                  "[--full-body] [--plots DIR]  learn the primitive table") {
-  cli::Options o(args, {"full-body"});
-  o.only({"demos", "sources", "out", "summary", "model", "urdf", "full-body", "plots"});
+int train_table(const TrainCommandOptions& o) {
   primitives::TrainOptions opt;
-  primitives::parse_sources(o.get("sources", "4+3"), opt.k1, opt.k2);
-  opt.full_body = o.has("full-body");
+  primitives::parse_sources(o.sources, opt.k1, opt.k2);
+  opt.full_body = o.full_body;
   const bool tty = isatty(2);
   opt.progress = [tty](const std::string& stage, double f) {
     static std::string last;
@@ -82,15 +84,15 @@ WALKREACH_COMMAND(train, "train",
   };
   std::uint64_t hash = 0;
   std::vector<demos::JointLimit> limits;
-  if (o.has("model")) {
-    const auto info = primitives::read_model_table_file(o.get("model"));
+  if (!o.model.empty()) {
+    const auto info = primitives::read_model_table_file(o.model);
     hash = info.hash;
     limits = info.limits;
   } else {
     std::fprintf(stderr, "warning: no --model: the table carries model hash 0; a controller with a model loaded refuses it\n");
-    limits = demos::load_joint_limits(o.get("urdf", source_path("sim/robot/hrp2.urdf")));
+    limits = demos::load_joint_limits(o.urdf.empty() ? source_path("sim/robot/hrp2.urdf") : o.urdf);
   }
-  const std::string dir = o.get("demos");
+  const std::string& dir = o.demos;
   std::vector<demos::Trial> trials;
   {
     auto t = demos::read_trials(dir, opt.min_trials);
@@ -99,17 +101,17 @@ WALKREACH_COMMAND(train, "train",
   std::fprintf(stderr, "walkreach train: %zu trials from %s, sources %d+%d%s\n", trials.size(), dir.c_str(), opt.k1,
                opt.k2, opt.full_body ? ", full body" : "");
   const auto res = primitives::train(trials, limits, hash, opt);
-  host::write_file_atomic(o.get("out"), res.table);
-  if (o.has("summary")) host::write_json(o.get("summary"), res.summary);
+  host::write_file_atomic(o.out, res.table);
+  if (!o.summary.empty()) host::write_json(o.summary, res.summary);
   const auto& dm = res.demixing;
-  std::printf("primitive table %s: %zu bytes, model hash %016" PRIx64 ", %.2f s\n", o.get("out").c_str(),
+  std::printf("primitive table %s: %zu bytes, model hash %016" PRIx64 ", %.2f s\n", o.out.c_str(),
               res.table.size(), hash, res.seconds);
   std::printf("  Q anechoic  action1 %.4f  action2 %.4f  action3 %.4f\n", dm.Q[0], dm.Q[1], dm.Q[2]);
   std::printf("  Q PCA       action1 %.4f  action2 %.4f  action3 %.4f  (same number of components)\n", dm.Q_pca[0],
               dm.Q_pca[1], dm.Q_pca[2]);
-  if (o.has("plots")) {
+  if (!o.plots.empty()) {
     // Fig. 4 and Fig. 5: Q against the number of sources for 3+2, 4+3, 5+4, and the sources.
-    const std::string pd = o.get("plots");
+    const std::string& pd = o.plots;
     ::mkdir(pd.c_str(), 0755);
     host::CsvWriter q(pd + "/q_vs_sources.csv", {"config", "total_sources", "action", "q_anechoic", "q_pca"});
     const auto data = primitives::preprocess(trials, opt);
@@ -148,16 +150,18 @@ WALKREACH_COMMAND(train, "train",
   return 0;
 }
 
-WALKREACH_COMMAND(plan, "plan",
-                  "--table FILE --distance D --depth d [--jump-at T --jump-to D2] [--model MODEL_TABLE] --out DIR  "
-                  "synthesize a drawer approach and write CSV, JSON and PNG") {
-  cli::Options o(args);
-  o.only({"table", "distance", "depth", "jump-at", "jump-to", "model", "out"});
-  const std::string path = o.get("table");
+struct PlanOptions {
+  std::string table, model, out;
+  double distance = 0, depth = 0;
+  double jump_at = -1, jump_to = 0;  // a goal jump: at this time [s] (< 0: none), to this distance [m]
+};
+
+int plan_approach(const PlanOptions& o) {
+  const std::string& path = o.table;
   const auto image = host::read_table_file(path);
   std::uint64_t hash = 0;
-  if (o.has("model")) {
-    hash = model_hash_of(o.get("model"));
+  if (!o.model.empty()) {
+    hash = model_hash_of(o.model);
   } else {  // no model given: accept the table's own claim (host tool, no robot attached)
     tables::TableView v;
     if (v.parse(image.data(), image.size()) == tables::TableStatus::ok) hash = v.header().model_hash;
@@ -176,7 +180,7 @@ WALKREACH_COMMAND(plan, "plan",
   static planner::PlannerModel planner_model;
   static planner::Plan plan;
   planner::load_planner_model(model, planner_model);  // ok: the primitive table was bound
-  const planner::Goal goal{o.number("distance"), o.number("depth")};
+  const planner::Goal goal{o.distance, o.depth};
   const auto gs = planner::plan_goal(planner_model, goal, plan);
   if (gs != planner::PlannerStatus::ok) {
     std::fprintf(stderr, "plan refused: %s\n", planner::name(gs));
@@ -187,9 +191,9 @@ WALKREACH_COMMAND(plan, "plan",
     std::fprintf(stderr, "plan refused: %s\n", primitives::name(ps));
     return 1;
   }
-  const double jump_at = o.number("jump-at", -1);
-  const double jump_to = o.number("jump-to", goal.distance);
-  const std::string dir = o.get("out");
+  const double jump_at = o.jump_at;
+  const double jump_to = o.jump_to;
+  const std::string& dir = o.out;
   ::mkdir(dir.c_str(), 0755);
   std::vector<std::string> columns = {"time_s", "action_index", "action", "v_ref_mps", "omega_ref_radps", "pelvis_x_m"};
   const auto& names = demos::hrp2_joint_names();
@@ -254,4 +258,33 @@ WALKREACH_COMMAND(plan, "plan",
               data.plan.reach, data.plan.total_ticks, data.plan.total_ticks * 0.005, us);
   run_plot("plot_plan.py", dir);
   return 0;
+}
+
+}  // namespace
+
+WALKREACH_COMMAND(train, "train", "learn the primitive table from demonstrations (docs/primitives.md)") {
+  auto o = std::make_shared<TrainCommandOptions>();
+  app.add_option("--demos", o->demos, "directory of demonstration trials (walkreach demos generate)")->required();
+  app.add_option("--sources", o->sources, "sources K1+K2: action 1, then shared by actions 2 and 3");
+  app.add_option("--out", o->out, "the primitive table to write")->required();
+  app.add_option("--summary", o->summary, "write the training summary here (JSON)");
+  auto* model = app.add_option("--model", o->model, "the model table the primitives are bound to (its hash, limits)");
+  app.add_option("--urdf", o->urdf, "joint limits from this URDF when no --model is given")->excludes(model);
+  app.add_flag("--full-body", o->full_body, "learn all joints, legs included (the naive baseline)");
+  app.add_option("--plots", o->plots, "write the Fig. 4 / Fig. 5 CSVs and PNGs into this directory");
+  return [o] { return train_table(*o); };
+}
+
+WALKREACH_COMMAND(plan, "plan", "synthesize a drawer approach; write DIR/trajectory.csv, plan.json and the plot") {
+  auto o = std::make_shared<PlanOptions>();
+  app.add_option("--table", o->table, "the primitive table")->required();
+  cli::add_number(app, "--distance", o->distance, "distance to the drawer [m]")->required();
+  cli::add_number(app, "--depth", o->depth, "depth of the object in the drawer [m]")->required();
+  auto* jump_at = cli::add_number(app, "--jump-at", o->jump_at, "the goal jumps at this time [s]");
+  auto* jump_to = cli::add_number(app, "--jump-to", o->jump_to, "the goal jumps to this distance [m]");
+  jump_at->needs(jump_to);
+  jump_to->needs(jump_at);
+  app.add_option("--model", o->model, "check the table against this model table (default: trust its hash)");
+  app.add_option("--out", o->out, "the directory to write")->required();
+  return [o] { return plan_approach(*o); };
 }

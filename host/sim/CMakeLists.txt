@@ -5,4 +5,3 @@ target_link_libraries(wr_sim_run PUBLIC wr_hal_sim wr_sim wr_control wr_primitiv
 
 target_sources(walkreach PRIVATE sim_command.cpp)
 target_link_libraries(walkreach PRIVATE wr_sim_run)
-set_source_files_properties(sim_command.cpp PROPERTIES COMPILE_DEFINITIONS "WALKREACH_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")

@@ -17,17 +17,13 @@ and for a walk (log.csv has a `state` column >= 0) also
   DIR/walk.gif          animated side view of the run: stick figure, cabinet with the drawer, object
                         (skipped with a message when Pillow is missing)
 """
-import csv
 import importlib.util
-import json
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+import plotting  # noqa: E402
+from plotting import SOLE_LENGTH, SOLE_WIDTH, np, plt  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 from matplotlib.patches import Patch, Rectangle  # noqa: E402
 
@@ -35,21 +31,10 @@ from matplotlib.patches import Patch, Rectangle  # noqa: E402
 STATE_NAMES = {-1: "no walk", 0: "standing", 1: "walking", 2: "reaching", 3: "holding", 4: "returning",
                5: "stopped"}
 STATE_COLOURS = {1: "#cfe2f3", 2: "#fde9c4", 3: "#d9ead3", 4: "#ead1dc", 5: "#e0e0e0"}
-SOLE_LENGTH, SOLE_WIDTH = 0.2172, 0.1380  # [m] sim::SimulationConfig, the HRP-2 sole
 OBJECT_SIZE = 0.06  # [m] sim::SceneConfig::object_size (not in metrics.json)
 
 
 # ---- loading ---------------------------------------------------------------------------------
-
-def read_log(path):
-    with open(path) as f:
-        reader = csv.reader(f)
-        header = next(reader)
-        rows = np.array([[float(x) for x in r] for r in reader if r])
-    if rows.size == 0:
-        rows = np.zeros((0, len(header)))
-    return header, rows
-
 
 def col(header, rows, name):
     return rows[:, header.index(name)]
@@ -64,15 +49,6 @@ def read_frames(path):
     if data.size == 0:
         data = np.zeros((0, 1 + 3 * len(names)))
     return names, parents, data
-
-
-def read_metrics(path):
-    """metrics.json as a dict ({} if absent or unreadable)."""
-    try:
-        with open(path) as f:
-            return json.load(f)
-    except (OSError, ValueError):
-        return {}
 
 
 def is_walk(header, rows):
@@ -178,9 +154,7 @@ def plot_zmp(out, header, rows, t):
     axes[0].legend(loc="best", fontsize=8)
     axes[1].set_xlabel("t [s]")
     fig.suptitle("ZMP, world frame")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "zmp.png"), dpi=100)
-    plt.close(fig)
+    plotting.save(fig, os.path.join(out, "zmp.png"))
 
 
 def plot_com(out, header, rows, t):
@@ -197,9 +171,7 @@ def plot_com(out, header, rows, t):
     axes[1].legend(fontsize=8)
     axes[1].grid(alpha=0.3)
     fig.suptitle("Centre of mass, world frame")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "com.png"), dpi=100)
-    plt.close(fig)
+    plotting.save(fig, os.path.join(out, "com.png"))
 
 
 def plot_torques(out, header, rows, t):
@@ -221,9 +193,7 @@ def plot_torques(out, header, rows, t):
     axes[1].legend(fontsize=8)
     axes[1].grid(alpha=0.3)
     fig.suptitle("Servo torques (legs, chest)")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "torques.png"), dpi=100)
-    plt.close(fig)
+    plotting.save(fig, os.path.join(out, "torques.png"))
 
 
 def plot_foot_forces(out, header, rows, t):
@@ -239,9 +209,7 @@ def plot_foot_forces(out, header, rows, t):
     ax.legend(fontsize=8, ncol=3)
     ax.grid(alpha=0.3)
     fig.suptitle("Ground reaction forces")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "foot_forces.png"), dpi=100)
-    plt.close(fig)
+    plotting.save(fig, os.path.join(out, "foot_forces.png"))
 
 
 def plot_stick(out, parents, frames, walk=None):
@@ -280,9 +248,7 @@ def plot_stick(out, parents, frames, walk=None):
     if walk is not None and walk[2]:
         title += "; the cabinet, the drawer and the object (red) in the side view"
     fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "stick.png"), dpi=100)
-    plt.close(fig)
+    plotting.save(fig, os.path.join(out, "stick.png"))
 
 
 # ---- walk plots ------------------------------------------------------------------------------
@@ -333,9 +299,7 @@ def plot_zmp_walk(out, header, rows, t, metrics):
     axes[1].set_xlabel("t [s]")
     axes[1].set_xlim(t[0], t[-1])
     fig.suptitle("Walk: ZMP, world frame (paper Fig. 11)")
-    fig.tight_layout(rect=(0, 0, 1, 0.91))
-    fig.savefig(os.path.join(out, "zmp_walk.png"), dpi=100)
-    plt.close(fig)
+    plotting.save(fig, os.path.join(out, "zmp_walk.png"), rect=(0, 0, 1, 0.91))
 
 
 def landings(sole_xyz, still=0.005, z_max=0.04, new=0.02):
@@ -467,9 +431,7 @@ def plot_hands(out, header, rows, t, metrics):
     axes[3].set_xlim(t[0], t[-1])
     legend_on_top(fig, axes[0], patches, metrics, ncol=5)
     fig.suptitle("Walk: hands (RARM_HAND, LARM_HAND) and the IK's hand targets (while that hand's task runs), world")
-    fig.tight_layout(rect=(0, 0, 1, 0.93))
-    fig.savefig(os.path.join(out, "hands.png"), dpi=100)
-    plt.close(fig)
+    plotting.save(fig, os.path.join(out, "hands.png"), rect=(0, 0, 1, 0.93))
 
 
 def pillow_writer():
@@ -568,13 +530,13 @@ def main():
         print(__doc__, file=sys.stderr)
         return 2
     out = sys.argv[1]
-    header, rows = read_log(os.path.join(out, "log.csv"))
+    header, rows = plotting.read_csv(os.path.join(out, "log.csv"))
     if rows.shape[0] == 0:
         print("plot_sim.py: empty log", file=sys.stderr)
         return 1
     t = col(header, rows, "t")
     walk = is_walk(header, rows)
-    metrics = read_metrics(os.path.join(out, "metrics.json")) if walk else {}
+    metrics = plotting.read_json(os.path.join(out, "metrics.json")) if walk else {}
 
     plot_zmp(out, header, rows, t)
     plot_com(out, header, rows, t)

@@ -3,101 +3,79 @@
 #include <cstdio>
 #include <cmath>
 #include <cstdlib>
+#include <memory>
 #include <string>
 
 #include "host/cli/command.hpp"
+#include "host/common/plot_script.hpp"
 #include "host/sim/sim_run.hpp"
 #include "sim/hrp2.hpp"
 
-#ifndef WALKREACH_SOURCE_DIR
-#error "WALKREACH_SOURCE_DIR must be defined (host/sim/CMakeLists.txt)"
-#endif
-
 namespace {
 
-using walkreach::cli::UsageError;
+using namespace walkreach;
+using cli::UsageError;
 
-}  // namespace
+struct SimOptions {
+  std::string urdf, posture = "half-sitting", out, motion = "stand", stepper = "world";
+  double duration_s = 10.0;
+  double push_N = 0.0, push_at_s = 2.0;
+  int iterations = 50;
+  double physics_dt_s = 0.001;
+  double drawer_distance_m = 0.0, lateral_offset_m = 0.0, object_depth_m = 0.2;  // scene only (no walk)
+  // the walk to the drawer
+  double distance_m = 0.0, depth_m = 0.2, lateral_m = 0.0;
+  double jump_at_s = 0.0, jump_to_m = 0.0;
+  std::string filter = "legs", hands = "ik", model, table;
+  double max_duration_s = 40.0;
+  bool no_plots = false;
+  // which options were given (CLI11 counts)
+  bool push = false, scene = false, walk = false, jump = false;
+};
 
-WALKREACH_COMMAND(sim, "sim",
-                  "--posture half-sitting --duration S --out DIR  [--motion stand|squat|weight-shift] "
-                  "[--push FX_N --push-at T_S] [--stepper world|quick] [--iterations N] [--physics-dt S] [--urdf FILE] "
-                  "[--drawer-distance M --lateral-offset M --object-depth M] [--no-plots]  simulate HRP-2;  walk to the drawer: "
-                  "--distance D --depth d [--lateral y] [--jump-at T --jump-to D2] [--filter full|legs|off] "
-                  "[--hands ik|primitives] --model MODEL_TABLE --table PRIMITIVE_TABLE --out DIR") {
-  using namespace walkreach;
-  cli::Options o(args, {"no-plots"});
-  o.only({"posture", "duration", "out", "motion", "push", "push-at", "stepper", "iterations", "physics-dt", "urdf",
-          "drawer-distance", "lateral-offset", "object-depth", "no-plots", "distance", "depth", "lateral", "jump-at",
-          "jump-to", "filter", "hands", "model", "table", "max-duration"});
-  if (!o.positional().empty()) throw UsageError{"unexpected argument '" + o.positional().front() + "'"};
+int simulate(const SimOptions& o) {
   host::RunConfig rc;
-  rc.sim = sim::hrp2_config(o.get("urdf", sim::default_hrp2_urdf()));
-  rc.posture = o.get("posture", "half-sitting");
-  rc.duration_s = o.number("duration", 10.0);
-  if (!(rc.duration_s > 0.0) || rc.duration_s > 3600.0) throw UsageError{"--duration must be in (0, 3600] s"};
-  rc.out_dir = o.get("out", "");
-  if (!host::parse_motion(o.get("motion", "stand"), rc.motion)) throw UsageError{"unknown --motion '" + o.get("motion") + "'"};
-  if (o.has("push")) {
-    rc.push.force = Eigen::Vector3d(o.number("push"), 0.0, 0.0);
-    rc.push.time_s = o.number("push-at", 2.0);
-    if (rc.push.time_s < 0.0) throw UsageError{"--push-at must be >= 0"};
+  rc.sim = sim::hrp2_config(o.urdf.empty() ? sim::default_hrp2_urdf() : o.urdf);
+  rc.posture = o.posture;
+  rc.duration_s = o.duration_s;
+  rc.out_dir = o.out;
+  if (!host::parse_motion(o.motion, rc.motion)) throw UsageError{"unknown --motion '" + o.motion + "'"};
+  if (o.push) {
+    rc.push.force = Eigen::Vector3d(o.push_N, 0.0, 0.0);
+    rc.push.time_s = o.push_at_s;
   }
-  const std::string stepper = o.get("stepper", "world");
-  if (stepper == "world") rc.sim.stepper = sim::Stepper::world_step;
-  else if (stepper == "quick") rc.sim.stepper = sim::Stepper::quick_step;
-  else throw UsageError{"unknown --stepper '" + stepper + "' (world, quick)"};
-  const double iterations = o.number("iterations", 50);
-  if (!(iterations >= 1 && iterations <= 10000)) throw UsageError{"--iterations must be in [1, 10000]"};
-  rc.sim.quick_iterations = static_cast<int>(iterations);
-  rc.sim.physics_dt = o.number("physics-dt", 0.001);
-  if (!(rc.sim.physics_dt > 0.0) || rc.sim.physics_dt > 0.005) throw UsageError{"--physics-dt must be in (0, 0.005] s"};
-  if (o.has("drawer-distance")) {
+  rc.sim.stepper = o.stepper == "quick" ? sim::Stepper::quick_step : sim::Stepper::world_step;
+  rc.sim.quick_iterations = o.iterations;
+  rc.sim.physics_dt = o.physics_dt_s;
+  if (o.scene) {
     rc.sim.scene.enabled = true;
-    rc.sim.scene.drawer_distance = o.number("drawer-distance");
-    rc.sim.scene.lateral_offset = o.number("lateral-offset", 0.0);
-    rc.sim.scene.object_depth = o.number("object-depth", 0.2);
-    if (rc.sim.scene.drawer_distance < 0.3) throw UsageError{"--drawer-distance must be >= 0.3 m"};
+    rc.sim.scene.drawer_distance = o.drawer_distance_m;
+    rc.sim.scene.lateral_offset = o.lateral_offset_m;
+    rc.sim.scene.object_depth = o.object_depth_m;
   }
-
-  if (o.has("distance")) {
+  if (o.walk) {
     host::WalkRun& w = rc.walk;
     w.enabled = true;
-    if (!o.has("model") || !o.has("table")) throw UsageError{"the walk needs --model MODEL_TABLE and --table PRIMITIVE_TABLE"};
-    if (o.has("drawer-distance") || o.has("motion") || o.has("duration"))
-      throw UsageError{"--distance (the walk) does not combine with --drawer-distance, --motion or --duration"};
-    w.model_table = o.get("model");
-    w.primitive_table = o.get("table");
-    w.goal.drawer_distance_m = o.number("distance");
-    w.goal.object_depth_m = o.number("depth", 0.2);
-    w.goal.lateral_offset_m = o.number("lateral", 0.0);
+    w.model_table = o.model;
+    w.primitive_table = o.table;
+    w.goal.drawer_distance_m = o.distance_m;
+    w.goal.object_depth_m = o.depth_m;
+    w.goal.lateral_offset_m = o.lateral_m;
     w.goal.sequence = 1;
     // a goal the controller refuses is reported by the run (goal_verdict); a scene the
     // simulator cannot build is refused here
-    for (double v : {w.goal.drawer_distance_m, w.goal.object_depth_m, w.goal.lateral_offset_m})
-      if (!std::isfinite(v)) throw UsageError{"goal values must be finite numbers"};
-    if (o.has("jump-at") != o.has("jump-to")) throw UsageError{"--jump-at and --jump-to go together"};
-    if (o.has("jump-at")) {
-      w.jump_at_s = o.number("jump-at");
-      w.jump_to_m = o.number("jump-to");
-      if (!(w.jump_at_s > w.goal_at_s) || !std::isfinite(w.jump_to_m)) throw UsageError{"--jump-at must be after 0.5 s"};
+    if (o.jump) {
+      w.jump_at_s = o.jump_at_s;
+      w.jump_to_m = o.jump_to_m;
+      if (!(w.jump_at_s > w.goal_at_s)) throw UsageError{"--jump-at must be after 0.5 s"};
     }
-    const std::string f = o.get("filter", "legs");  // docs/control.md "Filter mode of the walk"
-    if (f == "full") w.controller.filter.mode = filter::FilterMode::full;
-    else if (f == "legs") w.controller.filter.mode = filter::FilterMode::legs;
-    else if (f == "off") w.controller.filter.mode = filter::FilterMode::off;
-    else throw UsageError{"unknown --filter '" + f + "' (full, legs, off)"};
-    const std::string h = o.get("hands", "ik");
-    if (h == "ik") w.controller.hands = control::HandMode::ik;
-    else if (h == "primitives") w.controller.hands = control::HandMode::primitives;
-    else throw UsageError{"unknown --hands '" + h + "' (ik, primitives)"};
-    w.max_duration_s = o.number("max-duration", 40.0);
-  } else {
-    for (const char* walk_only : {"depth", "lateral", "jump-at", "jump-to", "filter", "hands", "model", "table",
-                                  "max-duration"})
-      if (o.has(walk_only)) throw UsageError{std::string("--") + walk_only + " applies to the walk only (--distance D)"};
+    // docs/control.md "Filter mode of the walk"
+    w.controller.filter.mode = o.filter == "full" ? filter::FilterMode::full
+                               : o.filter == "off" ? filter::FilterMode::off
+                                                   : filter::FilterMode::legs;
+    w.controller.hands = o.hands == "primitives" ? control::HandMode::primitives : control::HandMode::ik;
+    w.max_duration_s = o.max_duration_s;
   }
-
   const host::RunResult r = host::run_simulation(rc);
   if (r.walk) {
     std::printf("goal %s; states:", r.goal_verdict.c_str());
@@ -115,17 +93,66 @@ WALKREACH_COMMAND(sim, "sim",
               r.ankle_pitch_torque_peak_Nm);
   if (!rc.out_dir.empty()) {
     std::printf("wrote %s, %s, %s\n", r.metrics_path.c_str(), r.log_path.c_str(), r.frames_path.c_str());
-    if (!o.has("no-plots")) {
-      // Debian's interpreter carries python3-matplotlib (toolchain/install-deps.sh); a PATH
-      // python3 (pyenv, venv) may not
-      const char* python = std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0 ? "/usr/bin/python3" : "python3";
-      const std::string cmd = std::string(python) + " '" + std::string(WALKREACH_SOURCE_DIR) + "/host/sim/plot_sim.py' '" + rc.out_dir + "'";
-      std::fflush(stdout);
-      if (std::system(cmd.c_str()) != 0) {
-        std::fprintf(stderr, "walkreach sim: plotting failed (%s)\n", cmd.c_str());
+    if (!o.no_plots) {
+      const host::PlotResult plotted = host::run_plot_script("host/sim/plot_sim.py", rc.out_dir);
+      if (plotted != host::PlotResult::written) {
+        std::fprintf(stderr, "walkreach sim: plots not written (%s)\n", host::name(plotted));
         return 1;
       }
     }
   }
   return refused ? 1 : 0;
+}
+
+}  // namespace
+
+WALKREACH_COMMAND(sim, "sim", "simulate HRP-2 in ODE: stand, a motion, or the walk to the drawer (--distance)") {
+  auto o = std::make_shared<SimOptions>();
+  app.add_option("--out", o->out, "write metrics.json, log.csv, frames.csv and the plots here");
+  app.add_option("--urdf", o->urdf, "the robot's URDF (default: the shipped HRP-2)");
+  app.add_option("--posture", o->posture, "the initial posture");
+  app.add_option("--stepper", o->stepper, "ODE stepper")->check(CLI::IsMember({"world", "quick"}));
+  app.add_option("--iterations", o->iterations, "quick-step iterations")->check(CLI::Range(1, 10000));
+  cli::add_number(app, "--physics-dt", o->physics_dt_s, "physics step [s]")->check(CLI::Range(1e-6, 0.005));
+  app.add_flag("--no-plots", o->no_plots, "do not run the plot script");
+  // standing, a motion, a push, a scene without a walk
+  auto* duration = cli::add_number(app, "--duration", o->duration_s, "simulated time [s]")->check(CLI::Range(1e-6, 3600.0));
+  auto* motion = app.add_option("--motion", o->motion, "stand, squat or weight-shift");
+  auto* push = cli::add_number(app, "--push", o->push_N, "push the pelvis with this force along x [N]");
+  cli::add_number(app, "--push-at", o->push_at_s, "time of the push [s]")->check(CLI::Range(0.0, 3600.0))->needs(push);
+  auto* scene = cli::add_number(app, "--drawer-distance", o->drawer_distance_m, "place the cabinet this far ahead [m] (no walk)")
+                    ->check(CLI::Range(0.3, 100.0));
+  cli::add_number(app, "--lateral-offset", o->lateral_offset_m, "cabinet lateral offset [m] (with --drawer-distance)")
+      ->needs(scene);
+  cli::add_number(app, "--object-depth", o->object_depth_m, "object depth in the drawer [m] (with --drawer-distance)")
+      ->needs(scene);
+  // the walk to the drawer
+  auto* distance = cli::add_number(app, "--distance", o->distance_m, "walk: the goal, distance to the drawer [m]");
+  distance->excludes(duration)->excludes(motion)->excludes(scene);
+  auto* model = app.add_option("--model", o->model, "walk: the model table")->needs(distance);
+  auto* table = app.add_option("--table", o->table, "walk: the primitive table")->needs(distance);
+  distance->needs(model)->needs(table);
+  cli::add_number(app, "--depth", o->depth_m, "walk: depth of the object in the drawer [m]")->needs(distance);
+  cli::add_number(app, "--lateral", o->lateral_m, "walk: lateral offset of the drawer, +y left [m]")->needs(distance);
+  auto* jump_at = cli::add_number(app, "--jump-at", o->jump_at_s, "walk: the goal moves at this time [s]")->needs(distance);
+  auto* jump_to = cli::add_number(app, "--jump-to", o->jump_to_m, "walk: the goal moves to this distance [m]")->needs(distance);
+  jump_at->needs(jump_to);
+  jump_to->needs(jump_at);
+  app.add_option("--filter", o->filter, "walk: dynamic filter mode (docs/control.md)")
+      ->check(CLI::IsMember({"full", "legs", "off"}))
+      ->needs(distance);
+  app.add_option("--hands", o->hands, "walk: hand tasks by the IK, or the primitives' arms as planned")
+      ->check(CLI::IsMember({"ik", "primitives"}))
+      ->needs(distance);
+  cli::add_number(app, "--max-duration", o->max_duration_s, "walk: stop the run after this long [s]")
+      ->check(CLI::Range(1.0, 3600.0))
+      ->needs(distance);
+  return [o, push, scene, distance, jump_at] {
+    SimOptions given = *o;
+    given.push = push->count() > 0;
+    given.scene = scene->count() > 0;
+    given.walk = distance->count() > 0;
+    given.jump = jump_at->count() > 0;
+    return simulate(given);
+  };
 }

@@ -19,11 +19,8 @@
 #include "host/cli/command.hpp"
 #include "host/common/csv_writer.hpp"
 #include "host/common/json_file.hpp"
+#include "host/common/plot_script.hpp"
 #include "host/common/table_file.hpp"
-
-#ifndef WALKREACH_SOURCE_DIR
-#define WALKREACH_SOURCE_DIR "."
-#endif
 
 namespace {
 
@@ -66,22 +63,24 @@ bool describe_wpg(const tables::TableView& view, std::string& error) {
 }
 const bool registered_wpg_describer = host::register_table_describer(tables::TableKind::wpg, describe_wpg);
 
-}  // namespace
-
-WALKREACH_COMMAND(wpg_run, "wpg",
-                  "[--vx V] [--vy V] [--omega W] [--duration S] [--stop-at T --stop-steps K] [--com-height H] "
-                  "[--step-height H] --out DIR  run the walking pattern generator, write CSV + plot") {
-  cli::Options o(args, {"no-plot"});
-  o.only({"vx", "vy", "omega", "duration", "stop-at", "stop-steps", "com-height", "step-height", "out", "no-plot"});
-  const std::string dir = o.get("out");
-  const double vx = o.number("vx", 0.3), vy = o.number("vy", 0.0), omega = o.number("omega", 0.0);
-  const double duration = o.number("duration", 10.0);
-  const double stop_at = o.number("stop-at", -1.0);
-  const int stop_steps = static_cast<int>(o.number("stop-steps", 1.0));
-  if (!(duration > 0.0 && duration <= 600.0)) throw cli::UsageError{"--duration must be in (0, 600] s"};
+struct WpgRunOptions {
+  std::string out;
+  double vx = 0.3, vy = 0.0, omega = 0.0;  // [m/s], [m/s], [rad/s] reference velocity
+  double duration_s = 10.0;
+  double stop_at_s = -1.0;  // request a stop at this time (< 0: never)
+  int stop_steps = 1;
   wpg::WpgConfig config;
-  config.com_height = o.number("com-height", config.com_height);
-  config.step_height = o.number("step-height", config.step_height);
+  bool no_plot = false;
+};
+
+int run_wpg(const WpgRunOptions& o) {
+  if (o.out.empty()) throw cli::UsageError{"--out DIR is required"};
+  const std::string& dir = o.out;
+  const double vx = o.vx, vy = o.vy, omega = o.omega;
+  const double duration = o.duration_s;
+  const double stop_at = o.stop_at_s;
+  const int stop_steps = o.stop_steps;
+  const wpg::WpgConfig& config = o.config;
   auto model = std::make_unique<wpg::WpgModel>();
   if (wpg::init_model(config, *model) != Status::ok) throw cli::UsageError{"invalid WPG configuration"};
   auto data = std::make_unique<wpg::WpgData>();
@@ -129,49 +128,39 @@ WALKREACH_COMMAND(wpg_run, "wpg",
                                                       {"final_com_y_m", out.com_pos[1]}});
   std::printf("wpg: %d ticks, %d steps, %d non-ok ticks, min ZMP margin %.1f mm -> %s/wpg.csv\n", ticks,
               out.step_index, failures, 1e3 * min_margin, dir.c_str());
-  if (!o.has("no-plot")) {
-    // Debian's python3 has python3-matplotlib; a python3 earlier on PATH may not.
-    const std::string script = WALKREACH_SOURCE_DIR "/host/wpg/plot_wpg.py " + dir + " > /dev/null 2>&1";
-    if (std::system(("/usr/bin/python3 " + script).c_str()) == 0 || std::system(("python3 " + script).c_str()) == 0) {
-      std::printf("wpg: plot %s/wpg.png\n", dir.c_str());
-    } else {
-      std::fprintf(stderr, "wpg: plot skipped (python3 with matplotlib not available)\n");
-    }
+  if (!o.no_plot) {
+    const host::PlotResult plotted = host::run_plot_script("host/wpg/plot_wpg.py", dir, true);
+    if (plotted == host::PlotResult::written) std::printf("wpg: plot %s/wpg.png\n", dir.c_str());
+    else std::fprintf(stderr, "wpg: plot not written (%s)\n", host::name(plotted));
   }
   return failures == 0 ? 0 : 2;
 }
 
-WALKREACH_COMMAND(wpg_table, "wpg table",
-                  "--out FILE [--com-height H] [--step-height H] [--model-hash HEX]  write the WPG parameters "
-                  "(table kind wpg)") {
-  cli::Options o(args);
-  o.only({"out", "com-height", "step-height", "model-hash"});
-  wpg::WpgConfig c;
-  c.com_height = o.number("com-height", c.com_height);
-  c.step_height = o.number("step-height", c.step_height);
+// What `wpg table` and `wpg gains` are given: the file, the configuration, the model hash.
+template <class Config>
+struct TableOptions {
+  std::string out;
+  Config config;
+  std::uint64_t model_hash = 0;
+};
+
+int write_wpg_parameters(const TableOptions<wpg::WpgConfig>& o) {
+  const wpg::WpgConfig& c = o.config;
   if (wpg::check_config(c) != Status::ok) throw cli::UsageError{"invalid WPG configuration"};
-  const std::uint64_t model_hash = std::strtoull(o.get("model-hash", "0").c_str(), nullptr, 16);
+  const std::uint64_t model_hash = o.model_hash;
   std::vector<std::uint8_t> buffer(16 * 1024);
   std::size_t size = 0;
   const tables::TableStatus ts = wpg::write_wpg_table(c, model_hash, buffer.data(), buffer.size(), size);
   if (ts != tables::TableStatus::ok) throw cli::UsageError{std::string("table: ") + tables::name(ts)};
   buffer.resize(size);
-  host::write_file_atomic(o.get("out"), buffer);
-  std::printf("wpg table: %d parameters -> %s (%zu bytes)\n", wpg::kWpgParameterCount, o.get("out").c_str(), size);
+  host::write_file_atomic(o.out, buffer);
+  std::printf("wpg table: %d parameters -> %s (%zu bytes)\n", wpg::kWpgParameterCount, o.out.c_str(), size);
   return registered_wpg_describer ? 0 : 1;
 }
 
-WALKREACH_COMMAND(wpg_gains, "wpg gains",
-                  "--out FILE [--com-height H] [--dt DT] [--r R] [--preview-samples N] [--model-hash HEX]  "
-                  "write Kajita preview-control gains (table kind preview_gains)") {
-  cli::Options o(args);
-  o.only({"out", "com-height", "dt", "r", "preview-samples", "model-hash"});
-  filter::PreviewConfig c;
-  c.com_height = o.number("com-height", c.com_height);
-  c.dt = o.number("dt", c.dt);
-  c.r = o.number("r", c.r);
-  c.preview_samples = static_cast<int>(o.number("preview-samples", c.preview_samples));
-  const std::uint64_t model_hash = std::strtoull(o.get("model-hash", "0").c_str(), nullptr, 16);
+int write_preview_gains(const TableOptions<filter::PreviewConfig>& o) {
+  const filter::PreviewConfig& c = o.config;
+  const std::uint64_t model_hash = o.model_hash;
   auto gains = std::make_unique<filter::PreviewGains>();
   const filter::PreviewStatus st = filter::compute_preview_gains(c, *gains);
   if (st != filter::PreviewStatus::ok) throw cli::UsageError{std::string("preview gains: ") + filter::name(st)};
@@ -180,8 +169,48 @@ WALKREACH_COMMAND(wpg_gains, "wpg gains",
   const tables::TableStatus ts = filter::write_preview_table(*gains, model_hash, buffer.data(), buffer.size(), size);
   if (ts != tables::TableStatus::ok) throw cli::UsageError{std::string("table: ") + tables::name(ts)};
   buffer.resize(size);
-  host::write_file_atomic(o.get("out"), buffer);
+  host::write_file_atomic(o.out, buffer);
   std::printf("wpg gains: %d Riccati iterations, G_i %.6g, %d preview gains -> %s (%zu bytes)\n", gains->iterations,
-              gains->gi, c.preview_samples, o.get("out").c_str(), size);
+              gains->gi, c.preview_samples, o.out.c_str(), size);
   return registered_describer ? 0 : 1;
+}
+
+}  // namespace
+
+WALKREACH_COMMAND(wpg_run, "wpg", "run the walking pattern generator; write DIR/wpg.csv, footsteps.csv, metrics.json, wpg.png") {
+  auto o = std::make_shared<WpgRunOptions>();
+  // not ->required(): "wpg" is also the group of "wpg table" and "wpg gains"
+  app.add_option("--out", o->out, "the directory to write (required)");
+  cli::add_number(app, "--vx", o->vx, "forward reference velocity [m/s]");
+  cli::add_number(app, "--vy", o->vy, "lateral reference velocity [m/s]");
+  cli::add_number(app, "--omega", o->omega, "turning reference velocity [rad/s]");
+  cli::add_number(app, "--duration", o->duration_s, "simulated time [s]")->check(CLI::Range(1e-9, 600.0));
+  auto* stop_at = cli::add_number(app, "--stop-at", o->stop_at_s, "request a stop at this time [s]");
+  app.add_option("--stop-steps", o->stop_steps, "steps to take after the stop request")
+      ->check(CLI::Range(0, 100))
+      ->needs(stop_at);
+  cli::add_number(app, "--com-height", o->config.com_height, "CoM height [m]");
+  cli::add_number(app, "--step-height", o->config.step_height, "swing foot apex height [m]");
+  app.add_flag("--no-plot", o->no_plot, "do not write wpg.png");
+  return [o] { return run_wpg(*o); };
+}
+
+WALKREACH_COMMAND(wpg_table, "wpg table", "write the WPG parameters (table kind wpg)") {
+  auto o = std::make_shared<TableOptions<wpg::WpgConfig>>();
+  app.add_option("--out", o->out, "the table file to write")->required();
+  cli::add_number(app, "--com-height", o->config.com_height, "CoM height [m]");
+  cli::add_number(app, "--step-height", o->config.step_height, "swing foot apex height [m]");
+  cli::add_hex(app, "--model-hash", o->model_hash, "the model hash the table is bound to");
+  return [o] { return write_wpg_parameters(*o); };
+}
+
+WALKREACH_COMMAND(wpg_gains, "wpg gains", "write Kajita preview-control gains (table kind preview_gains)") {
+  auto o = std::make_shared<TableOptions<filter::PreviewConfig>>();
+  app.add_option("--out", o->out, "the table file to write")->required();
+  cli::add_number(app, "--com-height", o->config.com_height, "CoM height z_c [m]");
+  cli::add_number(app, "--dt", o->config.dt, "sampling period [s]");
+  cli::add_number(app, "--r", o->config.r, "weight R of the CoM jerk");
+  app.add_option("--preview-samples", o->config.preview_samples, "preview length N_L [samples]");
+  cli::add_hex(app, "--model-hash", o->model_hash, "the model hash the table is bound to");
+  return [o] { return write_preview_gains(*o); };
 }

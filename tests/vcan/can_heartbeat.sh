@@ -63,8 +63,8 @@ run_case() {  # name controller-seconds drive-bus-candump-filter sim-args...
   kill $dump_pid $drives_pid 2>/dev/null; wait $dump_pid $drives_pid 2>/dev/null
   echo "--- $name"; cat "$work/$name.sim.out" "$work/$name.ctrl.out"
 }
-run_case silent 12 vcan0,70D:7FF --silence-node 13 --at 3     # evidence: node 13's heartbeat
-run_case emcy 12 vcan2,094:7FF --fault-node 20 --at 3          # node 20's EMCY
+run_case silent 12 vcan0,70D:7FF --silence-node 13 --silence-at 3    # evidence: node 13's heartbeat
+run_case emcy 12 vcan2,094:7FF --fault-node 20 --fault-at 3         # node 20's EMCY
 run_case stall 6 vcan0,701:7FF                                 # node 1's heartbeat
 echo "network backlog drops during the test: $(( $(softnet_dropped) - dropped_before ))"
 python3 "$here/can_check_heartbeat.py" "$work" $timeout_ms || fail "checks"

@@ -12,11 +12,13 @@
 // Default: servo (docs/can.md "Virtual drives": the ODE robot's CPU cost in UML).
 //
 //   walkreach-sim [--buses vcan0,vcan1,vcan2,vcan3] [--robot ode|servo] [--initial half-sitting|zero]
-//                 [--seconds S] [--silence-node N --at S] [--fault-node N --at S]
+//                 [--seconds S] [--silence-node N --silence-at S] [--fault-node N --fault-at S]
 //                 [--report FILE] [--rt-priority P]
-// --at counts seconds from the first NMT start (the controller's start-up done).
+// --silence-at and --fault-at count seconds from the first NMT start (the controller's
+// start-up done).
 // Exits on SIGINT/SIGTERM or after --seconds, writing the report (JSON: per-bus frame
-// counts and measured load, frames missing, final joint positions).
+// counts and measured load, frames missing, final joint positions; nlohmann/json, a
+// non-finite value written as null: docs/host.md "Files the tools write").
 #include <poll.h>
 #include <sched.h>
 #include <sys/mman.h>
@@ -29,6 +31,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "hal/linux/arg_list.hpp"
 #include "hal/linux/monotonic_clock.hpp"
@@ -374,11 +379,14 @@ void send_heartbeats(std::uint64_t t) {
 
 int split_buses(char* list, const char** names) { return linux_support::split_list(list, names, 4); }
 
+// A number for the report: null when not finite (NaN is not JSON).
+nlohmann::ordered_json number_or_null(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nullptr; }
+
 void write_report(const char* path, std::uint64_t started_us) {
-  FILE* out = path ? std::fopen(path, "w") : stdout;
-  if (out == nullptr) return;
-  const double seconds = static_cast<double>(now_us() - started_us) * 1e-6;
-  std::fprintf(out, "{\n  \"seconds\": %.3f,\n  \"buses\": [\n", seconds);
+  using Json = nlohmann::ordered_json;
+  Json report;
+  report["seconds"] = number_or_null(static_cast<double>(now_us() - started_us) * 1e-6);
+  Json buses = Json::array();
   for (int b = 0; b < g_bus_count; ++b) {
     const Bus& bus = g_buses[b];
     const double window = static_cast<double>(bus.last_sync_us - bus.first_sync_us) * 1e-6;
@@ -386,103 +394,124 @@ void write_report(const char* path, std::uint64_t started_us) {
     const double load = window > 0.1 ? static_cast<double>(bus.bits - bus.bits_at_first_sync) / (window * 1e6) : 0.0;
     int drives = 0;
     for (const VirtualDrive& d : g_drives) drives += d.bus == b;
-    std::fprintf(out,
-                 "    {\"name\": \"%s\", \"drives\": %d, \"rx_frames\": %llu, \"tx_frames\": %llu, \"syncs\": %llu, "
-                 "\"sync_rate_hz\": %.2f, \"measured_load\": %.4f, \"rx_overflow\": %u, \"tx_dropped\": %llu}%s\n",
-                 bus.socket.name(), drives, static_cast<unsigned long long>(bus.rx_frames),
-                 static_cast<unsigned long long>(bus.tx_frames), static_cast<unsigned long long>(bus.syncs),
-                 window > 0 ? static_cast<double>(bus.syncs - 1) / window : 0.0, load, bus.socket.rx_overflow(),
-                 static_cast<unsigned long long>(bus.socket.tx_dropped()), b + 1 < g_bus_count ? "," : "");
+    buses.push_back({{"name", bus.socket.name()},
+                     {"drives", drives},
+                     {"rx_frames", bus.rx_frames},
+                     {"tx_frames", bus.tx_frames},
+                     {"syncs", bus.syncs},
+                     {"sync_rate_hz", number_or_null(window > 0 ? static_cast<double>(bus.syncs - 1) / window : 0.0)},
+                     {"measured_load", number_or_null(load)},
+                     {"rx_overflow", bus.socket.rx_overflow()},
+                     {"tx_dropped", bus.socket.tx_dropped()}});
   }
+  report["buses"] = buses;
   std::uint64_t rpdo = 0, missing = 0;
   for (const VirtualDrive& d : g_drives) rpdo += d.rpdo_received, missing += d.syncs_without_rpdo;
-  std::fprintf(out,
-               "  ],\n  \"rpdo_received\": %llu,\n  \"tpdo_sent\": %llu,\n  \"tpdo_send_dropped\": %llu,\n"
-               "  \"syncs_without_rpdo\": %llu,\n",
-               static_cast<unsigned long long>(rpdo), static_cast<unsigned long long>(g_tpdo_sent),
-               static_cast<unsigned long long>(g_tpdo_send_dropped), static_cast<unsigned long long>(missing));
+  report["rpdo_received"] = rpdo;
+  report["tpdo_sent"] = g_tpdo_sent;
+  report["tpdo_send_dropped"] = g_tpdo_send_dropped;
+  report["syncs_without_rpdo"] = missing;
   // Producer side of the heartbeat: the longest interval between two heartbeats a drive
   // sent (before it was silenced) and the longest gap of the drives' loop.
   std::uint64_t hb_gap = 0;
   int hb_gap_node = 0;
   for (const VirtualDrive& d : g_drives)
     if (d.max_heartbeat_gap_us > hb_gap) hb_gap = d.max_heartbeat_gap_us, hb_gap_node = d.node;
-  std::fprintf(out, "  \"max_heartbeat_interval_us\": %llu,\n  \"max_heartbeat_interval_node\": %d,\n"
-               "  \"max_loop_gap_us\": %llu,\n",
-               static_cast<unsigned long long>(hb_gap), hb_gap_node, static_cast<unsigned long long>(g_max_loop_gap_us));
+  report["max_heartbeat_interval_us"] = hb_gap;
+  report["max_heartbeat_interval_node"] = hb_gap_node;
+  report["max_loop_gap_us"] = g_max_loop_gap_us;
+  report["robot"] = "servo";
 #ifdef WALKREACH_SIM_ODE
   if (g_ode != nullptr) {
     const sim::SimSensors& sn = g_ode->sim->sensors();
     const double periods = static_cast<double>(g_ode->periods);
-    std::fprintf(out,
-                 "  \"robot\": \"ode\",\n  \"ode\": {\"periods\": %llu, \"physics_steps\": %llu, \"sim_time\": %.4f, "
-                 "\"waist_height\": %.5f, \"min_waist_height\": %.5f, \"trunk_tilt\": %.5f, \"max_trunk_tilt\": %.5f, "
-                 "\"fell\": %s, \"vertical_force\": %.2f, \"zmp_measured\": [%.5f, %.5f], "
-                 "\"period_compute_us_mean\": %.1f, \"period_compute_us_max\": %llu},\n",
-                 static_cast<unsigned long long>(g_ode->periods),
-                 static_cast<unsigned long long>(g_ode->sim->step_count()), sn.time, sn.waist_height,
-                 g_ode->periods ? g_ode->min_waist : sn.waist_height, sn.trunk_tilt, g_ode->max_tilt,
-                 sn.fell ? "true" : "false", sn.vertical_force, sn.zmp_measured.x(), sn.zmp_measured.y(),
-                 periods > 0 ? static_cast<double>(g_ode->step_us_sum) / periods : 0.0,
-                 static_cast<unsigned long long>(g_ode->step_us_max));
-  } else {
-    std::fprintf(out, "  \"robot\": \"servo\",\n");
+    report["robot"] = "ode";
+    report["ode"] = {
+        {"periods", g_ode->periods},
+        {"physics_steps", g_ode->sim->step_count()},
+        {"sim_time", number_or_null(sn.time)},
+        {"waist_height", number_or_null(sn.waist_height)},
+        {"min_waist_height", number_or_null(g_ode->periods ? g_ode->min_waist : sn.waist_height)},
+        {"trunk_tilt", number_or_null(sn.trunk_tilt)},
+        {"max_trunk_tilt", number_or_null(g_ode->max_tilt)},
+        {"fell", sn.fell},
+        {"vertical_force", number_or_null(sn.vertical_force)},
+        {"zmp_measured", {number_or_null(sn.zmp_measured.x()), number_or_null(sn.zmp_measured.y())}},
+        {"period_compute_us_mean", number_or_null(periods > 0 ? static_cast<double>(g_ode->step_us_sum) / periods : 0.0)},
+        {"period_compute_us_max", g_ode->step_us_max}};
   }
-#else
-  std::fprintf(out, "  \"robot\": \"servo\",\n");
 #endif
-  std::fprintf(out, "  \"joints\": [\n");
+  Json joints = Json::array();
   for (int j = 0; j < kJoints; ++j) {
     const VirtualDrive& d = g_drives[j];
-    std::fprintf(out,
-                 "    {\"name\": \"%s\", \"node\": %d, \"bus\": %d, \"q\": %.6f, \"target\": %.6f, \"rpdo_target\": %.6f, \"tau\": %.3f, "
-                 "\"state\": \"%s\", \"mode\": %d, \"transitions\": %u}%s\n",
-                 kJointNames[j], d.node, d.bus, d.q, d.q_ref,
-                 canopen::counts_to_radians(d.rpdo_target), d.tau, canopen::name(d.state), d.mode, d.transitions,
-                 j + 1 < kJoints ? "," : "");
+    joints.push_back({{"name", kJointNames[j]},
+                      {"node", d.node},
+                      {"bus", d.bus},
+                      {"q", number_or_null(d.q)},
+                      {"target", number_or_null(d.q_ref)},
+                      {"rpdo_target", number_or_null(canopen::counts_to_radians(d.rpdo_target))},
+                      {"tau", number_or_null(d.tau)},
+                      {"state", canopen::name(d.state)},
+                      {"mode", d.mode},
+                      {"transitions", d.transitions}});
   }
-  std::fprintf(out, "  ]\n}\n");
+  report["joints"] = joints;
+  const std::string text = report.dump(2) + "\n";
+  FILE* out = path ? std::fopen(path, "w") : stdout;
+  if (out == nullptr) {
+    std::fprintf(stderr, "walkreach-sim: cannot write the report %s\n", path);
+    return;
+  }
+  std::fputs(text.c_str(), out);
   if (out != stdout) std::fclose(out);
 }
 
 int usage() {
   std::fprintf(stderr,
                "usage: walkreach-sim [--buses IF0,IF1,IF2,IF3] [--robot ode|servo] [--initial half-sitting|zero]\n"
-               "                     [--seconds S]\n"
-               "                     [--silence-node N --at S] [--fault-node N --at S] [--report FILE]\n"
-               "                     [--rt-priority P]\n");
+               "                     [--seconds S] [--silence-node N --silence-at S] [--fault-node N --fault-at S]\n"
+               "                     [--report FILE] [--rt-priority P]\n");
   return 2;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  static const linux_support::OptionSpec kOptions[] = {
+      {"buses", true},       {"robot", true},        {"initial", true},    {"seconds", true},
+      {"silence-node", true}, {"silence-at", true},  {"fault-node", true}, {"fault-at", true},
+      {"report", true},      {"rt-priority", true},
+  };
+  linux_support::ArgList args(argc, argv, kOptions, static_cast<int>(sizeof kOptions / sizeof kOptions[0]));
   static char bus_list[256] = "vcan0,vcan1,vcan2,vcan3";
+  std::snprintf(bus_list, sizeof bus_list, "%s", args.value("buses", bus_list));
   const char* names[4] = {};
-  const char* report = nullptr;
-  bool zero = false;
-  bool ode = false;  // --robot servo by default (docs/can.md "Virtual drives" says why)
-  double seconds = 0.0;
-  int rt_priority = 0;
-  int silence_node = 0, fault_node = 0;
-  double silence_at = 0.0, fault_at = 0.0;
-  for (int i = 1; i < argc; ++i) {
-    const bool has = i + 1 < argc;
-    if (!std::strcmp(argv[i], "--buses") && has) std::snprintf(bus_list, sizeof bus_list, "%s", argv[++i]);
-    else if (!std::strcmp(argv[i], "--initial") && has) zero = !std::strcmp(argv[++i], "zero");
-    else if (!std::strcmp(argv[i], "--robot") && has) {
-      const char* r = argv[++i];
-      if (!std::strcmp(r, "servo")) ode = false;
-      else if (!std::strcmp(r, "ode")) ode = true;
-      else return usage();
-    } else if (!std::strcmp(argv[i], "--seconds") && has) seconds = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--report") && has) report = argv[++i];
-    else if (!std::strcmp(argv[i], "--rt-priority") && has) rt_priority = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--silence-node") && i + 3 < argc && !std::strcmp(argv[i + 2], "--at"))
-      silence_node = std::atoi(argv[i + 1]), silence_at = std::atof(argv[i + 3]), i += 3;
-    else if (!std::strcmp(argv[i], "--fault-node") && i + 3 < argc && !std::strcmp(argv[i + 2], "--at"))
-      fault_node = std::atoi(argv[i + 1]), fault_at = std::atof(argv[i + 3]), i += 3;
-    else return usage();
+  const char* report = args.value("report");
+  const char* initial = args.value("initial", "half-sitting");
+  const char* robot = args.value("robot", "servo");  // docs/can.md "Virtual drives" says why
+  const bool zero = std::strcmp(initial, "zero") == 0;
+  const bool ode = std::strcmp(robot, "ode") == 0;
+  double seconds = 0.0, silence_at = 0.0, fault_at = 0.0;
+  long rt_priority = 0, silence_node = 0, fault_node = 0;
+  args.number("seconds", seconds);
+  args.integer("rt-priority", rt_priority);
+  args.integer("silence-node", silence_node);
+  args.number("silence-at", silence_at);
+  args.integer("fault-node", fault_node);
+  args.number("fault-at", fault_at);
+  args.refuse_unless("silence-at", args.has("silence-node"), "needs --silence-node");
+  args.refuse_unless("fault-at", args.has("fault-node"), "needs --fault-node");
+  if (!args.ok()) {
+    std::fprintf(stderr, "walkreach-sim: %s\n", args.error());
+    return usage();
+  }
+  if (!zero && std::strcmp(initial, "half-sitting") != 0) {
+    std::fprintf(stderr, "walkreach-sim: --initial: '%s' is not half-sitting or zero\n", initial);
+    return usage();
+  }
+  if (!ode && std::strcmp(robot, "servo") != 0) {
+    std::fprintf(stderr, "walkreach-sim: --robot: '%s' is not ode or servo\n", robot);
+    return usage();
   }
   g_bus_count = split_buses(bus_list, names);
   if (g_bus_count < 1) return usage();
@@ -536,7 +565,7 @@ int main(int argc, char** argv) {
   signal(SIGTERM, on_signal);
   if (rt_priority > 0) {  // the drives are hardware: nothing on the host may starve them
     sched_param p{};
-    p.sched_priority = rt_priority;
+    p.sched_priority = static_cast<int>(rt_priority);
     if (sched_setscheduler(0, SCHED_FIFO, &p) != 0 || mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
       std::fprintf(stderr, "walkreach-sim: no real-time priority\n");
   }
