@@ -283,7 +283,7 @@ Status init_model(const WalkingConfig& config, const model::Model& robot,
   out.robot = &robot;
   out.primitives = &primitives;
   if (primitives.nj <= 0) return Status::not_ready;
-  if (planner::load_planner_model(primitives, out.planner) != planner::PlannerStatus::ok) return Status::not_ready;
+  if (primitives::load_planner_model(primitives, out.planner) != planner::PlannerStatus::ok) return Status::not_ready;
   if (ik::init_model(robot, config.ik, out.ik) != ik::IkStatus::ok) return Status::invalid_argument;
   // half-sitting with the soles on z = 0 (the model table's configuration, base lowered)
   static model::Data data;  // init only

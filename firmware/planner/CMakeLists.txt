@@ -1,5 +1,6 @@
-# Step planner (paper Sec. 3.3.2; docs/planner.md). Bound from a primitive table's planner
-# section through the PrimitiveModel; its output types (plan.hpp) are header-only, so the
-# synthesis in wr_primitives consumes a plan without linking the planner.
+# Step planner (paper Sec. 3.3.2; docs/planner.md). It depends on nothing of
+# firmware/primitives: it binds a planner section handed over by
+# primitives::load_planner_model, and its output types (plan.hpp) are what the synthesis
+# consumes.
 walkreach_firmware_library(wr_planner planner.cpp)
-target_link_libraries(wr_planner PUBLIC wr_primitives wr_common)
+target_link_libraries(wr_planner PUBLIC wr_common)

@@ -15,6 +15,16 @@
 
 namespace walkreach::planner {
 
+// The planner section of a primitive table (docs/primitives.md, section 40): the step
+// planner's regression and ranges (Sec. 3.3.2), reach R = r0 + r_depth d + r_step L2. The
+// trainer writes it (host/primitives), load_primitive_model validates it, and
+// load_planner_model binds it.
+enum PlannerField : int {
+  kPlnReach0 = 0, kPlnReachDepth = 1, kPlnReachStep = 2, kPlnDrawerPull = 3, kPlnL1Nominal = 4, kPlnL1Min = 5,
+  kPlnL1Max = 6, kPlnL2Nominal = 7, kPlnL2Min = 8, kPlnL2Max = 9, kPlnL1Sigma = 10, kPlnL2Sigma = 11,
+  kPlnFieldCount = 16
+};
+
 // The three actions of the drawer task (Sec. 3.1). The values are the action numbers of
 // the demonstrations (docs/primitives.md "Demonstration CSV format") and of plan.json.
 enum class Action : std::uint8_t { normal_step = 1, shortened_step = 2, standing_reach = 3 };

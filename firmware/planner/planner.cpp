@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "firmware/primitives/primitive_model.hpp"
 
 namespace walkreach::planner {
 
@@ -93,24 +92,23 @@ PlannerStatus build(const PlannerModel& m, Plan& p, int first, const double* nor
 
 }  // namespace
 
-PlannerStatus load_planner_model(const primitives::PrimitiveModel& pm, PlannerModel& m) {
+PlannerStatus load_planner_model(const double (&pl)[kPlnFieldCount], double action_period_s, PlannerModel& m) {
   m = PlannerModel{};
-  if (pm.nj == 0) return PlannerStatus::not_ready;
-  const double* pl = pm.planner;
-  m.reach0 = pl[primitives::kPlnReach0];
-  m.reach_depth = pl[primitives::kPlnReachDepth];
-  m.reach_step = pl[primitives::kPlnReachStep];
-  m.drawer_pull = pl[primitives::kPlnDrawerPull];
-  m.l1_nominal = pl[primitives::kPlnL1Nominal];
-  m.l1_min = pl[primitives::kPlnL1Min];
-  m.l1_max = pl[primitives::kPlnL1Max];
-  m.l1_sigma = pl[primitives::kPlnL1Sigma];
-  m.l2_nominal = pl[primitives::kPlnL2Nominal];
-  m.l2_min = pl[primitives::kPlnL2Min];
-  m.l2_max = pl[primitives::kPlnL2Max];
-  m.l2_sigma = pl[primitives::kPlnL2Sigma];
-  m.period = pm.period;
-  m.ticks_per_action = static_cast<std::uint32_t>(std::lround(pm.period / kDt));
+  if (!(action_period_s > 0)) return PlannerStatus::not_ready;
+  m.reach0 = pl[kPlnReach0];
+  m.reach_depth = pl[kPlnReachDepth];
+  m.reach_step = pl[kPlnReachStep];
+  m.drawer_pull = pl[kPlnDrawerPull];
+  m.l1_nominal = pl[kPlnL1Nominal];
+  m.l1_min = pl[kPlnL1Min];
+  m.l1_max = pl[kPlnL1Max];
+  m.l1_sigma = pl[kPlnL1Sigma];
+  m.l2_nominal = pl[kPlnL2Nominal];
+  m.l2_min = pl[kPlnL2Min];
+  m.l2_max = pl[kPlnL2Max];
+  m.l2_sigma = pl[kPlnL2Sigma];
+  m.period = action_period_s;
+  m.ticks_per_action = static_cast<std::uint32_t>(std::lround(action_period_s / kDt));
   return PlannerStatus::ok;
 }
 

@@ -6,7 +6,8 @@
 // moves mid-approach is re-planned from the end of the step in progress.
 //
 // Model / Data split: PlannerModel is constant, bound from the planner section of a
-// primitive table (docs/primitives.md, section 40) through the bound PrimitiveModel;
+// primitive table (docs/primitives.md, section 40; primitives::load_planner_model hands it
+// over from a bound PrimitiveModel, so the planner never depends on firmware/primitives);
 // Plan (firmware/planner/plan.hpp) is the workspace and the result. No heap, pure: time is
 // the synthesis tick the caller passes.
 #pragma once
@@ -14,10 +15,6 @@
 #include <cstdint>
 
 #include "firmware/planner/plan.hpp"
-
-namespace walkreach::primitives {
-struct PrimitiveModel;
-}
 
 namespace walkreach::planner {
 
@@ -44,10 +41,10 @@ struct PlannerModel {
   std::uint32_t ticks_per_action = 0;  // T / 5 ms; 0 while no model is bound
 };
 
-// Binds the planner section of a bound primitive model (load_primitive_table validated its
-// ranges and the period). not_ready if the primitive model is unusable (nj == 0); the
-// planner model is then unusable too.
-PlannerStatus load_planner_model(const primitives::PrimitiveModel& primitives, PlannerModel& model);
+// Binds a planner section (PlannerField layout, validated by the table's loader) and the
+// duration of every action. not_ready if the period is not positive; the planner model is
+// then unusable.
+PlannerStatus load_planner_model(const double (&section)[kPlnFieldCount], double action_period_s, PlannerModel& model);
 
 // Closed-form step solution for `distance` metres of remaining approach (drawer front
 // from the start of the next action) with min_normal..max_normal normal steps.

@@ -143,11 +143,11 @@ PrimitiveStatus bind(const tables::TableView& view, PrimitiveModel& m) {
     WR_TRY(section(view, static_cast<std::uint16_t>(kSecPelvisYawRate + a), ElementType::f64, pp, 1, s));
     s.copy_f64(m.pelvis_yaw_rate[a], pp);
   }
-  WR_TRY(section(view, kSecPlanner, ElementType::f64, kPlnFieldCount, 1, s));
-  s.copy_f64(m.planner, kPlnFieldCount);
+  WR_TRY(section(view, kSecPlanner, ElementType::f64, planner::kPlnFieldCount, 1, s));
+  s.copy_f64(m.planner, planner::kPlnFieldCount);
   const double* pl = m.planner;
-  if (!(pl[kPlnL1Min] > 0 && pl[kPlnL1Min] <= pl[kPlnL1Max] && pl[kPlnL2Min] > 0 && pl[kPlnL2Min] <= pl[kPlnL2Max] &&
-        pl[kPlnL1Sigma] > 0 && pl[kPlnL2Sigma] > 0 && pl[kPlnReachStep] > -0.9))
+  if (!(pl[planner::kPlnL1Min] > 0 && pl[planner::kPlnL1Min] <= pl[planner::kPlnL1Max] && pl[planner::kPlnL2Min] > 0 && pl[planner::kPlnL2Min] <= pl[planner::kPlnL2Max] &&
+        pl[planner::kPlnL1Sigma] > 0 && pl[planner::kPlnL2Sigma] > 0 && pl[planner::kPlnReachStep] > -0.9))
     return PrimitiveStatus::value_out_of_range;
   m.model_hash = view.header().model_hash;
   return PrimitiveStatus::ok;

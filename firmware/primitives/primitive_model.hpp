@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "firmware/common/capacity.hpp"
+#include "firmware/planner/planner.hpp"
 #include "firmware/tables/table.hpp"
 
 namespace walkreach::primitives {
@@ -35,14 +36,6 @@ enum HeaderField : int {
   kHdrJoints = 0, kHdrSources = 1, kHdrSourcesAction1 = 2, kHdrSourcesExtra = 3, kHdrPhaseTableSize = 4,
   kHdrPelvisProfileSize = 5, kHdrFullBody = 6, kHdrLwlrCount = 7 /* +a-1 */, kHdrLwlrParams = 10 /* +a-1 */,
   kHdrFieldCount = 16
-};
-
-// Step-planner regression and ranges (Sec. 3.3.2): reach R = r0 + r_depth d + r_step L2.
-// Validated by load_primitive_model; firmware/planner binds them (planner::load_planner_model).
-enum PlannerField : int {
-  kPlnReach0 = 0, kPlnReachDepth = 1, kPlnReachStep = 2, kPlnDrawerPull = 3, kPlnL1Nominal = 4, kPlnL1Min = 5,
-  kPlnL1Max = 6, kPlnL2Nominal = 7, kPlnL2Min = 8, kPlnL2Max = 9, kPlnL1Sigma = 10, kPlnL2Sigma = 11,
-  kPlnFieldCount = 16
 };
 
 enum class PrimitiveStatus : std::uint8_t {
@@ -91,7 +84,7 @@ struct PrimitiveModel {
   double pelvis_speed[kActions][capacity::kMaxPelvisProfileSize] = {};
   double pelvis_speed_prev[kActions][capacity::kMaxPelvisProfileSize] = {};
   double pelvis_yaw_rate[kActions][capacity::kMaxPelvisProfileSize] = {};
-  double planner[kPlnFieldCount] = {};  // the planner section (PlannerField), for firmware/planner
+  double planner[planner::kPlnFieldCount] = {};  // the planner section (planner::PlannerField)
   std::uint64_t model_hash = 0;
 };
 
@@ -106,5 +99,15 @@ PrimitiveStatus load_primitive_model(const tables::TableView& view, PrimitiveMod
 PrimitiveStatus load_primitive_table(const std::uint8_t* image, std::size_t size, std::uint64_t expected_model_hash,
                                      tables::TableView& view, PrimitiveModel& model,
                                      tables::TableStatus* table_status = nullptr);
+
+// The step planner's model from a bound primitive model's planner section and action
+// period (firmware/planner). not_ready when the primitive model is unusable (nj == 0).
+inline planner::PlannerStatus load_planner_model(const PrimitiveModel& model, planner::PlannerModel& out) {
+  if (model.nj == 0) {
+    out = planner::PlannerModel{};
+    return planner::PlannerStatus::not_ready;
+  }
+  return planner::load_planner_model(model.planner, model.period, out);
+}
 
 }  // namespace walkreach::primitives

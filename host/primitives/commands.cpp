@@ -42,7 +42,7 @@ bool describe_primitives(const tables::TableView& view, std::string& error) {
   std::printf("  LWLR memory   action1 %d, action2 %d, action3 %d examples\n", m.lwlr_count[0], m.lwlr_count[1],
               m.lwlr_count[2]);
   planner::PlannerModel p;
-  if (planner::load_planner_model(m, p) != planner::PlannerStatus::ok) {
+  if (primitives::load_planner_model(m, p) != planner::PlannerStatus::ok) {
     error = "planner section not bound";
     return false;
   }
@@ -179,7 +179,7 @@ int plan_approach(const PlanOptions& o) {
   }
   static planner::PlannerModel planner_model;
   static planner::Plan plan;
-  planner::load_planner_model(model, planner_model);  // ok: the primitive table was bound
+  primitives::load_planner_model(model, planner_model);  // ok: the primitive table was bound
   const planner::Goal goal{o.distance, o.depth};
   const auto gs = planner::plan_goal(planner_model, goal, plan);
   if (gs != planner::PlannerStatus::ok) {

@@ -271,21 +271,21 @@ TrainResult train(const std::vector<demos::Trial>& trials, const std::vector<dem
     stats(l1, m1, s1, lo1, hi1);
     stats(l2, m2, s2, lo2, hi2);
     double* p = res.planner;
-    p[kPlnReach0] = r(0);
-    p[kPlnReachDepth] = r(1);
-    p[kPlnReachStep] = r(2);
-    p[kPlnDrawerPull] = pull;
-    p[kPlnL1Nominal] = m1;
+    p[planner::kPlnReach0] = r(0);
+    p[planner::kPlnReachDepth] = r(1);
+    p[planner::kPlnReachStep] = r(2);
+    p[planner::kPlnDrawerPull] = pull;
+    p[planner::kPlnL1Nominal] = m1;
     // Step ranges from the training data (Sec. 3.3.2), widened so that goals outside the
     // training distances remain plannable; normal steps capped by the 0.5 m/s pelvis speed.
-    p[kPlnL1Min] = 0.75 * lo1;
-    p[kPlnL1Max] = std::min(1.1 * hi1, o.max_speed * o.period * 0.9);
-    p[kPlnL2Nominal] = m2;
-    p[kPlnL2Min] = std::max(0.05, 0.6 * lo2);
-    p[kPlnL2Max] = std::min(1.1 * hi2, p[kPlnL1Max]);
-    p[kPlnL1Sigma] = std::max(s1, 0.01);
-    p[kPlnL2Sigma] = std::max(s2, 2.0 * std::max(s1, 0.01));  // the shortened step absorbs most
-    tb.add_f64(kSecPlanner, std::vector<double>(p, p + kPlnFieldCount));
+    p[planner::kPlnL1Min] = 0.75 * lo1;
+    p[planner::kPlnL1Max] = std::min(1.1 * hi1, o.max_speed * o.period * 0.9);
+    p[planner::kPlnL2Nominal] = m2;
+    p[planner::kPlnL2Min] = std::max(0.05, 0.6 * lo2);
+    p[planner::kPlnL2Max] = std::min(1.1 * hi2, p[planner::kPlnL1Max]);
+    p[planner::kPlnL1Sigma] = std::max(s1, 0.01);
+    p[planner::kPlnL2Sigma] = std::max(s2, 2.0 * std::max(s1, 0.01));  // the shortened step absorbs most
+    tb.add_f64(kSecPlanner, std::vector<double>(p, p + planner::kPlnFieldCount));
   }
   char label[32];
   std::snprintf(label, sizeof label, "primitives %d+%d%s", o.k1, o.k2, o.full_body ? " full" : "");

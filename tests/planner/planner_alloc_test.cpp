@@ -21,7 +21,7 @@ TEST(PlannerAlloc, no_heap_in_bind_plan_and_replan) {
   ASSERT_EQ(primitives::load_primitive_table(g_image, size, primitives::testing::kSynthModelHash, view, g_primitives),
             primitives::PrimitiveStatus::ok);
   walkreach::linux_support::HeapCounter::begin();
-  PlannerStatus s = load_planner_model(g_primitives, g_model);
+  PlannerStatus s = primitives::load_planner_model(g_primitives, g_model);
   int replans = 0;
   for (int rep = 0; rep < 20 && s == PlannerStatus::ok; ++rep) {
     const double D = 1.6 + 0.15 * rep;

@@ -36,7 +36,7 @@ Fixture& fx() {
     f.bound = size > 0 &&
               primitives::load_primitive_table(f.image, size, primitives::testing::kSynthModelHash, f.view,
                                                f.primitives) == primitives::PrimitiveStatus::ok &&
-              load_planner_model(f.primitives, f.model) == PlannerStatus::ok;
+              primitives::load_planner_model(f.primitives, f.model) == PlannerStatus::ok;
   }
   return f;
 }
@@ -90,7 +90,7 @@ TEST(Planner, binds_the_planner_section_of_the_primitive_table) {
   // an unusable primitive model (a refused table) gives an unusable planner
   static primitives::PrimitiveModel unbound;
   PlannerModel pm;
-  EXPECT_EQ(load_planner_model(unbound, pm), PlannerStatus::not_ready);
+  EXPECT_EQ(primitives::load_planner_model(unbound, pm), PlannerStatus::not_ready);
   static Plan p;
   EXPECT_EQ(plan_goal(pm, {2.5, 0.2}, p), PlannerStatus::not_ready);
   const double l[1] = {0.5};

@@ -20,7 +20,7 @@ planner::Plan g_plan;
 bool setup() {
   const std::size_t size = testing::make_synthetic_table(g_image, sizeof g_image);
   return load_primitive_table(g_image, size, testing::kSynthModelHash, g_view, g_model) == PrimitiveStatus::ok &&
-         planner::load_planner_model(g_model, g_planner) == planner::PlannerStatus::ok;
+         primitives::load_planner_model(g_model, g_planner) == planner::PlannerStatus::ok;
 }
 
 // Step planner and LWLR of a fresh approach to `goal` (what a goal frame triggers).

@@ -21,7 +21,7 @@ TEST(PrimitivesAlloc, no_heap_in_load_plan_replan_and_ticks) {
   tables::TableView view;
   walkreach::linux_support::HeapCounter::begin();
   PrimitiveStatus s = load_primitive_table(g_image, size, testing::kSynthModelHash, view, g_model);
-  planner::PlannerStatus ps = planner::load_planner_model(g_model, g_planner);
+  planner::PlannerStatus ps = primitives::load_planner_model(g_model, g_planner);
   for (int rep = 0; rep < 5 && s == PrimitiveStatus::ok && ps == planner::PlannerStatus::ok; ++rep) {
     ps = planner::plan_goal(g_planner, {2.0 + 0.3 * rep, 0.2}, g_plan);
     if (ps == planner::PlannerStatus::ok) s = start_plan(g_model, g_plan, g_data);

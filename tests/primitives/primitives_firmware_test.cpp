@@ -79,7 +79,7 @@ TEST(PrimitivesFirmware, baked_source_interpolates_the_table_exactly_at_samples)
 TEST(PrimitivesFirmware, oscillators_stay_on_the_unit_circle_at_the_right_frequency) {
   Fixture& f = fx();
   ASSERT_EQ(load_primitive_table(f.image, f.size, testing::kSynthModelHash, f.view, f.model), PrimitiveStatus::ok);
-  ASSERT_EQ(planner::load_planner_model(f.model, f.planner), planner::PlannerStatus::ok);
+  ASSERT_EQ(primitives::load_planner_model(f.model, f.planner), planner::PlannerStatus::ok);
   ASSERT_EQ(planner::plan_goal(f.planner, {2.5, 0.2}, f.plan), planner::PlannerStatus::ok);
   ASSERT_EQ(start_plan(f.model, f.plan, f.data), PrimitiveStatus::ok);
   for (int k = 0; k < 640; ++k) ASSERT_EQ(synthesize_tick(f.model, f.data), PrimitiveStatus::ok);
@@ -92,7 +92,7 @@ TEST(PrimitivesFirmware, oscillators_stay_on_the_unit_circle_at_the_right_freque
 TEST(PrimitivesFirmware, replan_keeps_started_actions_and_blends) {
   Fixture& f = fx();
   ASSERT_EQ(load_primitive_table(f.image, f.size, testing::kSynthModelHash, f.view, f.model), PrimitiveStatus::ok);
-  ASSERT_EQ(planner::load_planner_model(f.model, f.planner), planner::PlannerStatus::ok);
+  ASSERT_EQ(primitives::load_planner_model(f.model, f.planner), planner::PlannerStatus::ok);
   ASSERT_EQ(planner::plan_goal(f.planner, {2.4, 0.2}, f.plan), planner::PlannerStatus::ok);
   ASSERT_EQ(start_plan(f.model, f.plan, f.data), PrimitiveStatus::ok);
   const int before = f.data.plan.normal_steps;
@@ -127,7 +127,7 @@ int run_to_end(const PrimitiveModel& m, SynthesisData& d, double* out, int max_v
 TEST(PrimitivesFirmware, refused_or_unchanged_update_leaves_the_synthesis_as_it_was) {
   Fixture& f = fx();
   ASSERT_EQ(load_primitive_table(f.image, f.size, testing::kSynthModelHash, f.view, f.model), PrimitiveStatus::ok);
-  ASSERT_EQ(planner::load_planner_model(f.model, f.planner), planner::PlannerStatus::ok);
+  ASSERT_EQ(primitives::load_planner_model(f.model, f.planner), planner::PlannerStatus::ok);
   ASSERT_EQ(planner::plan_goal(f.planner, {2.6, 0.2}, f.plan), planner::PlannerStatus::ok);
   // Truth: the same plan synthesized with no update call at all (the synthesis is pure).
   static SynthesisData reference;
@@ -157,7 +157,7 @@ TEST(PrimitivesFirmware, refused_or_unchanged_update_leaves_the_synthesis_as_it_
 TEST(PrimitivesFirmware, update_recomputes_exactly_the_weights_of_the_new_actions) {
   Fixture& f = fx();
   ASSERT_EQ(load_primitive_table(f.image, f.size, testing::kSynthModelHash, f.view, f.model), PrimitiveStatus::ok);
-  ASSERT_EQ(planner::load_planner_model(f.model, f.planner), planner::PlannerStatus::ok);
+  ASSERT_EQ(primitives::load_planner_model(f.model, f.planner), planner::PlannerStatus::ok);
   ASSERT_EQ(planner::plan_goal(f.planner, {2.4, 0.2}, f.plan), planner::PlannerStatus::ok);
   ASSERT_EQ(start_plan(f.model, f.plan, f.data), PrimitiveStatus::ok);
   for (int k = 0; k < 200; ++k) ASSERT_EQ(synthesize_tick(f.model, f.data), PrimitiveStatus::ok);
@@ -179,7 +179,7 @@ TEST(PrimitivesFirmware, update_recomputes_exactly_the_weights_of_the_new_action
 TEST(PrimitivesFirmware, malformed_plans_are_refused) {
   Fixture& f = fx();
   ASSERT_EQ(load_primitive_table(f.image, f.size, testing::kSynthModelHash, f.view, f.model), PrimitiveStatus::ok);
-  ASSERT_EQ(planner::load_planner_model(f.model, f.planner), planner::PlannerStatus::ok);
+  ASSERT_EQ(primitives::load_planner_model(f.model, f.planner), planner::PlannerStatus::ok);
   static planner::Plan p;
   p = planner::Plan{};
   EXPECT_EQ(start_plan(f.model, p, f.data), PrimitiveStatus::plan_invalid);  // empty

@@ -61,7 +61,7 @@ Trained& trained() {
     p->result = train(p->trials, p->limits, p->hash, o);
     const auto& img = p->result.table;
     EXPECT_EQ(load_primitive_table(img.data(), img.size(), p->hash, p->view, p->model), PrimitiveStatus::ok);
-    EXPECT_EQ(planner::load_planner_model(p->model, p->planner), planner::PlannerStatus::ok);
+    EXPECT_EQ(primitives::load_planner_model(p->model, p->planner), planner::PlannerStatus::ok);
     return p;
   }();
   return *t;
@@ -340,7 +340,7 @@ TEST(PrimitivesTable, mismatched_or_corrupt_tables_are_refused) {
   img = t.result.table;
   EXPECT_EQ(load_primitive_table(img.data(), img.size() - 10, t.hash, v, m, &ts), PrimitiveStatus::table_invalid);
   planner::PlannerModel pm;
-  EXPECT_EQ(planner::load_planner_model(m, pm), planner::PlannerStatus::not_ready);
+  EXPECT_EQ(primitives::load_planner_model(m, pm), planner::PlannerStatus::not_ready);
   EXPECT_EQ(planner::plan_goal(pm, {2.5, 0.2}, plan_scratch()), planner::PlannerStatus::not_ready);
   EXPECT_EQ(start_plan(m, plan_scratch(), scratch()), PrimitiveStatus::not_ready);
 }
@@ -361,7 +361,7 @@ TEST(PrimitivesTraining, full_body_mode_mixes_all_joints) {
   EXPECT_TRUE(m.full_body);
   SynthesisData& d = scratch();
   planner::PlannerModel pm;
-  ASSERT_EQ(planner::load_planner_model(m, pm), planner::PlannerStatus::ok);
+  ASSERT_EQ(primitives::load_planner_model(m, pm), planner::PlannerStatus::ok);
   ASSERT_EQ(planner::plan_goal(pm, {2.5, 0.2}, plan_scratch()), planner::PlannerStatus::ok);
   ASSERT_EQ(start_plan(m, plan_scratch(), d), PrimitiveStatus::ok);
   while (!finished(d)) ASSERT_EQ(synthesize_tick(m, d), PrimitiveStatus::ok);

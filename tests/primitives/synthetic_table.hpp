@@ -83,12 +83,12 @@ inline std::size_t make_synthetic_table(std::uint8_t* buffer, std::size_t capaci
     double zero[kSynthPelvis] = {};
     w.add_f64(static_cast<std::uint16_t>(kSecPelvisSpeedPrev + a), zero, kSynthPelvis);
   }
-  double planner[kPlnFieldCount] = {};
-  planner[kPlnReach0] = 0.48, planner[kPlnReachDepth] = 0.2, planner[kPlnReachStep] = -0.1;
-  planner[kPlnDrawerPull] = 0.2, planner[kPlnL1Nominal] = 0.53, planner[kPlnL1Min] = 0.38, planner[kPlnL1Max] = 0.64;
-  planner[kPlnL2Nominal] = 0.25, planner[kPlnL2Min] = 0.08, planner[kPlnL2Max] = 0.45;
-  planner[kPlnL1Sigma] = 0.02, planner[kPlnL2Sigma] = 0.08;
-  w.add_f64(kSecPlanner, planner, kPlnFieldCount);
+  double planner[planner::kPlnFieldCount] = {};
+  planner[planner::kPlnReach0] = 0.48, planner[planner::kPlnReachDepth] = 0.2, planner[planner::kPlnReachStep] = -0.1;
+  planner[planner::kPlnDrawerPull] = 0.2, planner[planner::kPlnL1Nominal] = 0.53, planner[planner::kPlnL1Min] = 0.38, planner[planner::kPlnL1Max] = 0.64;
+  planner[planner::kPlnL2Nominal] = 0.25, planner[planner::kPlnL2Min] = 0.08, planner[planner::kPlnL2Max] = 0.45;
+  planner[planner::kPlnL1Sigma] = 0.02, planner[planner::kPlnL2Sigma] = 0.08;
+  w.add_f64(kSecPlanner, planner, planner::kPlnFieldCount);
   std::size_t size = 0;
   if (w.finish(tables::TableKind::primitives, kPrimitiveTableVersion, model_hash, "synthetic test", size) !=
       tables::TableStatus::ok)
