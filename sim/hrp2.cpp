@@ -1,6 +1,6 @@
 #include "sim/hrp2.hpp"
 
-#include "firmware/control/hrp2_postures.hpp"
+#include "firmware/model/hrp2_robot.hpp"
 
 #ifndef WALKREACH_SOURCE_DIR
 #error "WALKREACH_SOURCE_DIR must be defined (sim/CMakeLists.txt)"
@@ -11,16 +11,7 @@ namespace walkreach::sim {
 std::string default_hrp2_urdf() { return std::string(WALKREACH_SOURCE_DIR) + "/sim/robot/hrp2.urdf"; }
 
 const std::vector<std::string>& hrp2_joint_names() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> n;
-    for (const char* limb : {"RLEG", "LLEG"})
-      for (int i = 0; i < 6; ++i) n.push_back(std::string(limb) + "_JOINT" + std::to_string(i));
-    for (const char* part : {"CHEST", "HEAD"})
-      for (int i = 0; i < 2; ++i) n.push_back(std::string(part) + "_JOINT" + std::to_string(i));
-    for (const char* limb : {"RARM", "LARM"})
-      for (int i = 0; i < 7; ++i) n.push_back(std::string(limb) + "_JOINT" + std::to_string(i));
-    return n;
-  }();
+  static const std::vector<std::string> names(std::begin(model::kHrp2JointNames), std::end(model::kHrp2JointNames));
   return names;
 }
 
@@ -58,7 +49,7 @@ SimConfig hrp2_config(const std::string& urdf_path) {
   c.urdf_path = urdf_path;
   c.joint_names = hrp2_joint_names();
   for (const std::string& n : c.joint_names) c.servos.push_back(hrp2_servo(n));
-  c.initial_q.assign(control::kHrp2HalfSitting, control::kHrp2HalfSitting + control::kHrp2JointCount);
+  c.initial_q.assign(model::kHrp2HalfSitting, model::kHrp2HalfSitting + model::kHrp2JointCount);
   c.sole_frames = {"RLEG_SOLE", "LLEG_SOLE"};
   c.ft_frames = {"RLEG_FORCE_SENSOR", "LLEG_FORCE_SENSOR"};
   c.imu_frame = "CHEST_IMU";

@@ -1,4 +1,4 @@
-// HRP-2 defaults for the simulator: joint order and names (firmware/control/hrp2_postures.hpp
+// HRP-2 defaults for the simulator: joint order and names (firmware/model/hrp2_robot.hpp
 // order), frames of sim/robot/hrp2.urdf, servo gains, self-collision groups.
 #pragma once
 

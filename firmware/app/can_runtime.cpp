@@ -20,7 +20,7 @@
 #include "firmware/canopen/controller_node.hpp"
 #include "firmware/common/latency_histogram.hpp"
 #include "firmware/control/controller.hpp"
-#include "firmware/control/hrp2_postures.hpp"
+#include "firmware/model/hrp2_robot.hpp"
 #include "hal/socketcan/can_socket.hpp"
 #include "hal/socketcan/socketcan_hal.hpp"
 
@@ -204,7 +204,7 @@ int run_can(const CanRuntimeOptions& options) {
           if (action.argument >= canopen::kPostureCount) {
             verdict = canopen::RejectReason::bad_argument;
           } else {
-            double q[control::kHrp2JointCount];
+            double q[model::kHrp2JointCount];
             posture_targets(static_cast<canopen::PostureId>(action.argument), q);
             if (controller.request_posture(q, 2.0) != Status::ok) verdict = canopen::RejectReason::not_ready;
             else

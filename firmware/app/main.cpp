@@ -17,7 +17,7 @@
 #include "firmware/app/slot_files.hpp"
 #include "firmware/common/latency_histogram.hpp"
 #include "firmware/control/controller.hpp"
-#include "firmware/control/hrp2_postures.hpp"
+#include "firmware/model/hrp2_robot.hpp"
 #include "hal/hal.hpp"
 #include "hal/linux/arg_list.hpp"
 #include "hal/linux/monotonic_clock.hpp"
@@ -108,9 +108,9 @@ int main(int argc, char** argv) {
   }
 
   static hal::MockConfig mock_config;  // static: fixed storage, no heap
-  mock_config.joint_count = control::kHrp2JointCount;
+  mock_config.joint_count = model::kHrp2JointCount;
   mock_config.real_time = !options.lockstep;
-  for (int i = 0; i < control::kHrp2JointCount; ++i) mock_config.velocity_limit[i] = 3.0;
+  for (int i = 0; i < model::kHrp2JointCount; ++i) mock_config.velocity_limit[i] = 3.0;
   static hal::MockHal mock(mock_config);
   hal::HardwareInterface& backend = mock;
 
@@ -135,7 +135,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   // Scripted posture change: from the drives' start posture to half-sitting.
-  controller.request_posture(control::kHrp2HalfSitting, 2.0);
+  controller.request_posture(model::kHrp2HalfSitting, 2.0);
 
   const auto ticks = static_cast<std::uint32_t>(options.seconds * 1e6 / capacity::kControlPeriodUs);
   std::printf("walkreach-controller: backend %s, %s, %u ticks of %u us\n", backend.backend_name(),
@@ -168,7 +168,7 @@ int main(int argc, char** argv) {
                 g_period.percentile(0.99), g_period.max(), capacity::kControlPeriodUs);
   double worst = 0.0;
   for (int i = 0; i < config.joint_count; ++i) {
-    const double e = sensors.q[i] - control::kHrp2HalfSitting[i];
+    const double e = sensors.q[i] - model::kHrp2HalfSitting[i];
     if (e * e > worst) worst = e * e;
   }
   std::printf("largest joint error to half-sitting: %.4f rad\n", worst > 0 ? __builtin_sqrt(worst) : 0.0);

@@ -1,16 +1,16 @@
 // Postures the controller app executes on the COMMAND frame (docs/can.md), in the model's
-// joint order (firmware/control/hrp2_postures.hpp). [rad]
+// joint order (firmware/model/hrp2_robot.hpp). [rad]
 #pragma once
 
 #include "firmware/canopen/node_frames.hpp"
-#include "firmware/control/hrp2_postures.hpp"
+#include "firmware/model/hrp2_robot.hpp"
 
 namespace walkreach::app {
 
 // reach_ready: right arm forward and bent (shoulder pitch -0.7, elbow -1.2), head pitched
 // down to look at the drawer; arms_down: both arms hanging straight.
 inline void posture_targets(canopen::PostureId id, double* q) {
-  for (int i = 0; i < control::kHrp2JointCount; ++i) q[i] = control::kHrp2HalfSitting[i];
+  for (int i = 0; i < model::kHrp2JointCount; ++i) q[i] = model::kHrp2HalfSitting[i];
   switch (id) {
     case canopen::PostureId::half_sitting: break;
     case canopen::PostureId::reach_ready:

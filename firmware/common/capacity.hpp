@@ -14,7 +14,7 @@ inline constexpr std::uint32_t kControlPeriodUs = 5000;  // [us] 5 ms control ti
 
 // ---- robot model (firmware/model) -----------------------------------------------------
 inline constexpr int kMaxJoints = 32;   // actuated joints (HRP-2 has 30)
-inline constexpr int kMaxBodies = 40;   // rigid bodies incl. the floating base
+inline constexpr int kMaxBodies = kMaxJoints + 1;  // rigid bodies: one per joint + the floating base
 inline constexpr int kMaxFrames = 48;   // operational frames (soles, sensors, hands, ...)
 
 // ---- walking pattern generator (firmware/wpg) -----------------------------------------

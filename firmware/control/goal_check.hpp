@@ -29,8 +29,8 @@ constexpr const char* name(GoalVerdict v) {
   return "unknown";
 }
 
-// Goal ranges the controller accepts. [m]. The planner is tested from 1.5 m to 4 m (issue
-// on primitives); the range is wider so a close or far goal is planned, not refused.
+// Goal ranges the controller accepts. [m]. The planner is tested from 1.5 m to 4 m
+// (docs/planner.md); the range is wider so a close or far goal is planned, not refused.
 inline constexpr double kMinDrawerDistance = 0.3;
 inline constexpr double kMaxDrawerDistance = 8.0;
 inline constexpr double kMaxLateralOffset = 1.0;

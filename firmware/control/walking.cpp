@@ -368,7 +368,7 @@ GoalRefusal submit_goal(const WalkingModel& m, WalkingData& d, const hal::Goal& 
     const double c = std::cos(o.base_yaw), s = std::sin(o.base_yaw);
     const double dx = o.base_position[0] + c * goal.drawer_distance_m - s * goal.lateral_offset_m;
     const double dy = o.base_position[1] + s * goal.drawer_distance_m + c * goal.lateral_offset_m;
-    planner::Goal pg;
+    planner::PlanGoal pg;
     pg.depth = goal.object_depth_m;
     planner::PlannerStatus ps;
     primitives::PrimitiveStatus ss = primitives::PrimitiveStatus::ok;

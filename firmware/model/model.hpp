@@ -28,12 +28,11 @@
 namespace walkreach::model {
 
 inline constexpr int kMaxJoints = capacity::kMaxJoints;
-inline constexpr int kMaxBodies = capacity::kMaxJoints + 1;  // one per joint + the base
+inline constexpr int kMaxBodies = capacity::kMaxBodies;
 inline constexpr int kMaxFrames = capacity::kMaxFrames;
 inline constexpr int kMaxNq = 7 + kMaxJoints;
 inline constexpr int kMaxNv = 6 + kMaxJoints;
 inline constexpr int kNameBytes = 32;  // NUL-terminated names (URDF link / joint names)
-static_assert(kMaxBodies <= capacity::kMaxBodies, "bodies exceed the firmware capacity");
 static_assert(kMaxBodies <= 64, "support masks are 64-bit");
 
 using Vector3 = Eigen::Vector3d;

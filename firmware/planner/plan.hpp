@@ -29,8 +29,10 @@ enum PlannerField : int {
 // the demonstrations (docs/primitives.md "Demonstration CSV format") and of plan.json.
 enum class Action : std::uint8_t { normal_step = 1, shortened_step = 2, standing_reach = 3 };
 
-// 0-based index of per-action arrays (PrimitiveModel's LWLR memories, delays, profiles).
+// 0-based index of per-action arrays (PrimitiveModel's LWLR memories, delays, profiles),
+// and the action at such an index (0, 1, 2).
 constexpr int index(Action a) { return static_cast<int>(a) - 1; }
+constexpr Action action_at(int index) { return static_cast<Action>(index + 1); }
 
 constexpr const char* name(Action a) {
   switch (a) {
@@ -44,8 +46,12 @@ constexpr const char* name(Action a) {
 inline constexpr int kMaxActions = capacity::kMaxPlannedSteps;
 inline constexpr int kMaxFootsteps = 2 * kMaxActions;  // two heel strikes per walking action
 
-struct Goal {
-  double distance = 0;  // [m] drawer front, world x, measured from the pelvis at the plan origin
+// The goal as the planner sees it: along the plan's x axis, from the pelvis at the plan
+// origin. Not hal::Goal, the user's goal as it arrives (pelvis frame at arrival, with a
+// lateral offset and a sequence number); the controller converts one into the other
+// (docs/control.md "Goal").
+struct PlanGoal {
+  double distance = 0;  // [m] drawer front, plan x, measured from the pelvis at the plan origin
   double depth = 0;     // [m] object behind the drawer front
 };
 

@@ -25,7 +25,7 @@ constexpr double kFootHalfWidth = 0.095;
 
 bool ready(const PlannerModel& m) { return m.ticks_per_action > 0; }
 
-bool valid_goal(const Goal& g) {
+bool valid_goal(const PlanGoal& g) {
   return std::isfinite(g.distance) && std::isfinite(g.depth) && g.distance > 0 && g.depth >= 0;
 }
 
@@ -153,7 +153,7 @@ PlannerStatus solve_steps(const PlannerModel& m, double distance, double depth, 
   return PlannerStatus::ok;
 }
 
-PlannerStatus plan_goal(const PlannerModel& m, const Goal& goal, Plan& p) {
+PlannerStatus plan_goal(const PlannerModel& m, const PlanGoal& goal, Plan& p) {
   if (!ready(m)) return PlannerStatus::not_ready;
   StepSolution s;
   const PlannerStatus st = solve_steps(m, goal.distance, goal.depth, 1, kMaxActions - 2, s);
@@ -173,7 +173,7 @@ PlannerStatus plan_steps(const PlannerModel& m, const double* normal_lengths, in
   return build(m, p, 0, normal_lengths, normal, l2, depth);
 }
 
-PlannerStatus replan(const PlannerModel& m, const Goal& goal, std::uint32_t tick, Plan& p) {
+PlannerStatus replan(const PlannerModel& m, const PlanGoal& goal, std::uint32_t tick, Plan& p) {
   if (!ready(m) || p.count == 0) return PlannerStatus::not_ready;
   if (!valid_goal(goal)) return PlannerStatus::goal_invalid;
   const int c = action_at(m, p, tick);

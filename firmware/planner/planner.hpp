@@ -57,7 +57,7 @@ PlannerStatus solve_steps(const PlannerModel& model, double distance, double dep
                           StepSolution& out);
 
 // Plan for a fresh start at tick 0: pelvis at x = 0, at the start of a normal step.
-PlannerStatus plan_goal(const PlannerModel& model, const Goal& goal, Plan& plan);
+PlannerStatus plan_goal(const PlannerModel& model, const PlanGoal& goal, Plan& plan);
 
 // Explicit plan (training examples, tests): `normal` normal steps of the given lengths,
 // then the shortened step l2 and the reach for `depth`.
@@ -69,7 +69,7 @@ PlannerStatus plan_steps(const PlannerModel& model, const double* normal_lengths
 // again from the end of the action in progress (zero or more normal steps). During the
 // shortened step or the reach, and after the end, the plan is kept (ok). A refused goal
 // leaves the plan as it was.
-PlannerStatus replan(const PlannerModel& model, const Goal& goal, std::uint32_t tick, Plan& plan);
+PlannerStatus replan(const PlannerModel& model, const PlanGoal& goal, std::uint32_t tick, Plan& plan);
 
 // Index of the action in progress at `tick` (count when the plan is over).
 int action_at(const PlannerModel& model, const Plan& plan, std::uint32_t tick);

@@ -46,7 +46,7 @@ struct SocketCanConfig {
 };
 
 // HRP-2 default: bus 0 RLEG + CHEST, bus 1 LLEG + HEAD, bus 2 RARM, bus 3 LARM; node id =
-// joint index + 1 (model joint order, firmware/control/hrp2_postures.hpp).
+// joint index + 1 (model joint order, firmware/model/hrp2_robot.hpp).
 void hrp2_default_bus_map(SocketCanConfig& config);
 
 struct DriveDiagnostics {

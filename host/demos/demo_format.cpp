@@ -1,5 +1,7 @@
 #include "host/demos/demo_format.hpp"
 
+#include "firmware/model/hrp2_robot.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,16 +13,7 @@
 namespace walkreach::demos {
 
 const std::vector<std::string>& hrp2_joint_names() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> n;
-    for (const char* limb : {"RLEG", "LLEG"})
-      for (int i = 0; i < 6; ++i) n.push_back(std::string(limb) + "_JOINT" + std::to_string(i));
-    for (const char* limb : {"CHEST", "HEAD"})
-      for (int i = 0; i < 2; ++i) n.push_back(std::string(limb) + "_JOINT" + std::to_string(i));
-    for (const char* limb : {"RARM", "LARM"})
-      for (int i = 0; i < 7; ++i) n.push_back(std::string(limb) + "_JOINT" + std::to_string(i));
-    return n;
-  }();
+  static const std::vector<std::string> names(std::begin(model::kHrp2JointNames), std::end(model::kHrp2JointNames));
   return names;
 }
 

@@ -13,7 +13,7 @@
 //           pull the drawer (left hand), reach the object (right hand)
 // event     foot events: LHS/RHS (left/right heel strike), LTO/RTO (toe off), or empty
 // pelvis_*  [m], [rad] horizontal pelvis position and yaw, world frame, x toward the drawer
-// <joint>   [rad] HRP-2 joint names (firmware/control/hrp2_postures.hpp); the 18 upper-body
+// <joint>   [rad] HRP-2 joint names (firmware/model/hrp2_robot.hpp); the 18 upper-body
 //           joints are required, the 12 leg joints optional (full-body mode needs them).
 #pragma once
 
@@ -24,7 +24,7 @@
 
 namespace walkreach::demos {
 
-// HRP-2 joint names in the model's order (firmware/control/hrp2_postures.hpp).
+// HRP-2 joint names in the model's order (firmware/model/hrp2_robot.hpp).
 const std::vector<std::string>& hrp2_joint_names();
 // Indices (into hrp2_joint_names) of the upper-body joints: chest, head, arms (18).
 const std::vector<int>& upper_body_joints();

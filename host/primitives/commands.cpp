@@ -130,7 +130,7 @@ int train_table(const TrainCommandOptions& o) {
     {
       host::CsvWriter pc(pd + "/q_pca_curve.csv", {"components", "action", "q_pca"});
       for (int c = 1; c <= 10; ++c)
-        for (int a = 1; a <= 3; ++a) pc.cell(c).cell(a).cell(primitives::pca_q(data, a, c)).end_row();
+        for (int a = 1; a <= 3; ++a) pc.cell(c).cell(a).cell(primitives::pca_q(data, planner::action_at(a - 1), c)).end_row();
     }
     {
       std::vector<std::string> columns = {"t_s"};
@@ -180,7 +180,7 @@ int plan_approach(const PlanOptions& o) {
   static planner::PlannerModel planner_model;
   static planner::Plan plan;
   primitives::load_planner_model(model, planner_model);  // ok: the primitive table was bound
-  const planner::Goal goal{o.distance, o.depth};
+  const planner::PlanGoal goal{o.distance, o.depth};
   const auto gs = planner::plan_goal(planner_model, goal, plan);
   if (gs != planner::PlannerStatus::ok) {
     std::fprintf(stderr, "plan refused: %s\n", planner::name(gs));

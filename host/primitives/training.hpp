@@ -13,6 +13,7 @@
 
 #include <Eigen/Dense>
 
+#include "firmware/planner/plan.hpp"
 #include "host/common/json_file.hpp"
 #include "host/demos/demo_format.hpp"
 #include "host/demos/generator.hpp"
@@ -37,7 +38,8 @@ struct TrainOptions {
 
 // One action instance, resampled to `samples` points over [0, period).
 struct Instance {
-  int example = 0, action = 1;
+  int example = 0;
+  planner::Action action = planner::Action::normal_step;
   double step_length = 0;   // [m] pelvis advance
   Eigen::MatrixXd q;        // joints x samples [rad]
   Eigen::VectorXd q_end;    // [rad] posture at t = period (first sample of the next action)
@@ -81,9 +83,9 @@ Demixing demix(const Dataset& data, const TrainOptions& options);
 // Explained variance Q = 1 - SSE / SST, SST about the per-joint mean of the action.
 double explained_variance(const std::vector<Eigen::MatrixXd>& x, const std::vector<Eigen::MatrixXd>& xhat);
 // PCA in joint space (instantaneous mixing, Safonova et al. 2004): the Fig. 4 comparison.
-double pca_q(const Dataset& data, int action, int components);
+double pca_q(const Dataset& data, planner::Action action, int components);
 // PCA of the time courses with per-signal weights and means (a stronger baseline).
-double pca_temporal_q(const Dataset& data, int action, int components);
+double pca_temporal_q(const Dataset& data, planner::Action action, int components);
 // Model reconstruction of an instance (joints x samples).
 Eigen::MatrixXd reconstruct(const Demixing& dm, const Dataset& data, int instance);
 

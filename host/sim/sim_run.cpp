@@ -10,7 +10,7 @@
 
 #include "firmware/common/latency_histogram.hpp"
 #include "firmware/control/controller.hpp"
-#include "firmware/control/hrp2_postures.hpp"
+#include "firmware/model/hrp2_robot.hpp"
 #include "firmware/control/walking.hpp"
 #include "firmware/model/model.hpp"
 #include "firmware/primitives/primitive_model.hpp"
@@ -48,7 +48,7 @@ std::vector<std::string> posture_names() { return {"half-sitting"}; }
 
 bool named_posture(const std::string& posture, std::vector<double>& q) {
   if (posture == "half-sitting") {
-    q.assign(control::kHrp2HalfSitting, control::kHrp2HalfSitting + control::kHrp2JointCount);
+    q.assign(model::kHrp2HalfSitting, model::kHrp2HalfSitting + model::kHrp2JointCount);
     return true;
   }
   return false;

@@ -162,7 +162,7 @@ FRAMES = [
 ]
 
 # Half-sitting (public HRP-2 configuration files, docs/model.md "Sources"): same order as
-# firmware/control/hrp2_postures.hpp.
+# firmware/model/hrp2_robot.hpp.
 LEG_HS = [0.0, 0.0, -0.4538, 0.8727, -0.4189, 0.0]
 HALF_SITTING = (LEG_HS + LEG_HS + [0.0, 0.0, 0.0, 0.0] +
                 [0.2618, -0.1745, 0.0, -0.5236, 0.0, 0.0, 0.1745] +
@@ -206,7 +206,7 @@ def checks():
     order = ([f"RLEG_JOINT{i}" for i in range(6)] + [f"LLEG_JOINT{i}" for i in range(6)] +
              ["CHEST_JOINT0", "CHEST_JOINT1", "HEAD_JOINT0", "HEAD_JOINT1"] +
              [f"RARM_JOINT{i}" for i in range(7)] + [f"LARM_JOINT{i}" for i in range(7)])
-    assert names == order, "joint order must match firmware/control/hrp2_postures.hpp"
+    assert names == order, "joint order must match firmware/model/hrp2_robot.hpp"
     q = dict(zip(order, HALF_SITTING))
     pose0 = forward_kinematics(q, 0.0)
     sole_z = pose0["RLEG_SOLE"][1][2]

@@ -4,7 +4,7 @@
 // image is a real program, not just an archive.
 #include "firmware/common/checksum.hpp"
 #include "firmware/control/controller.hpp"
-#include "firmware/control/hrp2_postures.hpp"
+#include "firmware/model/hrp2_robot.hpp"
 #include "firmware/tables/table.hpp"
 
 namespace {
@@ -17,10 +17,10 @@ walkreach::tables::TableView g_table;
 
 int main() {
   using namespace walkreach;
-  g_config.joint_count = control::kHrp2JointCount;
+  g_config.joint_count = model::kHrp2JointCount;
   g_controller.configure(g_config);
-  g_sensors.joint_count = control::kHrp2JointCount;
-  for (int i = 0; i < control::kHrp2JointCount; ++i) g_sensors.q[i] = control::kHrp2HalfSitting[i];
+  g_sensors.joint_count = model::kHrp2JointCount;
+  for (int i = 0; i < model::kHrp2JointCount; ++i) g_sensors.q[i] = model::kHrp2HalfSitting[i];
   g_controller.start(g_sensors);
   g_controller.tick(g_sensors, 5000, 5000, g_command);
   static const std::uint8_t empty[8] = {};

@@ -2,8 +2,8 @@
 // run. Names: <what>/<implementation>. Report medians:
 //   bench_dynamics --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 // Rnea/kdl is KDL's TreeIdSolver_RNE on the floating-base tree (six virtual joints, as in
-// the tests); RneaFixedBase/kdl is the tree kdl_parser makes (fixed base), the anchor of the
-// issue. Fk/kdl calls TreeFkSolverPos_recursive once per frame (KDL's tree API has no
+// the tests); RneaFixedBase/kdl is the tree kdl_parser makes (fixed base), the peer of the
+// README's performance table. Fk/kdl calls TreeFkSolverPos_recursive once per frame (KDL's tree API has no
 // all-frames FK).
 #include <benchmark/benchmark.h>
 

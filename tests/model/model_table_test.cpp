@@ -1,6 +1,6 @@
 // The model table: URDF -> table -> firmware Model round trip against urdfdom's own reading
-// of the URDF; the HRP-2 checks (mass, waist height, CoM height); and every bad input the
-// issue lists, each refused with a message naming it.
+// of the URDF; the HRP-2 checks (mass, waist height, CoM height); and every bad input of
+// docs/model.md, each refused with a message naming it.
 #include <gtest/gtest.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -9,7 +9,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "firmware/control/hrp2_postures.hpp"
+#include "firmware/model/hrp2_robot.hpp"
 #include "firmware/model/com.hpp"
 #include "firmware/model/kinematics.hpp"
 #include "firmware/model/model_table.hpp"
@@ -90,11 +90,14 @@ TEST(ModelTable, round_trip_reproduces_the_urdf_as_urdfdom_reads_it) {
     EXPECT_EQ(m.frame_translation[f], Vector3(p.x, p.y, p.z));
   }
   EXPECT_EQ(m.n_frames, m.n_bodies + fixed);
-  // Joint order and half-sitting as the controller's copy (firmware/control/hrp2_postures.hpp).
+  // Joint order and half-sitting as the controller's copy (firmware/model/hrp2_robot.hpp).
   const char* order[] = {"RLEG_JOINT0", "LLEG_JOINT0", "CHEST_JOINT0", "HEAD_JOINT0", "RARM_JOINT0", "LARM_JOINT0"};
   const int first[] = {0, 6, 12, 14, 16, 23};
   for (int k = 0; k < 6; ++k) EXPECT_EQ(find_joint(m, order[k]), first[k]) << order[k];
-  for (int j = 0; j < control::kHrp2JointCount; ++j) EXPECT_EQ(m.half_sitting[7 + j], control::kHrp2HalfSitting[j]) << j;
+  for (int j = 0; j < model::kHrp2JointCount; ++j) EXPECT_EQ(m.half_sitting[7 + j], model::kHrp2HalfSitting[j]) << j;
+  // the robot file's joint names are the model table's, in its order
+  for (int j = 0; j < model::kHrp2JointCount; ++j)
+    EXPECT_EQ(find_joint(m, model::kHrp2JointNames[j]), j) << model::kHrp2JointNames[j];
 }
 
 TEST(ModelTable, hrp2_mass_waist_height_and_com_height_in_half_sitting) {

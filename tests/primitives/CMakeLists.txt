@@ -2,7 +2,9 @@
 walkreach_test(primitives_firmware_test unit SOURCES primitives_firmware_test.cpp LIBS wr_planner wr_primitives wr_tables)
 if(WALKREACH_HOST_TOOLS)
   # Trains 4+3 primitives once (seconds in Release, much longer under ASan): label sim.
-  walkreach_test(primitives_training_test sim SOURCES primitives_training_test.cpp LIBS wr_host_primitives wr_host_model)
+  # synthesis_reference.cpp: an independent re-implementation of the synthesis, for the tests
+  walkreach_test(primitives_training_test sim SOURCES primitives_training_test.cpp synthesis_reference.cpp
+                 LIBS wr_host_primitives wr_host_model)
   target_compile_definitions(primitives_training_test PRIVATE WALKREACH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 if(NOT WALKREACH_SANITIZE)

@@ -24,7 +24,7 @@ bool setup() {
 }
 
 // Step planner and LWLR of a fresh approach to `goal` (what a goal frame triggers).
-void start_approach(const planner::Goal& goal) {
+void start_approach(const planner::PlanGoal& goal) {
   planner::plan_goal(g_planner, goal, g_plan);
   start_plan(g_model, g_plan, g_data);
 }

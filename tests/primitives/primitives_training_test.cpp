@@ -19,7 +19,7 @@
 #include "host/demos/generator.hpp"
 #include "host/model/urdf_model.hpp"
 #include "host/primitives/model_check.hpp"
-#include "host/primitives/reference.hpp"
+#include "tests/primitives/synthesis_reference.hpp"
 #include "host/primitives/training.hpp"
 
 namespace walkreach::primitives {
@@ -119,7 +119,7 @@ TEST(PrimitivesTraining, table_within_capacity_and_budget) {
 // Independent PCA reference: explained variance of the best rank-c approximation of the
 // centred joint-space data = sum of its c largest squared singular values over the sum of
 // all (Eckart-Young), from an SVD rather than the trainer's covariance eigen-decomposition.
-double pca_q_by_svd(const Dataset& ds, int action, int components) {
+double pca_q_by_svd(const Dataset& ds, planner::Action action, int components) {
   std::vector<const Eigen::MatrixXd*> x;
   for (const auto& in : ds.instances)
     if (in.action == action) x.push_back(&in.q);
@@ -136,12 +136,12 @@ TEST(PrimitivesTraining, anechoic_beats_pca_at_equal_source_count) {
   const Demixing& dm = trained().result.demixing;
   for (int a = 0; a < 3; ++a) {
     EXPECT_GT(dm.Q[a], dm.Q_pca[a]) << "action " << a + 1;
-    EXPECT_NEAR(dm.Q_pca[a], pca_q_by_svd(trained().result.data, a + 1, 1 + (a == 0 ? dm.k1 : dm.k1 + dm.k2)), 1e-9);
+    EXPECT_NEAR(dm.Q_pca[a], pca_q_by_svd(trained().result.data, planner::action_at(a), 1 + (a == 0 ? dm.k1 : dm.k1 + dm.k2)), 1e-9);
     // Q recomputed here from its definition, on the model's reconstruction
     std::vector<Eigen::MatrixXd> x, xh;
     const Dataset& ds = trained().result.data;
     for (std::size_t e = 0; e < ds.instances.size(); ++e)
-      if (ds.instances[e].action == a + 1) {
+      if (planner::index(ds.instances[e].action) == a) {
         x.push_back(ds.instances[e].q);
         xh.push_back(reconstruct(dm, ds, static_cast<int>(e)));
       }
@@ -170,7 +170,7 @@ TEST(PrimitivesTraining, anechoic_beats_pca_at_3_plus_2_and_5_plus_4) {
     const Demixing dm = demix(ds, o);
     for (int a = 0; a < 3; ++a) {
       EXPECT_GT(dm.Q[a], dm.Q_pca[a]) << k1 << "+" << k2 << " action " << a + 1;
-      EXPECT_NEAR(dm.Q_pca[a], pca_q_by_svd(ds, a + 1, 1 + (a == 0 ? k1 : k1 + k2)), 1e-9);
+      EXPECT_NEAR(dm.Q_pca[a], pca_q_by_svd(ds, planner::action_at(a), 1 + (a == 0 ? k1 : k1 + k2)), 1e-9);
     }
   }
 }
@@ -215,8 +215,8 @@ TEST(PrimitivesSynthesis, training_examples_reconstructed_with_q_above_095) {
     std::vector<double> normal;
     double l2 = 0;
     for (int i : ex.instances) {
-      if (ds.instances[i].action == 1) normal.push_back(ds.instances[i].step_length);
-      if (ds.instances[i].action == 2) l2 = ds.instances[i].step_length;
+      if (ds.instances[i].action == planner::Action::normal_step) normal.push_back(ds.instances[i].step_length);
+      if (ds.instances[i].action == planner::Action::shortened_step) l2 = ds.instances[i].step_length;
     }
     ASSERT_EQ(planner::plan_steps(t.planner, normal.data(), static_cast<int>(normal.size()), l2, ex.depth, plan),
               planner::PlannerStatus::ok);

@@ -1,5 +1,5 @@
-// bench_sim: real-time factor of the full HRP-2 model at 1 kHz per ODE stepper (issue on
-// the simulator, "Benchmark"), with the accuracy each stepper gives on the same motion:
+// bench_sim: real-time factor of the full HRP-2 model at 1 kHz per ODE stepper (docs/sim.md
+// "Stepper choice and speed"), with the accuracy each stepper gives on the same motion:
 //   real_time_factor      simulated s per wall-clock s of Simulation::step() (collision + step + sensors)
 //   cpu_real_time_factor  the same per thread CPU s (insensitive to other load on the machine)
 //   zmp_rms_mm            measured ZMP (ankle F/T) vs the firmware model's multibody ZMP, RMS

@@ -2,7 +2,7 @@
 // the simulation and the HAL reports `stopped`; does not fire while the robot stands.
 #include <gtest/gtest.h>
 
-#include "firmware/control/hrp2_postures.hpp"
+#include "firmware/model/hrp2_robot.hpp"
 #include "hal/sim/sim_hal.hpp"
 #include "sim/hrp2.hpp"
 
@@ -23,7 +23,7 @@ int run(double seconds, double push_N, bool& fell, hal::HalStatus& last) {
   EXPECT_EQ(backend.activate(), hal::HalStatus::ok);
   command.joint_count = backend.joint_count();
   command.enable = true;
-  for (int i = 0; i < command.joint_count; ++i) command.q_ref[i] = control::kHrp2HalfSitting[i];
+  for (int i = 0; i < command.joint_count; ++i) command.q_ref[i] = model::kHrp2HalfSitting[i];
   int ticks = 0;
   last = hal::HalStatus::ok;
   const int total = static_cast<int>(seconds / 0.005);

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "firmware/control/hrp2_postures.hpp"
+#include "firmware/model/hrp2_robot.hpp"
 #include "hal/sim/sim_hal.hpp"
 #include "sim/hrp2.hpp"
 
@@ -23,13 +23,13 @@ TEST(SimHal, lifecycle_lockstep_time_and_sensor_frames) {
   ASSERT_EQ(backend.configure(), hal::HalStatus::ok);
   EXPECT_EQ(backend.configure(), hal::HalStatus::wrong_state);
   EXPECT_EQ(backend.lifecycle(), hal::Lifecycle::inactive);
-  EXPECT_EQ(backend.joint_count(), control::kHrp2JointCount);
+  EXPECT_EQ(backend.joint_count(), model::kHrp2JointCount);
   EXPECT_STREQ(backend.backend_name(), "sim");
   EXPECT_EQ(backend.steps_per_tick(), 5);
 
   command.joint_count = backend.joint_count();
   command.enable = true;
-  for (int i = 0; i < command.joint_count; ++i) command.q_ref[i] = control::kHrp2HalfSitting[i];
+  for (int i = 0; i < command.joint_count; ++i) command.q_ref[i] = model::kHrp2HalfSitting[i];
   EXPECT_EQ(backend.write(0, 5000, command), hal::HalStatus::wrong_state);  // not active yet
 
   ASSERT_EQ(backend.wait_next_tick(now), hal::HalStatus::ok);
@@ -37,17 +37,17 @@ TEST(SimHal, lifecycle_lockstep_time_and_sensor_frames) {
   EXPECT_NEAR(simulation.time(), 0.005, 1e-12);
   ASSERT_EQ(backend.read(now, 5000, frame), hal::HalStatus::ok);
   EXPECT_EQ(frame.stamp_us, 5000u);
-  EXPECT_EQ(frame.joint_count, control::kHrp2JointCount);
-  EXPECT_EQ(frame.joint_valid_mask, (1u << control::kHrp2JointCount) - 1u);
-  for (int i = 0; i < frame.joint_count; ++i) EXPECT_NEAR(frame.q[i], control::kHrp2HalfSitting[i], 0.02);
+  EXPECT_EQ(frame.joint_count, model::kHrp2JointCount);
+  EXPECT_EQ(frame.joint_valid_mask, (1u << model::kHrp2JointCount) - 1u);
+  for (int i = 0; i < frame.joint_count; ++i) EXPECT_NEAR(frame.q[i], model::kHrp2HalfSitting[i], 0.02);
 
   ASSERT_EQ(backend.activate(), hal::HalStatus::ok);
   command.q_ref[3] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(backend.write(now, 5000, command), hal::HalStatus::invalid_command);
-  command.q_ref[3] = control::kHrp2HalfSitting[3];
+  command.q_ref[3] = model::kHrp2HalfSitting[3];
   command.joint_count = 12;
   EXPECT_EQ(backend.write(now, 5000, command), hal::HalStatus::invalid_command);
-  command.joint_count = control::kHrp2JointCount;
+  command.joint_count = model::kHrp2JointCount;
   ASSERT_EQ(backend.write(now, 5000, command), hal::HalStatus::ok);
 
   for (int k = 0; k < 400; ++k) {  // 2 s

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include "firmware/control/hrp2_postures.hpp"
+#include "firmware/model/hrp2_robot.hpp"
 
 namespace walkreach::sim::testing {
 
@@ -12,7 +12,7 @@ namespace walkreach::sim::testing {
 // pelvis slides sideways over flat feet; amplitude [rad], frequency [Hz], ramped in over
 // the first period. Optional squat (knee depth [rad], hip and ankle pitch share it).
 inline void sway_posture(double t, double amplitude, double frequency, double squat, std::vector<double>& q) {
-  q.assign(control::kHrp2HalfSitting, control::kHrp2HalfSitting + control::kHrp2JointCount);
+  q.assign(model::kHrp2HalfSitting, model::kHrp2HalfSitting + model::kHrp2JointCount);
   const double ramp = std::fmin(1.0, t * frequency);
   const double roll = ramp * amplitude * std::sin(2.0 * M_PI * frequency * t);
   const double bend = squat * 0.5 * (1.0 - std::cos(2.0 * M_PI * 0.5 * frequency * t));

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "firmware/control/hrp2_postures.hpp"
+#include "firmware/model/hrp2_robot.hpp"
 #include "sim/hrp2.hpp"
 
 namespace walkreach::sim {
@@ -63,8 +63,8 @@ TEST(SimScene, closed_left_hand_at_the_handle_grasps_and_pulls_the_drawer_open) 
   Simulation sim(c);
   ASSERT_LT((sim.scene().handle_position - hand).norm(), 1e-9);
 
-  double q[control::kHrp2JointCount];
-  for (int i = 0; i < control::kHrp2JointCount; ++i) q[i] = control::kHrp2HalfSitting[i];
+  double q[model::kHrp2JointCount];
+  for (int i = 0; i < model::kHrp2JointCount; ++i) q[i] = model::kHrp2HalfSitting[i];
   q[kLeftGripper] = -0.1;  // close
   sim.set_targets(q, 0.005);
   ASSERT_TRUE(sim.step());
@@ -93,8 +93,8 @@ TEST(SimScene, a_hand_far_from_any_grasp_point_does_not_grasp) {
   c.scene.enabled = true;
   c.scene.drawer_distance = 1.0;
   Simulation sim(c);
-  double q[control::kHrp2JointCount];
-  for (int i = 0; i < control::kHrp2JointCount; ++i) q[i] = control::kHrp2HalfSitting[i];
+  double q[model::kHrp2JointCount];
+  for (int i = 0; i < model::kHrp2JointCount; ++i) q[i] = model::kHrp2HalfSitting[i];
   q[kLeftGripper] = -0.1;
   q[kLeftGripper - 7] = -0.1;
   sim.set_targets(q, 0.005);

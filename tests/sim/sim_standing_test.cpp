@@ -1,4 +1,4 @@
-// Half-sitting on flat ground, servos holding the posture (issue on the simulator, tests):
+// Half-sitting on flat ground, servos holding the posture (docs/sim.md "Tests"):
 // 10 s without a fall; static invariants: the vertical contact forces carry the weight
 // (sum = m g within 1 %), the measured ZMP sits under the CoM (within 5 mm).
 #include <gtest/gtest.h>

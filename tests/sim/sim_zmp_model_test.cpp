@@ -50,7 +50,7 @@ TEST(SimZmpModel, measured_zmp_matches_firmware_multibody_zmp_while_swaying) {
   std::printf("measured (F/T) vs firmware multibody ZMP: rms %.4f mm, max %.4f mm; contact CoP vs multibody rms %.4f mm; "
               "dynamic part |ZMP - CoM|_y rms %.2f mm\n",
               1e3 * rms_ft, 1e3 * worst, 1e3 * rms_cop, 1e3 * std::sqrt(sq_lateral / n));
-  EXPECT_LT(rms_ft, 0.005);   // the issue: "within a few mm"; budget 5 mm RMS
+  EXPECT_LT(rms_ft, 0.005);   // docs/sim.md: "within a few mm"; budget 5 mm RMS
   EXPECT_LT(rms_cop, 0.005);
   EXPECT_GT(std::sqrt(sq_lateral / n), 0.001);  // the motion is dynamic: ZMP != CoM projection
 }
@@ -166,7 +166,7 @@ TEST(SimZmpModel, ball_hips_follow_separate_hinges_and_the_multibody_zmp_while_t
   EXPECT_LT(dq_max, 1e-3);
   EXPECT_LT(std::sqrt(dfz_sq / n), 1.0);      // [N], of ~290 N per foot
   EXPECT_LT(std::sqrt(dzmp_sq / n), 0.5e-3);  // [m]
-  EXPECT_LT(rms_ball, 0.005);                 // the issue's budget, 5 mm RMS
+  EXPECT_LT(rms_ball, 0.005);                 // docs/sim.md's budget, 5 mm RMS
 }
 
 // The ball compounds' joint angles are an exact inverse of the URDF chain: from the waist
@@ -251,7 +251,7 @@ TEST(SimZmpModel, ball_compound_hips_stop_at_the_urdf_limits) {
       Simulation sim(config);
       const RobotDescription& robot = sim.robot();
       limit = robot.joints[static_cast<std::size_t>(robot.find_joint(config.joint_names[axis]))].lower;
-      std::vector<double> q_ref(control::kHrp2HalfSitting, control::kHrp2HalfSitting + control::kHrp2JointCount);
+      std::vector<double> q_ref(model::kHrp2HalfSitting, model::kHrp2HalfSitting + model::kHrp2JointCount);
       q_ref[axis] = limit - 0.3;
       sim.set_targets(q_ref.data(), 0.5);
       double overshoot = 0.0;

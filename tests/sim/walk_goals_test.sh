@@ -6,7 +6,7 @@
 #   - the left hand grasped the handle (the simulator's grasp: the gripper closed within
 #     4 cm of the handle centre) and the drawer opened by at least 10 cm;
 #   - a goal jump re-plans once.
-# What the issue also asks and these walks do not yet meet (hand errors <= 2 cm, the object
+# What docs/control.md also sets as goals and these walks do not yet meet (hand errors <= 2 cm, the object
 # reached, ZMP inside the support polygon at every tick, torque and GRF limits, executed
 # steps within 10 mm of the planned ones) is measured in metrics.json and reported in
 # docs/control.md, not asserted here.

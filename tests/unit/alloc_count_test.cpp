@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "firmware/control/controller.hpp"
-#include "firmware/control/hrp2_postures.hpp"
+#include "firmware/model/hrp2_robot.hpp"
 #include "firmware/tables/table.hpp"
 #include "hal/mock/mock_hal.hpp"
 #include "hal/linux/heap_counter.hpp"
@@ -32,10 +32,10 @@ TEST(AllocationCount, counter_sees_allocations) {
 TEST(AllocationCount, zero_allocations_over_10000_controller_ticks) {
   // Everything is set up before the window; the window holds only the control path.
   static hal::MockConfig mock_config;
-  mock_config.joint_count = control::kHrp2JointCount;
+  mock_config.joint_count = model::kHrp2JointCount;
   static hal::MockHal hal(mock_config);
   static control::ControllerConfig config;
-  config.joint_count = control::kHrp2JointCount;
+  config.joint_count = model::kHrp2JointCount;
   for (int i = 0; i < config.joint_count; ++i) {
     config.velocity_limit[i] = 2.0;
     config.position_min[i] = -3.0;
@@ -48,7 +48,7 @@ TEST(AllocationCount, zero_allocations_over_10000_controller_ticks) {
   std::vector<std::uint8_t> table(4096);
   {
     tables::TableWriter w(table.data(), table.size());
-    ASSERT_EQ(w.add_f64(1, control::kHrp2HalfSitting, control::kHrp2JointCount), tables::TableStatus::ok);
+    ASSERT_EQ(w.add_f64(1, model::kHrp2HalfSitting, model::kHrp2JointCount), tables::TableStatus::ok);
     std::size_t n = 0;
     ASSERT_EQ(w.finish(tables::TableKind::primitives, 1, 42, "alloc test", n), tables::TableStatus::ok);
     table.resize(n);
@@ -59,7 +59,7 @@ TEST(AllocationCount, zero_allocations_over_10000_controller_ticks) {
   static hal::JointCommand command;
   std::uint64_t now = 0;
   std::uint64_t ticks_run = 0;
-  double zero[control::kHrp2JointCount] = {};
+  double zero[model::kHrp2JointCount] = {};
 
   linux_support::HeapCounter::begin();
   hal.wait_next_tick(now);
@@ -77,7 +77,7 @@ TEST(AllocationCount, zero_allocations_over_10000_controller_ticks) {
     }
     hal::Goal goal;
     while (hal.poll_goal(goal)) controller.submit_goal(goal);
-    if (k % 1000 == 0) controller.request_posture((k / 1000) % 2 ? zero : control::kHrp2HalfSitting, 1.0);
+    if (k % 1000 == 0) controller.request_posture((k / 1000) % 2 ? zero : model::kHrp2HalfSitting, 1.0);
     if (k % 250 == 0) views[(k / 250) % 2].parse(table.data(), table.size());
     if (k == 9900) controller.stop();
     controller.tick(sensors, now, dt, command);

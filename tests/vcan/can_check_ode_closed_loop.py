@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Verdict of tests/vcan/can_ode_closed_loop.sh (see there). The reach_ready targets are read
 from the firmware's own tables (firmware/app/postures.hpp over
-firmware/control/hrp2_postures.hpp); the simulated joint positions, waist height and fall
+firmware/model/hrp2_robot.hpp); the simulated joint positions, waist height and fall
 flag from walkreach-sim's report. Prints the measured figures."""
 import json
 import os

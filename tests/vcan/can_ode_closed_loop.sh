@@ -47,5 +47,5 @@ cat "$work/sim.out" "$work/ctrl.out"
 [ $ctrl_status -eq 0 ] || fail "controller exit $ctrl_status"
 echo "network backlog drops during the test: $(( $(softnet_dropped) - dropped_before ))"
 python3 "$here/can_check_ode_closed_loop.py" "$work" "$root/firmware/app/postures.hpp" \
-  "$root/firmware/control/hrp2_postures.hpp" || fail "checks"
+  "$root/firmware/model/hrp2_robot.hpp" || fail "checks"
 echo "PASS: CAN closed loop with the ODE robot"

@@ -42,7 +42,7 @@
 #include "firmware/canopen/cob_id.hpp"
 #include "firmware/canopen/drive_pdo.hpp"
 #include "firmware/canopen/nmt.hpp"
-#include "firmware/control/hrp2_postures.hpp"
+#include "firmware/model/hrp2_robot.hpp"
 #include "hal/socketcan/can_socket.hpp"
 #include "hal/socketcan/socketcan_hal.hpp"
 
@@ -66,12 +66,7 @@ void on_signal(int) { g_stop = 1; }
 
 std::uint64_t now_us() { return linux_support::monotonic_us(); }
 
-const char* const kJointNames[30] = {
-    "RLEG_JOINT0", "RLEG_JOINT1", "RLEG_JOINT2", "RLEG_JOINT3", "RLEG_JOINT4", "RLEG_JOINT5",
-    "LLEG_JOINT0", "LLEG_JOINT1", "LLEG_JOINT2", "LLEG_JOINT3", "LLEG_JOINT4", "LLEG_JOINT5",
-    "CHEST_JOINT0", "CHEST_JOINT1", "HEAD_JOINT0", "HEAD_JOINT1",
-    "RARM_JOINT0", "RARM_JOINT1", "RARM_JOINT2", "RARM_JOINT3", "RARM_JOINT4", "RARM_JOINT5", "RARM_JOINT6",
-    "LARM_JOINT0", "LARM_JOINT1", "LARM_JOINT2", "LARM_JOINT3", "LARM_JOINT4", "LARM_JOINT5", "LARM_JOINT6"};
+using model::kHrp2JointNames;
 
 struct VirtualDrive {
   int bus = 0;
@@ -444,7 +439,7 @@ void write_report(const char* path, std::uint64_t started_us) {
   Json joints = Json::array();
   for (int j = 0; j < kJoints; ++j) {
     const VirtualDrive& d = g_drives[j];
-    joints.push_back({{"name", kJointNames[j]},
+    joints.push_back({{"name", kHrp2JointNames[j]},
                       {"node", d.node},
                       {"bus", d.bus},
                       {"q", number_or_null(d.q)},
@@ -522,7 +517,7 @@ int main(int argc, char** argv) {
     VirtualDrive& d = g_drives[j];
     d.bus = map.joint_bus[j] % g_bus_count;
     d.node = map.joint_node[j];
-    d.q = zero ? 0.0 : control::kHrp2HalfSitting[j];
+    d.q = zero ? 0.0 : model::kHrp2HalfSitting[j];
     d.q_ref = d.q;
   }
 #ifdef WALKREACH_SIM_ODE
@@ -592,13 +587,13 @@ int main(int argc, char** argv) {
     for (VirtualDrive& d : g_drives) {
       if (silence_node == d.node && !d.silent && since_start >= silence_at) {
         d.silent = true;
-        std::fprintf(stderr, "walkreach-sim: node %d (%s) goes silent at %.2f s\n", d.node, kJointNames[d.node - 1],
+        std::fprintf(stderr, "walkreach-sim: node %d (%s) goes silent at %.2f s\n", d.node, kHrp2JointNames[d.node - 1],
                      elapsed);
       }
       if (fault_node == d.node && since_start >= fault_at) {
         d.fault_pending = true;
         fault_node = 0;
-        std::fprintf(stderr, "walkreach-sim: node %d (%s) faults at %.2f s\n", d.node, kJointNames[d.node - 1],
+        std::fprintf(stderr, "walkreach-sim: node %d (%s) faults at %.2f s\n", d.node, kHrp2JointNames[d.node - 1],
                      elapsed);
       }
     }

@@ -1,3 +1,5 @@
+// Preprocessing (paper Sec. 3.2) and anechoic demixing with shared delays (Sec. 3.3.1), and
+// PCA for the comparison of Fig. 4; table_fitting.cpp fits the rest of the table.
 #include "host/primitives/training.hpp"
 
 #include <algorithm>
@@ -98,7 +100,7 @@ Dataset preprocess(const std::vector<demos::Trial>& trials, const TrainOptions& 
         if (t1 - t0 < 0.2) throw demos::DemoError(file + ": segment " + std::to_string(g) + " shorter than 0.2 s");
         Instance in;
         in.example = e;
-        in.action = t.action[starts[g]];
+        in.action = planner::action_at(t.action[starts[g]] - 1);  // demonstrations number them 1..3
         in.q.resize(nj, N);
         in.q_end.resize(nj);
         in.speed.resize(N + 1);
@@ -160,7 +162,7 @@ double Demixing::source(int j, double t) const {
 namespace {
 
 struct Group {  // instances of one action, sharing delays
-  int action;
+  planner::Action action;
   std::vector<int> inst;
   std::vector<Eigen::MatrixXcd> X;  // per instance: joints x H
   Eigen::MatrixXd tau;              // joints x J
@@ -316,7 +318,7 @@ static Eigen::MatrixXd shifted_sources(const Demixing& dm, int a, int i, int N) 
 Eigen::MatrixXd reconstruct(const Demixing& dm, const Dataset& ds, int instance) {
   const Instance& in = ds.instances[instance];
   const Eigen::MatrixXd& W = dm.W[instance];
-  const int a = in.action - 1;
+  const int a = planner::index(in.action);
   const int nj = static_cast<int>(in.q.rows()), N = static_cast<int>(in.q.cols());
   if (static_cast<int>(dm.shifted[a].size()) != nj) {
     dm.shifted[a].clear();
@@ -349,7 +351,7 @@ double explained_variance(const std::vector<Eigen::MatrixXd>& x, const std::vect
 // PCA as used for trajectory representation (Safonova et al. 2004, cited in Sec. 3.3.1):
 // instantaneous mixing x(t) = m + U a(t), the components U joint-space directions shared
 // by all instances, the time courses a(t) free per instance.
-double pca_q(const Dataset& ds, int action, int components) {
+double pca_q(const Dataset& ds, planner::Action action, int components) {
   std::vector<Eigen::MatrixXd> x, xh;
   for (const auto& in : ds.instances)
     if (in.action == action) x.push_back(in.q);
@@ -369,7 +371,7 @@ double pca_q(const Dataset& ds, int action, int components) {
 
 // PCA of the time courses instead (temporal components shared, weights and means free per
 // instance and joint): the anechoic model without delays but with per-instance freedom.
-double pca_temporal_q(const Dataset& ds, int action, int components) {
+double pca_temporal_q(const Dataset& ds, planner::Action action, int components) {
   std::vector<Eigen::MatrixXd> x, xh;
   for (const auto& in : ds.instances)
     if (in.action == action) x.push_back(in.q);
@@ -417,17 +419,17 @@ Demixing demix(const Dataset& ds, const TrainOptions& o) {
     for (int k = 0; k < H; ++k) F(n, k) = std::exp(cd(0, -2 * kPi * (k + 1) * n / N)) / double(N);
   std::vector<Group> groups(3);
   for (int a = 0; a < 3; ++a) {
-    groups[a].action = a + 1;
+    groups[a].action = planner::action_at(a);
     groups[a].tau = Eigen::MatrixXd::Zero(nj, a == 0 ? o.k1 : J);
   }
   for (std::size_t e = 0; e < ds.instances.size(); ++e) {
-    Group& g = groups[ds.instances[e].action - 1];
+    Group& g = groups[planner::index(ds.instances[e].action)];
     g.inst.push_back(static_cast<int>(e));
     g.X.push_back(resid[e].cast<cd>() * F);
     g.w.push_back(Eigen::MatrixXd::Zero(nj, g.tau.cols()));
   }
   for (auto& g : groups)
-    if (g.inst.empty()) throw demos::DemoError("no instance of action " + std::to_string(g.action) + " in the demonstrations");
+    if (g.inst.empty()) throw demos::DemoError(std::string("no instance of action ") + planner::name(g.action) + " in the demonstrations");
   // Stage 1: action 1, k1 sources, delays shared across instances.
   {
     std::vector<Group> g1{std::move(groups[0])};
@@ -482,7 +484,7 @@ Demixing demix(const Dataset& ds, const TrainOptions& o) {
   dm.W.resize(ds.instances.size());
   for (std::size_t e = 0; e < ds.instances.size(); ++e) {
     const Instance& in = ds.instances[e];
-    const int a = in.action - 1;
+    const int a = planner::index(in.action);
     const int Ja = a == 0 ? o.k1 : J;
     dm.W[e].resize(nj, 2 + Ja);
     if (static_cast<int>(dm.shifted[a].size()) != nj) {
@@ -505,10 +507,10 @@ Demixing demix(const Dataset& ds, const TrainOptions& o) {
   for (int a = 0; a < 3; ++a) {
     std::vector<Eigen::MatrixXd> x, xh;
     for (std::size_t e = 0; e < ds.instances.size(); ++e)
-      if (ds.instances[e].action == a + 1) x.push_back(ds.instances[e].q), xh.push_back(reconstruct(dm, ds, static_cast<int>(e)));
+      if (planner::index(ds.instances[e].action) == a) x.push_back(ds.instances[e].q), xh.push_back(reconstruct(dm, ds, static_cast<int>(e)));
     dm.Q[a] = explained_variance(x, xh);
-    dm.Q_pca[a] = pca_q(ds, a + 1, 1 + (a == 0 ? o.k1 : J));
-    dm.Q_pca_temporal[a] = pca_temporal_q(ds, a + 1, 1 + (a == 0 ? o.k1 : J));
+    dm.Q_pca[a] = pca_q(ds, planner::action_at(a), 1 + (a == 0 ? o.k1 : J));
+    dm.Q_pca_temporal[a] = pca_temporal_q(ds, planner::action_at(a), 1 + (a == 0 ? o.k1 : J));
   }
   return dm;
 }

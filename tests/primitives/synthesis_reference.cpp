@@ -1,4 +1,4 @@
-#include "host/primitives/reference.hpp"
+#include "tests/primitives/synthesis_reference.hpp"
 
 #include <algorithm>
 #include <cmath>

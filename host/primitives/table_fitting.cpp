@@ -1,4 +1,5 @@
-// train(): SVR source maps, LWLR memories, pelvis profiles, planner regression, table.
+// train(): after the demixing (demixing.cpp), fits what the primitive table holds: the SVR
+// source maps, LWLR memories, pelvis profiles and planner regression, and writes the table.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -135,7 +136,7 @@ TrainResult train(const std::vector<demos::Trial>& trials, const std::vector<dem
   const int Pp = o.pelvis_size;
   // LWLR memories: action 1 -> [step length], 2 -> [step length], 3 -> [reach, depth].
   std::vector<int> memory[3];
-  for (std::size_t e = 0; e < ds.instances.size(); ++e) memory[ds.instances[e].action - 1].push_back(static_cast<int>(e));
+  for (std::size_t e = 0; e < ds.instances.size(); ++e) memory[planner::index(ds.instances[e].action)].push_back(static_cast<int>(e));
   // Bytes of the weights per action; shrink the action-1 memory (evenly) if the table would not fit.
   auto weight_bytes = [&](int a, std::size_t n) { return n * nj * (2 + (a == 0 ? o.k1 : J)) * 8; };
   std::size_t budget = capacity::kMaxTableBytes - 24 * 1024 - J * o.phase_size * 8;
@@ -208,7 +209,7 @@ TrainResult train(const std::vector<demos::Trial>& trials, const std::vector<dem
     {
       std::vector<int> ids;
       for (std::size_t e = 0; e < ds.instances.size(); ++e)
-        if (ds.instances[e].action == a + 1) ids.push_back(static_cast<int>(e));
+        if (planner::index(ds.instances[e].action) == a) ids.push_back(static_cast<int>(e));
       const int N = ds.samples;
       const double h = o.period / N;
       Eigen::MatrixXd A(ids.size(), 2);
@@ -247,8 +248,8 @@ TrainResult train(const std::vector<demos::Trial>& trials, const std::vector<dem
       const Example& ex = ds.examples[e];
       double L2 = 0;
       for (int i : ex.instances) {
-        if (ds.instances[i].action == 2) L2 = ds.instances[i].step_length;
-        if (ds.instances[i].action == 1) l1.push_back(ds.instances[i].step_length);
+        if (ds.instances[i].action == planner::Action::shortened_step) L2 = ds.instances[i].step_length;
+        if (ds.instances[i].action == planner::Action::normal_step) l1.push_back(ds.instances[i].step_length);
       }
       l2.push_back(L2);
       A.row(e) << 1, ex.depth, L2;
