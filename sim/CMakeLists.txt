@@ -4,7 +4,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(WR_ODE REQUIRED IMPORTED_TARGET ode)
 pkg_check_modules(WR_URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 
-add_library(wr_sim STATIC robot_description.cpp simulation.cpp hrp2.cpp multibody_zmp.cpp)
+# simulation.cpp and the files of its seams (sim/simulation_impl.hpp, docs/sim.md "Source layout")
+add_library(wr_sim STATIC robot_description.cpp simulation.cpp model_building.cpp ode_world.cpp collision.cpp
+            servos.cpp sensors.cpp scene.cpp hrp2.cpp multibody_zmp.cpp)
 target_link_libraries(wr_sim PUBLIC walkreach_host_flags Eigen3::Eigen PkgConfig::WR_ODE
                       PRIVATE PkgConfig::WR_URDFDOM)
 # ODE headers default to dDOUBLE (ode/precision.h); simulation.cpp asserts dReal is double.

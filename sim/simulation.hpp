@@ -199,6 +199,21 @@ class Simulation {
   struct Impl;
 
  private:
+  // The constructor's steps, in their order; each in the file of its seam (sim/simulation_impl.hpp).
+  void order_joints();           // model_building.cpp: joint_map_, creation posture
+  void configure_servos();       // servos.cpp: servo parameters, defaults from the URDF
+  void find_frames();            // model_building.cpp: feet, F/T sensors, hands, grippers, IMU
+  void build_compound_joints();  // model_building.cpp: ball and universal compounds, lumped bodies
+  void place_on_ground();        // model_building.cpp: forward kinematics, soles on z = 0
+  void create_world();           // ode_world.cpp: ODE world and its parameters
+  void create_contact_space();   // collision.cpp: collision space, contact parameters, ground plane
+  void create_bodies();          // ode_world.cpp: one ODE body per owner, with its collision shapes
+  void add_collision_shapes(std::size_t body);  // collision.cpp: the shapes an ODE body carries
+  void create_joints();          // ode_world.cpp: hinges, sliders, universal and ball compounds
+  void exclude_self_collisions();  // collision.cpp: self-collision pairs without initial overlaps
+  void build_scene();            // scene.cpp: cabinet, drawer on its slide, object
+  void initialise_state();       // simulation.cpp: buffers, targets, first sensor reading
+
   void update_servos();
   void read_sensors();
   void update_grasps();

@@ -117,7 +117,7 @@ def mark_fall(ax, metrics):
 
 
 def cabinet_side(ax, scene, opening=0.0, zorder=1):
-    """Side view (x-z) of the cabinet body and the drawer as sim/simulation.cpp builds them.
+    """Side view (x-z) of the cabinet body and the drawer as sim/scene.cpp builds them.
     Returns the drawer's moving patches (front box, panel, handle) for set_drawer()."""
     d, zt, h, depth = (scene["drawer_front_x_m"], scene["drawer_top_height_m"], scene["drawer_height_m"],
                        scene["drawer_depth_m"])

@@ -1,0 +1,110 @@
+// The drawer scene of the task (paper Sec. 3.1; sim/scene.hpp): the static cabinet, the
+// drawer on its slide with the handle, the object inside, and the grasps that attach a
+// closed hand to the handle or the object (docs/sim.md "Scene and grasp").
+#include <algorithm>
+
+#include "sim/simulation_impl.hpp"
+
+namespace walkreach::sim {
+
+void Simulation::build_scene() {
+  if (!config_.scene.enabled) return;
+  Impl& m = *impl_;
+  const SceneConfig& sc = config_.scene;
+  m.has_scene = true;
+  m.scene.config = sc;
+  const double d = sc.drawer_distance, yc = sc.lateral_offset, zt = sc.drawer_top_height, H = sc.drawer_height;
+  const double W = sc.drawer_width, D = sc.drawer_depth, wall = task::kDrawerWall;
+  auto static_box = [&](double x0, double x1, double y0, double y1, double z0, double z1) {
+    dGeomID g = dCreateBox(m.space, x1 - x0, y1 - y0, z1 - z0);
+    dGeomSetPosition(g, 0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.5 * (z0 + z1));
+    m.add_geom(g, GeomKind::cabinet, -1);
+  };
+  const double cw = W / 2 + 0.03;  // cabinet half width
+  static_box(d, d + D + 0.04, yc - cw, yc + cw, zt + 0.01, zt + 0.05);             // top
+  static_box(d, d + D + 0.04, yc - cw, yc - W / 2 - 0.005, 0.0, zt + 0.01);        // right side
+  static_box(d, d + D + 0.04, yc + W / 2 + 0.005, yc + cw, 0.0, zt + 0.01);        // left side
+  static_box(d + D + 0.01, d + D + 0.04, yc - cw, yc + cw, 0.0, zt + 0.01);        // back
+  static_box(d, d + D + 0.01, yc - W / 2 - 0.005, yc + W / 2 + 0.005, 0.0, zt - H - 0.005);  // base
+
+  // drawer: one body, its position at the centre of its envelope
+  const Eigen::Vector3d centre(d + 0.5 * (D - 0.02), yc, zt - 0.5 * H);
+  m.drawer = dBodyCreate(m.world);
+  dMass dm;
+  dMassSetBoxTotal(&dm, sc.drawer_mass, D + 0.02, W, H);
+  dBodySetMass(m.drawer, &dm);
+  dBodySetPosition(m.drawer, centre.x(), centre.y(), centre.z());
+  auto drawer_box = [&](double x0, double x1, double y0, double y1, double z0, double z1,
+                        GeomKind kind = GeomKind::drawer) {
+    dGeomID g = dCreateBox(m.space, x1 - x0, y1 - y0, z1 - z0);
+    m.add_geom(g, kind, -1);
+    dGeomSetBody(g, m.drawer);
+    dGeomSetOffsetWorldPosition(g, 0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.5 * (z0 + z1));
+  };
+  drawer_box(d - 0.02, d, yc - W / 2, yc + W / 2, zt - H, zt, GeomKind::handle);    // front panel
+  drawer_box(d, d + D, yc - W / 2, yc + W / 2, zt - H, zt - H + wall);              // bottom
+  drawer_box(d, d + D, yc - W / 2, yc - W / 2 + wall, zt - H, zt - 0.03);           // right wall
+  drawer_box(d, d + D, yc + W / 2 - wall, yc + W / 2, zt - H, zt - 0.03);           // left wall
+  drawer_box(d + D - wall, d + D, yc - W / 2, yc + W / 2, zt - H, zt - 0.03);       // back wall
+  // handle bar 0.12 m wide on two posts from the front panel (d - 0.02) to the bar
+  const double hy = yc + sc.handle_lateral;
+  const Eigen::Vector3d handle(d - sc.handle_protrusion, hy, zt - sc.handle_height_below_top);
+  drawer_box(handle.x() - 0.015, handle.x() + 0.015, hy - 0.06, hy + 0.06, handle.z() - 0.0125, handle.z() + 0.0125,
+             GeomKind::handle);
+  drawer_box(handle.x() + 0.015, d - 0.02, hy - 0.06, hy - 0.045, handle.z() - 0.0125, handle.z() + 0.0125,
+             GeomKind::handle);  // posts
+  drawer_box(handle.x() + 0.015, d - 0.02, hy + 0.045, hy + 0.06, handle.z() - 0.0125, handle.z() + 0.0125,
+             GeomKind::handle);
+  m.handle_in_drawer = handle - centre;
+  m.slide = dJointCreateSlider(m.world, nullptr);
+  dJointAttach(m.slide, m.drawer, nullptr);
+  dJointSetSliderAxis(m.slide, 1, 0, 0);  // position = drawer x displacement; opening is negative
+  dJointSetSliderParam(m.slide, dParamLoStop, -sc.drawer_travel);
+  dJointSetSliderParam(m.slide, dParamHiStop, 0.0);
+  dJointSetSliderParam(m.slide, dParamVel, 0.0);
+  dJointSetSliderParam(m.slide, dParamFMax, sc.drawer_friction);  // Coulomb friction of the slide
+
+  // object resting on the drawer bottom
+  const double s = sc.object_size;
+  const double depth = std::clamp(sc.object_depth, 0.5 * s + wall, D - 0.5 * s - wall);
+  m.object = dBodyCreate(m.world);
+  dMass om;
+  dMassSetBoxTotal(&om, sc.object_mass, s, s, s);
+  dBodySetMass(m.object, &om);
+  const double oy = std::clamp(yc + sc.object_lateral, yc - 0.5 * W + wall + 0.5 * s, yc + 0.5 * W - wall - 0.5 * s);
+  dBodySetPosition(m.object, d + depth, oy, zt - H + wall + 0.5 * s + 1e-4);
+  dGeomID og = dCreateBox(m.space, s, s, s);
+  m.add_geom(og, GeomKind::object, -1);
+  dGeomSetBody(og, m.object);
+}
+
+void Simulation::update_grasps() {
+  Impl& m = *impl_;
+  if (!m.has_scene) return;
+  for (int k = 0; k < 2; ++k) {
+    if (m.gripper[k] < 0 || m.hand_body[k] < 0) continue;
+    const bool closed = q_goal_[static_cast<std::size_t>(m.gripper[k])] < config_.gripper_closed_below;
+    if (closed && !m.grasp_joint[k]) {
+      const Eigen::Vector3d hand =
+          (body_poses_[static_cast<std::size_t>(m.hand_body[k])] * m.hand_in_body[k]).translation();
+      dBodyID target = nullptr;
+      if ((hand - m.scene.handle_position).norm() < config_.grasp_radius) target = m.drawer;
+      else if ((hand - m.scene.object_position).norm() < config_.grasp_radius) target = m.object;
+      if (target) {
+        // A ball joint at the grasp frame: the fingers (not modelled) hold the bar or the
+        // object in place, but the hand may turn in them. The controller's hand tasks are
+        // positions only; a fixed joint made every change of hand orientation along the pull
+        // a fight between the stiff arm servos and the drawer's slide (docs/sim.md "Scene and grasp").
+        m.grasp_joint[k] = dJointCreateBall(m.world, nullptr);
+        dJointAttach(m.grasp_joint[k], m.bodies[static_cast<std::size_t>(m.owner[static_cast<std::size_t>(m.hand_body[k])])], target);
+        dJointSetBallAnchor(m.grasp_joint[k], hand.x(), hand.y(), hand.z());
+      }
+    } else if (!closed && m.grasp_joint[k]) {
+      dJointDestroy(m.grasp_joint[k]);
+      m.grasp_joint[k] = nullptr;
+    }
+    sensors_.grasping[k] = m.grasp_joint[k] != nullptr;
+  }
+}
+
+}  // namespace walkreach::sim
