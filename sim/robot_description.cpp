@@ -1,8 +1,10 @@
 #include "sim/robot_description.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -20,24 +22,76 @@ Eigen::Isometry3d to_iso(const urdf::Pose& p) {
   return t;
 }
 
+bool positive_definite(const Eigen::Matrix3d& I) {
+  return I(0, 0) > 0.0 && I(0, 0) * I(1, 1) - I(0, 1) * I(1, 0) > 0.0 && I.determinant() > 0.0;
+}
+
 // Adds a link's inertial (given in its own frame) to a body, the link frame being at
-// `link_in_body` in the body's link frame. Parallel-axis theorem for the combination.
-void add_inertial(Body& body, const urdf::Link& link, const Eigen::Isometry3d& link_in_body) {
-  if (!link.inertial || !(link.inertial->mass > 0.0)) return;
+// `link_in_body` in the body's link frame: the first one is the body's, the next ones are
+// combined with it (parallel-axis theorem, RBDA Eq. 2.63). `moved`: the link is a body's
+// own (the root or moved by a joint), not a fixed link lumped into it.
+void add_inertial(Body& body, const urdf::Link& link, const Eigen::Isometry3d& link_in_body, bool moved,
+                  const UrdfReadOptions& options) {
+  const std::string where = "link '" + link.name + "'";
+  if (options.require_model_data && moved && !link.inertial)
+    throw std::runtime_error(where + ": missing <inertial> (" +
+                             (body.parent < 0 ? "the floating base needs one)" : "a link moved by a joint needs one)"));
+  if (!link.inertial) return;
   const urdf::Inertial& in = *link.inertial;
-  const Eigen::Isometry3d com_frame = link_in_body * to_iso(in.origin);
   Eigen::Matrix3d inertia_local;
   inertia_local << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-  const Eigen::Matrix3d inertia_b = com_frame.linear() * inertia_local * com_frame.linear().transpose();
+  if (options.require_model_data) {
+    if (!(in.mass > 0.0)) throw std::runtime_error(where + ": non-positive mass " + std::to_string(in.mass));
+    if (!inertia_local.allFinite()) throw std::runtime_error(where + ": non-finite inertia");
+    if (!positive_definite(inertia_local))
+      throw std::runtime_error(where + ": non-positive inertia (the inertia matrix is not positive definite)");
+  }
+  if (!(in.mass > 0.0)) return;
+  const Eigen::Isometry3d com_frame = link_in_body * to_iso(in.origin);
+  const Eigen::Matrix3d R = com_frame.linear();
+  // Assigned, not initialised: Eigen then evaluates the product through a temporary, which
+  // rounds as the model table has always been built (the two differ in the last bits).
+  Eigen::Matrix3d inertia_b;
+  inertia_b = R * inertia_local * R.transpose();
+  const Eigen::Vector3d c2 = com_frame.translation();
+  if (!(body.mass > 0.0)) {
+    body.mass = in.mass;
+    body.com = c2;
+    body.inertia = inertia_b;
+    return;
+  }
   const double m1 = body.mass, m2 = in.mass, m = m1 + m2;
-  const Eigen::Vector3d c1 = body.com, c2 = com_frame.translation();
-  const Eigen::Vector3d c = (m1 * c1 + m2 * c2) / m;
-  auto shift = [](double mass, const Eigen::Vector3d& d) {
-    return (mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose())).eval();
+  const Eigen::Vector3d c = (m1 * body.com + m2 * c2) / m;
+  auto shifted = [&](double mi, const Eigen::Vector3d& ci, const Eigen::Matrix3d& Ii) {
+    const Eigen::Vector3d d = ci - c;
+    return Eigen::Matrix3d(Ii + mi * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose()));
   };
-  body.inertia = body.inertia + shift(m1, c1 - c) + inertia_b + shift(m2, c2 - c);
+  body.inertia = shifted(m1, body.com, body.inertia) + shifted(m2, c2, inertia_b);
   body.com = c;
   body.mass = m;
+}
+
+// A movable joint's <limit> as the firmware model needs it (UrdfReadOptions::require_model_data).
+void check_limits(const urdf::Joint& j) {
+  const std::string where = "joint '" + j.name + "'";
+  if (!j.limits) throw std::runtime_error(where + ": missing <limit> (velocity and effort limits are required)");
+  if (j.type != urdf::Joint::CONTINUOUS && !(j.limits->lower <= j.limits->upper))
+    throw std::runtime_error(where + ": lower limit above upper limit");
+  if (!(j.limits->velocity > 0.0)) throw std::runtime_error(where + ": non-positive velocity limit");
+  if (!(j.limits->effort > 0.0)) throw std::runtime_error(where + ": non-positive effort limit");
+}
+
+// A link's child joints in the order of UrdfReadOptions::joint_order (urdfdom's if empty).
+std::vector<urdf::JointSharedPtr> ordered_children(const urdf::Link& link, const std::map<std::string, int>& rank) {
+  std::vector<urdf::JointSharedPtr> children = link.child_joints;
+  if (rank.empty()) return children;
+  auto rank_of = [&](const urdf::JointSharedPtr& j) {
+    const auto it = rank.find(j->name);
+    return it == rank.end() ? static_cast<int>(rank.size()) : it->second;
+  };
+  std::stable_sort(children.begin(), children.end(),
+                   [&](const urdf::JointSharedPtr& a, const urdf::JointSharedPtr& b) { return rank_of(a) < rank_of(b); });
+  return children;
 }
 
 void add_shapes(Body& body, const urdf::Link& link, const Eigen::Isometry3d& link_in_body,
@@ -73,27 +127,30 @@ void add_shapes(Body& body, const urdf::Link& link, const Eigen::Isometry3d& lin
   }
 }
 
-RobotDescription build(const urdf::ModelInterfaceSharedPtr& model) {
-  if (!model) throw std::runtime_error("URDF parse error");
+RobotDescription build(const urdf::ModelInterfaceSharedPtr& model, const UrdfReadOptions& options) {
+  if (!model) throw std::runtime_error("urdfdom could not parse the URDF");
   const urdf::LinkConstSharedPtr root = model->getRoot();
   if (!root) throw std::runtime_error("URDF has no root link");
   RobotDescription robot;
   robot.name = model->getName();
 
-  // Depth-first over the link tree; children sorted as urdfdom keeps them (document order).
-  std::function<void(const urdf::Link&, int, const Eigen::Isometry3d&)> visit =
-      [&](const urdf::Link& link, int body_index, const Eigen::Isometry3d& link_in_body) {
+  std::map<std::string, int> rank;  // joint name -> place in options.joint_order
+  for (std::size_t i = 0; i < options.joint_order.size(); ++i)
+    rank.emplace(options.joint_order[i], static_cast<int>(i));
+  // Depth-first over the link tree, children in options.joint_order.
+  std::function<void(const urdf::Link&, int, const Eigen::Isometry3d&, bool)> visit =
+      [&](const urdf::Link& link, int body_index, const Eigen::Isometry3d& link_in_body, bool moved) {
         Body& body = robot.bodies[body_index];
-        add_inertial(body, link, link_in_body);
+        add_inertial(body, link, link_in_body, moved, options);
         add_shapes(body, link, link_in_body, robot.warnings);
         robot.frames.push_back(Frame{link.name, body_index, link_in_body});
-        for (const auto& child_joint : link.child_joints) {
+        for (const auto& child_joint : ordered_children(link, rank)) {
           const urdf::Joint& j = *child_joint;
           const urdf::LinkConstSharedPtr child = model->getLink(j.child_link_name);
           if (!child) throw std::runtime_error("URDF joint " + j.name + ": missing child link");
           const Eigen::Isometry3d origin = link_in_body * to_iso(j.parent_to_joint_origin_transform);
           if (j.type == urdf::Joint::FIXED) {
-            visit(*child, body_index, origin);
+            visit(*child, body_index, origin, false);
             continue;
           }
           if (j.type == urdf::Joint::FLOATING || j.type == urdf::Joint::PLANAR || j.type == urdf::Joint::UNKNOWN)
@@ -106,8 +163,10 @@ RobotDescription build(const urdf::ModelInterfaceSharedPtr& model) {
           joint.parent_body = body_index;
           joint.origin = origin;
           Eigen::Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
-          if (!(axis.norm() > 0.0)) throw std::runtime_error("URDF joint " + j.name + ": zero axis");
+          if (!axis.allFinite() || axis.norm() < 1e-12)
+            throw std::runtime_error("joint '" + j.name + "': zero or non-finite axis");
           joint.axis = axis.normalized();
+          if (options.require_model_data) check_limits(j);
           if (j.limits) {
             joint.lower = j.limits->lower;
             joint.upper = j.limits->upper;
@@ -126,13 +185,13 @@ RobotDescription build(const urdf::ModelInterfaceSharedPtr& model) {
           child_body.parent = body_index;
           child_body.joint = static_cast<int>(robot.joints.size()) - 1;
           robot.bodies.push_back(child_body);
-          visit(*child, child_index, Eigen::Isometry3d::Identity());
+          visit(*child, child_index, Eigen::Isometry3d::Identity(), true);
         }
       };
   Body root_body;
   root_body.name = root->name;
   robot.bodies.push_back(root_body);
-  visit(*root, 0, Eigen::Isometry3d::Identity());
+  visit(*root, 0, Eigen::Isometry3d::Identity(), true);
 
   for (Body& b : robot.bodies) {
     if (!(b.mass > 0.0)) {
@@ -172,15 +231,17 @@ const Frame* RobotDescription::find_frame(const std::string& frame_name) const {
   return nullptr;
 }
 
-RobotDescription load_urdf_file(const std::string& path) {
+RobotDescription load_urdf_file(const std::string& path, const UrdfReadOptions& options) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read URDF file '" + path + "'");
   std::stringstream ss;
   ss << in.rdbuf();
-  return load_urdf_string(ss.str());
+  return load_urdf_string(ss.str(), options);
 }
 
-RobotDescription load_urdf_string(const std::string& xml) { return build(urdf::parseURDF(xml)); }
+RobotDescription load_urdf_string(const std::string& xml, const UrdfReadOptions& options) {
+  return build(urdf::parseURDF(xml), options);
+}
 
 Eigen::Isometry3d joint_motion(const Joint& joint, double q) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();

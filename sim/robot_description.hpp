@@ -1,5 +1,11 @@
-// A rigid-body tree read from a URDF (urdfdom), in the form the ODE builder and the
-// kinematic tools of the simulator use. Host code.
+// The URDF reader of walkreach: a rigid-body tree read from a URDF (urdfdom) with the
+// fixed links lumped, in the form the ODE builder and the kinematic tools of the simulator
+// use, and the one `walkreach model build` converts into the firmware's model table
+// (host/model/urdf_model.hpp, docs/model.md "Conversion rules"). Host code.
+//
+// Why here: the simulator needs it and sim/ must not include host/; host/ may use sim/, so
+// both read URDFs through this one reader (library wr_robot_description: urdfdom and Eigen,
+// no ODE). The firmware never reads a URDF: it loads the table.
 //
 // URDF conventions (ROS REP 103/120, urdf/XML/joint): a joint's <origin> is the pose of
 // the joint frame (= child link frame at q = 0) in the parent link frame; <axis> is in
@@ -58,7 +64,7 @@ struct Frame {
 struct RobotDescription {
   std::string name;
   std::vector<Body> bodies;  // bodies[0] is the root; parents come before children
-  std::vector<Joint> joints; // movable joints, in URDF depth-first order; Body::joint points here
+  std::vector<Joint> joints; // movable joints, depth-first (UrdfReadOptions::joint_order); Body::joint points here
   std::vector<Frame> frames; // every URDF link, including the bodies' own link frames
   std::vector<std::string> warnings;  // what the reader approximated (no mass, mesh shapes skipped)
 
@@ -68,10 +74,24 @@ struct RobotDescription {
   const Frame* find_frame(const std::string& name) const;  // nullptr if absent
 };
 
+struct UrdfReadOptions {
+  // Order of a link's child joints, hence of the bodies and joints. Empty: urdfdom's (by
+  // joint name), the simulator's body order. Otherwise every joint name in URDF document
+  // order: the joint order of the firmware model (docs/model.md).
+  std::vector<std::string> joint_order;
+  // The firmware model's requirements (docs/model.md "Conversion rules"): the root, every
+  // link a joint moves and every fixed link with an <inertial> have a positive mass and a
+  // positive-definite inertia; every movable joint has a <limit> with lower <= upper (but
+  // continuous ones) and positive velocity and effort. Off (the simulator): a body without
+  // mass gets a small default one (Body::approximated_mass), limits are optional.
+  bool require_model_data = false;
+};
+
 // Reads a URDF file or string. Throws std::runtime_error with a one-line message on a
-// missing file, a parse error, or a tree it cannot simulate (no root, a floating/planar joint).
-RobotDescription load_urdf_file(const std::string& path);
-RobotDescription load_urdf_string(const std::string& xml);
+// missing file, a parse error, a tree it cannot simulate (no root, a floating/planar
+// joint, a zero axis) or, with require_model_data, what the model lacks ("link 'X': ...").
+RobotDescription load_urdf_file(const std::string& path, const UrdfReadOptions& options = {});
+RobotDescription load_urdf_string(const std::string& xml, const UrdfReadOptions& options = {});
 
 // Forward kinematics of the tree: link-frame poses of every body in the world, given the
 // root link pose and joint positions indexed like `joints`.

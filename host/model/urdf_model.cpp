@@ -1,7 +1,6 @@
 #include "host/model/urdf_model.hpp"
 
 #include <tinyxml2.h>
-#include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -9,13 +8,13 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
 
 #include "firmware/model/model_table.hpp"
 #include "host/common/table_file.hpp"
+#include "sim/robot_description.hpp"
 
 namespace walkreach::host {
 
@@ -36,6 +35,7 @@ constexpr double kUnbounded = 1e9;  // [rad] position limit stored for continuou
 
 struct Prescan {
   std::vector<std::string> links;                              // document order
+  std::vector<std::string> joints;                             // document order
   std::map<std::string, std::vector<std::string>> child_joints;  // link -> joints, document order
   std::map<std::string, std::string> joint_type, joint_parent, joint_child;
   std::map<std::string, std::string> parent_joint_of;          // child link -> joint
@@ -112,6 +112,7 @@ Prescan prescan(const tinyxml2::XMLElement* robot, const std::string& source) {
       fail(source, std::string("kinematic loop: link '") + cl + "' is the child of joints '" + previous->second +
                        "' and '" + name + "'");
     p.parent_joint_of[cl] = name;
+    p.joints.push_back(name);
     p.joint_type[name] = t;
     p.joint_parent[name] = pl;
     p.joint_child[name] = cl;
@@ -151,50 +152,19 @@ Prescan prescan(const tinyxml2::XMLElement* robot, const std::string& source) {
   return p;
 }
 
-Matrix3d to_matrix(const urdf::Rotation& r) {
-  const Eigen::Quaterniond q(r.w, r.x, r.y, r.z);
-  return q.normalized().toRotationMatrix();
-}
-Vector3d to_vector(const urdf::Vector3& v) { return Vector3d(v.x, v.y, v.z); }
-
 Matrix3d rpy_matrix(double roll, double pitch, double yaw) {  // URDF: Rz(yaw) Ry(pitch) Rx(roll)
   return (Eigen::AngleAxisd(yaw, Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Vector3d::UnitY()) *
           Eigen::AngleAxisd(roll, Vector3d::UnitX()))
       .toRotationMatrix();
 }
 
-bool positive_definite(const Matrix3d& I) {
-  return I(0, 0) > 0.0 && I(0, 0) * I(1, 1) - I(0, 1) * I(1, 0) > 0.0 && I.determinant() > 0.0;
-}
-
-// A link's inertial in the body frame, given the link's pose in the body.
-void link_inertial(const std::string& source, const urdf::Link& link, const Matrix3d& R, const Vector3d& p,
-                   double& mass, Vector3d& com, Matrix3d& inertia) {
-  const urdf::Inertial& in = *link.inertial;
-  const std::string where = "link '" + link.name + "'";
-  mass = in.mass;
-  if (!(mass > 0.0)) fail(source, where + ": non-positive mass " + std::to_string(mass));
-  Matrix3d I;
-  I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-  if (!I.allFinite()) fail(source, where + ": non-finite inertia");
-  if (!positive_definite(I))
-    fail(source, where + ": non-positive inertia (the inertia matrix is not positive definite)");
-  const Matrix3d Ro = R * to_matrix(in.origin.rotation);
-  com = p + R * to_vector(in.origin.position);
-  inertia = Ro * I * Ro.transpose();
-}
-
-// Two bodies -> one: total mass, combined CoM, inertia about it (parallel axes, RBDA Eq. 2.63).
-void merge_inertial(double& m1, Vector3d& c1, Matrix3d& I1, double m2, const Vector3d& c2, const Matrix3d& I2) {
-  const double m = m1 + m2;
-  const Vector3d c = (m1 * c1 + m2 * c2) / m;
-  auto shift = [&](double mi, const Vector3d& ci, const Matrix3d& Ii) {
-    const Vector3d d = ci - c;
-    return Matrix3d(Ii + mi * (d.squaredNorm() * Matrix3d::Identity() - d * d.transpose()));
-  };
-  I1 = shift(m1, c1, I1) + shift(m2, c2, I2);
-  c1 = c;
-  m1 = m;
+// A revolute or continuous joint about exactly x, y or z: the specialized path; else general.
+model::JointType joint_type(const sim::Joint& joint) {
+  if (joint.kind == sim::Joint::Kind::prismatic) return model::JointType::prismatic;
+  if (joint.axis == Vector3d::UnitX()) return model::JointType::revolute_x;
+  if (joint.axis == Vector3d::UnitY()) return model::JointType::revolute_y;
+  if (joint.axis == Vector3d::UnitZ()) return model::JointType::revolute_z;
+  return model::JointType::revolute;
 }
 
 void read_configuration(const tinyxml2::XMLElement* robot, const std::string& source, RobotDescription& out) {
@@ -267,98 +237,61 @@ RobotDescription parse_urdf_string(const std::string& xml, const std::string& so
   if (!robot) fail(source, "no <robot> element");
   const Prescan pre = prescan(robot, source);
 
+  // The one URDF reader (sim/robot_description.hpp): bodies and joints in document order,
+  // fixed links lumped, with what the firmware model needs checked.
   console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);  // errors are ours, one line
-  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(xml);
-  if (!urdf) fail(source, "urdfdom could not parse the URDF");
+  sim::UrdfReadOptions options;
+  options.joint_order = pre.joints;
+  options.require_model_data = true;
+  sim::RobotDescription tree;
+  try {
+    tree = sim::load_urdf_string(xml, options);
+  } catch (const std::runtime_error& e) {
+    fail(source, e.what());
+  }
 
   RobotDescription out;
-  out.name = urdf->getName();
-  std::vector<FrameDescription> fixed_frames;
-  struct Item {
-    std::string link;
-    int body;
-    Matrix3d R;  // link frame in the body frame
-    Vector3d p;
-  };
-  auto root_link = urdf->getLink(pre.root);
-  if (!root_link->inertial) fail(source, "link '" + pre.root + "': missing <inertial> (the floating base needs one)");
-  BodyDescription base;
-  base.link = pre.root;
-  base.joint = "root_joint";
-  link_inertial(source, *root_link, Matrix3d::Identity(), Vector3d::Zero(), base.mass, base.com, base.inertia);
-  out.bodies.push_back(base);
-  // Depth-first, children in document order: the body order is the URDF's joint order.
-  std::function<void(const Item&)> visit = [&](const Item& item) {
-    const auto it = pre.child_joints.find(item.link);
-    if (it == pre.child_joints.end()) return;
-    for (const std::string& jname : it->second) {
-      const urdf::JointConstSharedPtr joint = urdf->getJoint(jname);
-      const std::string where = "joint '" + jname + "'";
-      const urdf::LinkConstSharedPtr child = urdf->getLink(joint->child_link_name);
-      const Matrix3d Rj = item.R * to_matrix(joint->parent_to_joint_origin_transform.rotation);
-      const Vector3d pj = item.p + item.R * to_vector(joint->parent_to_joint_origin_transform.position);
-      if (joint->type == urdf::Joint::FIXED) {
-        FrameDescription f;
-        f.name = child->name;
-        f.body = item.body;
-        f.rotation = Rj;
-        f.translation = pj;
-        fixed_frames.push_back(f);
-        if (child->inertial) {
-          double m;
-          Vector3d c;
-          Matrix3d I;
-          link_inertial(source, *child, Rj, pj, m, c, I);
-          BodyDescription& b = out.bodies[item.body];
-          merge_inertial(b.mass, b.com, b.inertia, m, c, I);
-        }
-        visit({child->name, item.body, Rj, pj});
-        continue;
-      }
-      BodyDescription b;
-      b.link = child->name;
-      b.joint = jname;
-      b.parent = item.body;
-      b.rotation = Rj;
-      b.translation = pj;
-      Vector3d axis = to_vector(joint->axis);
-      if (!axis.allFinite() || axis.norm() < 1e-12) fail(source, where + ": zero or non-finite axis");
-      axis.normalize();
-      b.axis = axis;
-      if (joint->type == urdf::Joint::PRISMATIC) {
-        b.type = model::JointType::prismatic;
-      } else if (axis == Vector3d::UnitX()) {
-        b.type = model::JointType::revolute_x;
-      } else if (axis == Vector3d::UnitY()) {
-        b.type = model::JointType::revolute_y;
-      } else if (axis == Vector3d::UnitZ()) {
-        b.type = model::JointType::revolute_z;
-      } else {
-        b.type = model::JointType::revolute;
-      }
-      if (!joint->limits) fail(source, where + ": missing <limit> (velocity and effort limits are required)");
-      b.lower = joint->type == urdf::Joint::CONTINUOUS ? -kUnbounded : joint->limits->lower;
-      b.upper = joint->type == urdf::Joint::CONTINUOUS ? kUnbounded : joint->limits->upper;
-      b.velocity = joint->limits->velocity;
-      b.effort = joint->limits->effort;
-      if (!(b.lower <= b.upper)) fail(source, where + ": lower limit above upper limit");
-      if (!(b.velocity > 0.0)) fail(source, where + ": non-positive velocity limit");
-      if (!(b.effort > 0.0)) fail(source, where + ": non-positive effort limit");
-      if (!child->inertial)
-        fail(source, "link '" + child->name + "': missing <inertial> (a link moved by a joint needs one)");
-      link_inertial(source, *child, Matrix3d::Identity(), Vector3d::Zero(), b.mass, b.com, b.inertia);
-      out.bodies.push_back(b);
-      visit({child->name, static_cast<int>(out.bodies.size()) - 1, Matrix3d::Identity(), Vector3d::Zero()});
+  out.name = tree.name;
+  for (const sim::Body& body : tree.bodies) {
+    BodyDescription b;
+    b.link = body.name;
+    b.parent = body.parent;
+    b.mass = body.mass;
+    b.com = body.com;
+    b.inertia = body.inertia;
+    if (body.joint < 0) {
+      b.joint = "root_joint";
+    } else {
+      const sim::Joint& joint = tree.joints[static_cast<std::size_t>(body.joint)];
+      b.joint = joint.name;
+      b.rotation = joint.origin.linear();
+      b.translation = joint.origin.translation();
+      b.axis = joint.axis;
+      b.type = joint_type(joint);
+      const bool continuous = joint.kind == sim::Joint::Kind::continuous;
+      b.lower = continuous ? -kUnbounded : joint.lower;
+      b.upper = continuous ? kUnbounded : joint.upper;
+      b.velocity = joint.velocity;
+      b.effort = joint.effort;
     }
-  };
-  visit({pre.root, 0, Matrix3d::Identity(), Vector3d::Zero()});
+    out.bodies.push_back(b);
+  }
+  // every body's own link first (body order), then the fixed links (depth-first)
   for (std::size_t i = 0; i < out.bodies.size(); ++i) {
     FrameDescription f;
     f.name = out.bodies[i].link;
     f.body = static_cast<int>(i);
     out.frames.push_back(f);
   }
-  out.frames.insert(out.frames.end(), fixed_frames.begin(), fixed_frames.end());
+  for (const sim::Frame& frame : tree.frames) {
+    if (frame.name == tree.bodies[static_cast<std::size_t>(frame.body)].name) continue;  // a body's own link
+    FrameDescription f;
+    f.name = frame.name;
+    f.body = frame.body;
+    f.rotation = frame.pose.linear();
+    f.translation = frame.pose.translation();
+    out.frames.push_back(f);
+  }
   read_configuration(robot, source, out);
   return out;
 }

@@ -1,7 +1,9 @@
 // URDF -> walkreach model (host side; heap and exceptions allowed). Reads the URDF with
-// urdfdom, after a pre-scan with tinyxml2 that names the problem in one line (unknown
-// joint type, kinematic loop, NaN, ...), merges massive links on fixed joints into their
-// body, turns every link into an operational frame, reads the named half-sitting
+// the one URDF reader (sim/robot_description.hpp: urdfdom, massive links on fixed joints
+// merged into their body, the model's requirements checked), after a pre-scan with
+// tinyxml2 that names the problem in one line (unknown joint type, kinematic loop, NaN,
+// ...) and gives the document order of the joints; turns every link into an operational
+// frame, reads the named half-sitting
 // configuration (<walkreach:configuration name="half_sitting">, ignored by urdfdom), and
 // writes the model table (firmware/model/model_table.hpp). docs/model.md.
 #pragma once
