@@ -1,4 +1,4 @@
-# ODE simulation of HRP-2 (issue on the simulator): URDF -> ODE model, servos, sensors,
+# ODE simulation of HRP-2 (docs/sim.md): URDF -> ODE model, servos, sensors,
 # drawer scene, fall detection (docs/sim.md). Library wr_sim; the HAL adapter is hal/sim.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(WR_ODE REQUIRED IMPORTED_TARGET ode)
