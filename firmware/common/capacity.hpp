@@ -23,6 +23,11 @@ inline constexpr int kMpcPreviewSteps = 2;   // footsteps placed by the QP
 inline constexpr int kQpMaxVariables = 64;   // dense QP solver, any problem
 inline constexpr int kQpMaxConstraints = 160;
 inline constexpr int kPreviewControlSamples = 320;  // 1.6 s at 5 ms (Kajita preview)
+// WPG Hessian cache (docs/wpg.md "1.1 Incremental build"): schedule phases, the 160 ticks
+// of a 0.8 s step, standing and spares (0.9 KB each); jerk blocks, one per set of standing
+// samples (walking, standing; 4.6 KB each). 157 KB in WpgData.
+inline constexpr int kWpgHessianPhases = 168;
+inline constexpr int kWpgHessianJerkBlocks = 2;
 
 // ---- learned primitives (firmware/primitives) -----------------------------------------
 inline constexpr int kMaxSources = 12;          // anechoic sources incl. the non-periodic s_0

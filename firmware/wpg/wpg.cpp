@@ -77,11 +77,13 @@ struct QpResult {
   qp::QpStatus status = qp::QpStatus::not_solved;
   int iterations = 0;
 };
-// Builds and solves the QP of this tick; on success d.solution holds [X_x; X_y].
+// Builds and solves the QP of this tick; on success d.solution holds [X_x; X_y]. A failed
+// factorization of the Hessian is the tick's status (nothing is solved).
 QpResult solve_qp(const WpgModel& m, WpgData& d, const Reference& ref) {
   const WpgConfig& c = m.config;
   QpResult result;
-  build_qp(m, d, ref.vx, ref.vy, ref.omega);
+  result.status = build_qp(m, d, ref.vx, ref.vy, ref.omega);
+  if (result.status != qp::QpStatus::ok) return result;
   fill_least_distance(d);
   warm_start(d);
   // Warm start from the previous active set; in the rare case it cycles (degenerate,
@@ -308,6 +310,11 @@ Status init(const WpgModel& model, WpgData& data, const FootPose& left, const Fo
   data.plan_valid = false;
   data.plan_age = 1e9;
   data.last_qp_status = qp::QpStatus::not_solved;
+  // The cached factors belong to the model of this init; the enabled switch is kept.
+  for (HessianPhase& p : data.hessian_cache.phases) p.used = false;
+  for (HessianJerkBlock& b : data.hessian_cache.jerk_blocks) b.used = false;
+  data.hessian_cache.next_jerk_block = 0;
+  data.hessian_cache.hits = data.hessian_cache.misses = 0;
   data.initialized = true;
   return Status::ok;
 }

@@ -219,6 +219,38 @@ struct WpgRow {
   std::uint32_t tag = 0;  // stable identity across ticks for the warm start
 };
 
+// The per-axis Hessian of a tick and its Cholesky factor depend, besides the model, only
+// on the gait schedule over the preview window: which samples are standing (the jerk
+// block) and the weight of each previewed footstep in the ZMP centre of each sample,
+// WpgData::zweight (the footstep rows and columns). They are cached per schedule phase
+// (docs/wpg.md "1.1 Incremental build"), keyed by exactly those inputs compared bit for
+// bit, so that a hit gives what a rebuild would give. The jerk block of the factor depends
+// on the jerk block of the Hessian alone (a Cholesky factor is built column by column), so
+// it is kept once per set of standing samples, not per phase.
+struct HessianPhase {
+  bool used = false;
+  std::uint32_t still = 0;                                  // key: bit k, sample k + 1 standing
+  Eigen::Matrix<double, kHorizon, kPreviewSteps> zweight;   // key: footstep weights
+  Eigen::Matrix<double, kAxisVariables, kPreviewSteps> h_footsteps;  // H columns of F1, F2
+  Eigen::Matrix<double, kPreviewSteps, kAxisVariables> l_footsteps;  // L rows of F1, F2
+};
+struct HessianJerkBlock {
+  bool used = false;
+  std::uint32_t still = 0;  // key
+  Eigen::Matrix<double, kJerks, kJerks> h, l;
+};
+struct HessianCache {
+  // One slot per control tick of the step cycle (the slot is the tick of the step; the key
+  // decides a hit); the standing phase has the last slot.
+  static constexpr int kPhases = capacity::kWpgHessianPhases;
+  static constexpr int kJerkBlocks = capacity::kWpgHessianJerkBlocks;
+  bool enabled = true;  // false: rebuilt every tick (kept by init(); tests compare both)
+  HessianPhase phases[kPhases];
+  HessianJerkBlock jerk_blocks[kJerkBlocks];
+  int next_jerk_block = 0;             // replaced next (first in, first out)
+  std::uint64_t hits = 0, misses = 0;  // since init()
+};
+
 struct WpgData {
   // ---- state -----------------------------------------------------------------------------
   Vec3 cx = Vec3::Zero(), cy = Vec3::Zero();  // CoM state per axis [m, m/s, m/s^2]
@@ -249,6 +281,7 @@ struct WpgData {
   // ---- per-tick QP ----------------------------------------------------------------------
   Eigen::Matrix<double, kAxisVariables, kAxisVariables> H;  // per-axis Hessian (same for x, y)
   Eigen::Matrix<double, kAxisVariables, kAxisVariables> L;  // its Cholesky factor
+  HessianCache hessian_cache;                               // H and L per schedule phase
   Eigen::Matrix<double, kAxisVariables, 1> gx, gy;          // per-axis gradients
   Eigen::Matrix<double, kRowTemplates, kAxisVariables, Eigen::RowMajor> templates;   // r
   Eigen::Matrix<double, kRowTemplates, kAxisVariables, Eigen::RowMajor> templates_l; // L^-1 r

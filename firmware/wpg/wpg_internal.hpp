@@ -63,8 +63,10 @@ void advance_step_cycle(const WpgModel& m, WpgData& d);
 // ---- QP (wpg_qp.cpp) ----------------------------------------------------------------------
 
 // Builds the condensed QP of this tick (Herdt eqs. 9-13) into `d`: Hessian and its Cholesky
-// factor, gradients, row templates and rows.
-void build_qp(const WpgModel& m, WpgData& d, double vx, double vy, double omega);
+// factor (from WpgData::hessian_cache when this schedule phase was seen before), gradients,
+// row templates and rows. Returns the status of the factorization: the QP cannot be solved
+// unless it is ok.
+qp::QpStatus build_qp(const WpgModel& m, WpgData& d, double vx, double vy, double omega);
 // Condensed least-distance form for the solver (D = A L^-T, u0 = -L^-1 g).
 void fill_least_distance(WpgData& d);
 // Maps the previous active set (by row tag) onto this tick's rows.

@@ -1,6 +1,7 @@
 // The condensed QP of a walking-pattern-generator tick (docs/wpg.md "1. Formulation",
 // "1.1 Incremental build"). Equation numbers refer to Herdt et al. 2010 (Advanced Robotics 24).
 #include <cmath>
+#include <cstring>
 
 #include "firmware/wpg/wpg_internal.hpp"
 
@@ -241,6 +242,74 @@ void build_hessian(const WpgModel& m, WpgData& d, std::uint32_t still) {
   }
 }
 
+// ---- Hessian cache (WpgData::hessian_cache) ----------------------------------------------
+
+// Slot of this tick's schedule phase: the tick of the step cycle; standing has the last one.
+int phase_slot(const WpgModel& m, const WpgData& d) {
+  if (d.gait != GaitState::walking) return HessianCache::kPhases - 1;
+  return static_cast<int>(std::lround(d.tau / m.config.control_period)) % HessianCache::kPhases;
+}
+
+const HessianJerkBlock* find_jerk_block(const HessianCache& cache, std::uint32_t still) {
+  for (const HessianJerkBlock& b : cache.jerk_blocks) {
+    if (b.used && b.still == still) return &b;
+  }
+  return nullptr;
+}
+
+// The cached Hessian and factor of this phase into d.H, d.L; false if not cached.
+bool restore_hessian(const HessianPhase& p, const HessianJerkBlock* block, WpgData& d, std::uint32_t still) {
+  if (!p.used || p.still != still || block == nullptr ||
+      std::memcmp(p.zweight.data(), d.zweight.data(), sizeof(p.zweight)) != 0) {
+    return false;
+  }
+  constexpr int J = kJerks, F = kPreviewSteps;
+  d.H.topLeftCorner<J, J>() = block->h;
+  d.H.rightCols<F>() = p.h_footsteps;
+  d.H.block<F, J>(J, 0) = p.h_footsteps.topRows<J>().transpose();  // as build_hessian()
+  d.L.topLeftCorner<J, J>() = block->l;
+  d.L.topRightCorner<J, F>().setZero();  // qp::cholesky() zeroes the strict upper triangle
+  d.L.bottomRows<F>() = p.l_footsteps;
+  return true;
+}
+
+void store_hessian(HessianCache& cache, int slot, const WpgData& d, std::uint32_t still) {
+  constexpr int J = kJerks, F = kPreviewSteps;
+  HessianPhase& p = cache.phases[slot];
+  p.used = true;
+  p.still = still;
+  p.zweight = d.zweight;
+  p.h_footsteps = d.H.rightCols<F>();
+  p.l_footsteps = d.L.bottomRows<F>();
+  if (find_jerk_block(cache, still) != nullptr) return;
+  HessianJerkBlock& b = cache.jerk_blocks[cache.next_jerk_block];
+  cache.next_jerk_block = (cache.next_jerk_block + 1) % HessianCache::kJerkBlocks;
+  b.used = true;
+  b.still = still;
+  b.h = d.H.topLeftCorner<J, J>();
+  b.l = d.L.topLeftCorner<J, J>();
+}
+
+// Hessian and its Cholesky factor into d.H, d.L: from the cache when this schedule phase
+// was seen before (bit-identical: the key is every input of build_hessian() but the
+// model, compared bit for bit), else built and factored as without the cache, and cached
+// if the factorization succeeded.
+qp::QpStatus hessian_and_factor(const WpgModel& m, WpgData& d, std::uint32_t still) {
+  HessianCache& cache = d.hessian_cache;
+  const int slot = phase_slot(m, d);
+  if (cache.enabled) {
+    if (restore_hessian(cache.phases[slot], find_jerk_block(cache, still), d, still)) {
+      ++cache.hits;
+      return qp::QpStatus::ok;
+    }
+    ++cache.misses;
+  }
+  build_hessian(m, d, still);
+  const qp::QpStatus factor = qp::cholesky(d.H, kAxisVariables, d.L, 1e16);
+  if (cache.enabled && factor == qp::QpStatus::ok) store_hessian(cache, slot, d, still);
+  return factor;
+}
+
 // Nominal footsteps (regularization target): previous foot + nominal step.
 void nominal_footsteps(const WpgModel& m, const WpgData& d, double vx, double vy, double* nom_x, double* nom_y) {
   double px = d.feet[static_cast<int>(d.support)].x, py = d.feet[static_cast<int>(d.support)].y;
@@ -416,15 +485,14 @@ void add_reachable_rows(const WpgModel& m, WpgData& d, int ic) {
 
 }  // namespace
 
-void build_qp(const WpgModel& m, WpgData& d, double vx, double vy, double omega) {
+qp::QpStatus build_qp(const WpgModel& m, WpgData& d, double vx, double vy, double omega) {
   preview_feet(m, d, omega);
   const int ic = d.gait == GaitState::walking ? closing_offset(d) : 1000;
   Support sup[kHorizon];
   sample_supports(m, d, sup);
   windowed_reference(m, d, vx, vy, omega);
   const std::uint32_t still = standing_samples(sup);
-  build_hessian(m, d, still);
-  qp::cholesky(d.H, kAxisVariables, d.L, 1e16);
+  const qp::QpStatus factor = hessian_and_factor(m, d, still);
   double nom_x[kPreviewSteps], nom_y[kPreviewSteps];
   nominal_footsteps(m, d, vx, vy, nom_x, nom_y);
   build_gradients(m, d, still, nom_x, nom_y);
@@ -437,6 +505,7 @@ void build_qp(const WpgModel& m, WpgData& d, double vx, double vy, double omega)
   add_sample_rows(m, d, sup);
   add_terminal_rows(m, d, vx, vy, ic);  // terminal capture point (Scianca et al. 2020)
   add_reachable_rows(m, d, ic);
+  return factor;
 }
 
 // Condensed least-distance form for the solver: D = A L^-T row by row from the per-axis

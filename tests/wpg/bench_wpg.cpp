@@ -31,20 +31,13 @@
 #include <Eigen/Cholesky>
 
 #include "firmware/wpg/wpg.hpp"
+#include "tests/wpg/walk_reference.hpp"
 
 namespace {
 
 using namespace walkreach;
 using namespace walkreach::wpg;
 using Clock = std::chrono::steady_clock;
-
-WpgInput reference(double t) {
-  if (t < 3.0) return {0.3, 0.0, 0.0};
-  if (t < 5.0) return {0.5, 0.0, 0.0};
-  if (t < 7.0) return {0.2, 0.0, 0.3};
-  if (t < 9.0) return {0.0, 0.1, 0.0};
-  return {0.4, 0.0, -0.2};
-}
 
 struct Recorded {
   WpgQpSolver::LeastDistance problem;
@@ -70,7 +63,7 @@ const std::vector<std::unique_ptr<Recorded>>& recorded() {
   request_start(d);
   WpgOutput o;
   for (int k = 0; k < 2200; ++k) {
-    tick(model(), d, reference(k * 0.005), o);
+    tick(model(), d, testing::benchmark_walk_reference(k * 0.005), o);
     if (k % 4 == 0 && o.qp_status == qp::QpStatus::ok) {
       auto r = std::make_unique<Recorded>();
       r->problem = d.solver.least_distance();
@@ -96,7 +89,7 @@ const std::vector<std::unique_ptr<RecordedGeneral>>& recorded_general() {
   request_start(d);
   WpgOutput o;
   for (int k = 0; k < 2200; ++k) {
-    tick(model(), d, reference(k * 0.005), o);
+    tick(model(), d, testing::benchmark_walk_reference(k * 0.005), o);
     if (k % 8 == 0 && o.qp_status == qp::QpStatus::ok) {
       auto r = std::make_unique<RecordedGeneral>();
       assemble_qp(d, r->qp);
@@ -264,16 +257,19 @@ void WpgTick(benchmark::State& state) {
   std::vector<double> best(kTicks, 1e30);
   double raw_max = 0.0;
   int k = 0;
+  double hessian_hits = 0.0, hessian_misses = 0.0;  // of the walks, the Hessian cache's
   init(model(), d);
   request_start(d);
   WpgOutput o;
   for (auto _ : state) {
     if (k == kTicks) {
+      hessian_hits += static_cast<double>(d.hessian_cache.hits);
+      hessian_misses += static_cast<double>(d.hessian_cache.misses);
       init(model(), d);
       request_start(d);
       k = 0;
     }
-    const WpgInput in = reference(k * 0.005);
+    const WpgInput in = testing::benchmark_walk_reference(k * 0.005);
     const auto t0 = Clock::now();
     const WpgStatus st = tick(model(), d, in, o);
     const auto t1 = Clock::now();
@@ -285,6 +281,9 @@ void WpgTick(benchmark::State& state) {
     ++k;
   }
   report(state, best, raw_max);
+  hessian_hits += static_cast<double>(d.hessian_cache.hits);
+  hessian_misses += static_cast<double>(d.hessian_cache.misses);
+  state.counters["hessian_hit_rate"] = hessian_hits / (hessian_hits + hessian_misses);
 }
 
 }  // namespace
