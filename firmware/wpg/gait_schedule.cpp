@@ -201,8 +201,12 @@ void advance_step_cycle(const WpgModel& m, WpgData& d) {
     f.yaw = d.target_yaw[0];
     ++d.step;
     d.support = swing;
+    // What is left of this tick after the landing; below the schedule's tolerance it is the
+    // rounding of the summed ticks, and the next step starts at exactly 0, so that every step
+    // repeats the phases of the last one bit for bit (the Hessian cache's key, docs/wpg.md
+    // "1.1 Incremental build"; the residual would otherwise grow by 6.7e-16 s per step).
     d.tau = tau1 - land;
-    if (d.tau < 0.0) d.tau = 0.0;
+    if (d.tau < kTimeEps) d.tau = 0.0;
     d.ds_current = c.double_support;
     for (int i = 0; i + 1 < kPreviewSteps; ++i) {
       d.target_x[i] = d.target_x[i + 1];

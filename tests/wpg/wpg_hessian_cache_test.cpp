@@ -1,8 +1,9 @@
 // The WPG's Hessian cache (WpgData::hessian_cache, docs/wpg.md "1.1 Incremental build"):
 // walks with the cache and with it disabled give bit-identical outputs, Hessians and
 // factors tick by tick (start, reference changes, turning, stop, standing, restart, another
-// step duration); a schedule change (start request, another model) is a new phase, never
-// a stale factor; a failed factorization is reported and not cached.
+// step duration); steady walking re-uses every factor; a schedule change (start or stop
+// request, another model) is a new phase, never a stale factor; a failed factorization is
+// reported and not cached.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -99,7 +100,7 @@ TEST(WpgHessianCache, walks_with_and_without_the_cache_are_bit_identical) {
   EXPECT_EQ(w.cached.gait, GaitState::walking);  // walking again after the restart
   const HessianCache& cache = w.cached.hessian_cache;
   EXPECT_EQ(w.uncached.hessian_cache.hits + w.uncached.hessian_cache.misses, 0u);
-  EXPECT_GT(cache.hits, 0u);  // the cache is exercised, not bypassed
+  EXPECT_GT(cache.hits, cache.misses);  // the cache is exercised, not bypassed
   std::printf("default steps: %llu hits, %llu misses (%.1f %% hits), %d phases cached\n",
               static_cast<unsigned long long>(cache.hits), static_cast<unsigned long long>(cache.misses),
               100.0 * cache.hits / (cache.hits + cache.misses), phases_cached(cache));
@@ -110,7 +111,7 @@ TEST(WpgHessianCache, walks_with_and_without_the_cache_are_bit_identical) {
   EXPECT_EQ(cache.hits + cache.misses, 0u);
   ASSERT_NO_FATAL_FAILURE(walk_both(slow_model, w, 12.0, 8.0, -1.0, stood));
   EXPECT_TRUE(stood);
-  EXPECT_GT(cache.hits, 0u);
+  EXPECT_GT(cache.hits, cache.misses);
   std::printf("0.7 s steps:   %llu hits, %llu misses, %d phases cached\n", static_cast<unsigned long long>(cache.hits),
               static_cast<unsigned long long>(cache.misses), phases_cached(cache));
 }
@@ -129,6 +130,27 @@ TEST(WpgHessianCache, a_start_request_is_a_new_phase) {
   request_start(d);
   ASSERT_EQ(tick(model, d, {0.3, 0.0, 0.0}, o), WpgStatus::ok);
   EXPECT_EQ(d.hessian_cache.misses, 2u);
+}
+
+TEST(WpgHessianCache, steady_walking_reuses_every_factor_and_a_stop_is_a_new_phase) {
+  static WpgModel model;
+  ASSERT_EQ(init_model(WpgConfig{}, model), Status::ok);
+  static WpgData d;
+  ASSERT_EQ(init(model, d), Status::ok);
+  request_start(d);
+  WpgOutput o;
+  // The first step (long double support) and the second one are new phases; from then on
+  // every step repeats the phases of the last.
+  for (int k = 0; k < 800; ++k) ASSERT_EQ(tick(model, d, {0.3, 0.0, 0.0}, o), WpgStatus::ok);
+  std::uint64_t misses = d.hessian_cache.misses;
+  for (int k = 0; k < 320; ++k) ASSERT_EQ(tick(model, d, {0.3, 0.0, 0.1}, o), WpgStatus::ok);
+  EXPECT_EQ(d.hessian_cache.misses, misses) << "two steps of steady walking (and turning) re-use every factor";
+  // A stop: the samples after the closing step become standing, and the closing footstep
+  // covers the samples beyond it. The very next tick must not reuse the walking factor.
+  misses = d.hessian_cache.misses;
+  request_stop(d, 0);
+  tick(model, d, {0.3, 0.0, 0.0}, o);
+  EXPECT_EQ(d.hessian_cache.misses, misses + 1);
 }
 
 TEST(WpgHessianCache, a_failed_factorization_is_reported_and_not_cached) {
