@@ -3,12 +3,13 @@
 
 #include <cmath>
 
+#include "firmware/wpg/wpg_internal.hpp"
+
 namespace walkreach::wpg {
 namespace {
 
-constexpr double kTimeEps = 1e-9;  // [s] as in wpg.cpp
-
-Foot other(Foot f) { return f == Foot::left ? Foot::right : Foot::left; }
+using internal::kTimeEps;  // the schedule's boundary tolerance
+using internal::other;
 
 // Exact integration of one axis over `duration` with constant jerk.
 void integrate(double* c, double jerk, double duration) {
