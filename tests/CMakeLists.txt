@@ -35,3 +35,14 @@ foreach(stage model qp wpg sim planner primitives can filter ik control host)
     add_subdirectory(${stage})
   endif()
 endforeach()
+
+# The folder dependency rules of docs/architecture.md, on the whole repository, and the
+# proof that the check catches a forbidden include (tests/architecture/fixture).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME include_rules_test COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/include_rules.py
+                                           ${PROJECT_SOURCE_DIR}/docs/architecture.md ${PROJECT_SOURCE_DIR})
+  add_test(NAME include_rules_catch_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture/include_rules_catch_test.sh
+                                                 ${PROJECT_SOURCE_DIR}/docs/architecture.md)
+  set_tests_properties(include_rules_test include_rules_catch_test PROPERTIES LABELS unit)
+endif()
