@@ -1,9 +1,7 @@
-// Foot identifier shared by the firmware stages. The values follow the HAL's sensor layout
-// (hal/types.hpp: SensorFrame::foot_wrench[0] is the right ankle, [1] the left one), so a
-// Foot indexes per-foot arrays directly: foot_wrench[index(Foot::left)].
-//
-// firmware/wpg/wpg.hpp still has its own wpg::Foot with the opposite numbering
-// (left = 0, right = 1): convert between the two by name, never by value.
+// The one foot identifier of the project (the WPG, the planner, the controller, the HAL,
+// the simulator). The values follow the HAL's sensor layout (hal/types.hpp:
+// SensorFrame::foot_wrench[0] is the right ankle, [1] the left one), so a Foot indexes
+// every per-foot array directly: foot_wrench[index(Foot::left)], WpgData::feet[index(f)].
 #pragma once
 
 #include <cstdint>

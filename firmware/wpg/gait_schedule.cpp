@@ -39,8 +39,8 @@ void support_at(const WpgModel& m, const WpgData& d, double t, bool first_tick, 
     const double half = 0.5 * c.feet_distance * side_of(d.foot_of[ic]);
     s.known = false;
     if (base >= 1) s.wf[base - 1] = 1.0;
-    const double bx = base >= 1 ? 0.0 : d.feet[static_cast<int>(d.support)].x;
-    const double by = base >= 1 ? 0.0 : d.feet[static_cast<int>(d.support)].y;
+    const double bx = base >= 1 ? 0.0 : d.feet[index(d.support)].x;
+    const double by = base >= 1 ? 0.0 : d.feet[index(d.support)].y;
     s.ox = bx - std::sin(yaw) * half;
     s.oy = by + std::cos(yaw) * half;
     s.yaw = yaw;
@@ -53,7 +53,7 @@ void support_at(const WpgModel& m, const WpgData& d, double t, bool first_tick, 
     return;
   }
   if (i == 0) {
-    const FootPose& sp = d.feet[static_cast<int>(d.support)];
+    const FootPose& sp = d.feet[index(d.support)];
     if (t + d.tau < d.ds_current - kTimeEps) {
       s.known = true;
       s.polygon = d.double_support_hull;
@@ -64,7 +64,7 @@ void support_at(const WpgModel& m, const WpgData& d, double t, bool first_tick, 
     return;
   }
   if (first_tick && i == 1 && d.target_frozen && t - st1 < c.double_support) {
-    const FootPose& sp = d.feet[static_cast<int>(d.support)];
+    const FootPose& sp = d.feet[index(d.support)];
     s.known = true;
     s.polygon = two_feet_hull(sp.x, sp.y, sp.yaw, d.target_x[0], d.target_y[0], d.target_yaw[0], s.hx, s.hy);
     return;
@@ -78,7 +78,7 @@ void support_at(const WpgModel& m, const WpgData& d, double t, bool first_tick, 
   s.known = false;
   s.wf[i - 1] = sigma;
   if (i == 1) {
-    const FootPose& sp = d.feet[static_cast<int>(d.support)];
+    const FootPose& sp = d.feet[index(d.support)];
     s.ox = (1.0 - sigma) * sp.x;
     s.oy = (1.0 - sigma) * sp.y;
   } else {
@@ -104,7 +104,7 @@ void preview_feet(const WpgModel& m, WpgData& d, double omega) {
   d.foot_of[0] = d.support;
   d.foot_of[1] = other(d.support);
   d.foot_of[2] = d.support;
-  d.foot_yaw[0] = d.feet[static_cast<int>(d.support)].yaw;
+  d.foot_yaw[0] = d.feet[index(d.support)].yaw;
   const double st1 = next_step_start(m, d);
   for (int i = 1; i <= kPreviewSteps; ++i) {
     const double t_mid = st1 + (i - 1) * m.step_period + c.double_support + 0.5 * c.single_support;
@@ -139,14 +139,14 @@ void world_velocity(double yaw, double vx, double vy, double& wx, double& wy) {
 }
 
 void update_hull(const WpgModel& m, WpgData& d) {
-  const FootPose& l = d.feet[0];
-  const FootPose& r = d.feet[1];
+  const FootPose& l = d.feet[index(Foot::left)];
+  const FootPose& r = d.feet[index(Foot::right)];
   d.double_support_hull = two_feet_hull(l.x, l.y, l.yaw, r.x, r.y, r.yaw, half_length(m), half_width(m));
 }
 
 void begin_step(const WpgModel& m, WpgData& d) {
   const Foot swing = other(d.support);
-  const FootPose& f = d.feet[static_cast<int>(swing)];
+  const FootPose& f = d.feet[index(swing)];
   d.swing_x = SwingAxis{f.x, 0.0, 0.0};
   d.swing_y = SwingAxis{f.y, 0.0, 0.0};
   d.swing_yaw = SwingAxis{f.yaw, 0.0, 0.0};
@@ -194,7 +194,7 @@ void advance_step_cycle(const WpgModel& m, WpgData& d) {
   d.tau = tau1;
   if (tau1 >= land - kTimeEps) {
     // Touch-down: the swing foot is at its landing point, at rest.
-    FootPose& f = d.feet[static_cast<int>(swing)];
+    FootPose& f = d.feet[index(swing)];
     f.x = d.target_x[0];
     f.y = d.target_y[0];
     f.z = 0.0;
@@ -229,7 +229,7 @@ namespace walkreach::wpg {
 ConvexPolygon current_support_polygon(const WpgModel& m, const WpgData& d) {
   const bool single = d.gait == GaitState::walking && d.tau >= d.ds_current - internal::kTimeEps;
   if (!single) return d.double_support_hull;
-  const FootPose& s = d.feet[static_cast<int>(d.support)];
+  const FootPose& s = d.feet[index(d.support)];
   return rectangle_polygon(s.x, s.y, s.yaw, internal::half_length(m), internal::half_width(m));
 }
 

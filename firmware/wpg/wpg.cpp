@@ -166,8 +166,9 @@ void advance_com(const WpgModel& m, WpgData& d, const Jerk& jerk) {
 // Trunk yaw within the hip-yaw range of both feet.
 void limit_trunk_yaw(const WpgModel& m, WpgData& d) {
   const double limit = m.config.hip_yaw_limit;
-  const double lo = (d.feet[0].yaw > d.feet[1].yaw ? d.feet[0].yaw : d.feet[1].yaw) - limit;
-  const double hi = (d.feet[0].yaw < d.feet[1].yaw ? d.feet[0].yaw : d.feet[1].yaw) + limit;
+  const double yl = d.feet[index(Foot::left)].yaw, yr = d.feet[index(Foot::right)].yaw;
+  const double lo = (yl > yr ? yl : yr) - limit;
+  const double hi = (yl < yr ? yl : yr) + limit;
   if (lo <= hi) d.trunk_yaw = clampd(d.trunk_yaw, lo, hi);
 }
 
@@ -187,16 +188,16 @@ void write_output(const WpgModel& m, const WpgData& d, const QpResult& qp, WpgOu
   out.zmp[1] = lipm_zmp(d.cy, c.com_height, c.gravity);
   const bool single = d.gait == GaitState::walking && d.tau >= d.ds_current - kTimeEps;
   const Foot swing = other(d.support);
-  FootPose feet[2] = {d.feet[0], d.feet[1]};
+  FootPose feet[2] = {d.feet[0], d.feet[1]};  // a copy, indexed by index(Foot)
   if (single) {
-    FootPose& f = feet[static_cast<int>(swing)];
+    FootPose& f = feet[index(swing)];
     f.x = d.swing_x.p;
     f.y = d.swing_y.p;
     f.z = d.swing_z;
     f.yaw = d.swing_yaw.p;
   }
-  out.left = feet[0];
-  out.right = feet[1];
+  out.left = feet[index(Foot::left)];
+  out.right = feet[index(Foot::right)];
   out.phase = !single ? SupportPhase::double_support
                       : (d.support == Foot::left ? SupportPhase::left_support : SupportPhase::right_support);
   out.gait = d.gait;
@@ -272,9 +273,9 @@ Status init(const WpgModel& model, WpgData& data, const FootPose& left, const Fo
       !finite(right.yaw)) {
     return Status::invalid_argument;
   }
-  data.feet[0] = left;
-  data.feet[1] = right;
-  data.feet[0].z = data.feet[1].z = 0.0;
+  data.feet[index(Foot::left)] = left;
+  data.feet[index(Foot::right)] = right;
+  data.feet[index(Foot::left)].z = data.feet[index(Foot::right)].z = 0.0;
   data.cx = Vec3(0.5 * (left.x + right.x), 0.0, 0.0);
   data.cy = Vec3(0.5 * (left.y + right.y), 0.0, 0.0);
   data.time = 0.0;

@@ -39,6 +39,7 @@
 #include <cstdint>
 
 #include "firmware/common/capacity.hpp"
+#include "firmware/common/foot.hpp"
 #include "firmware/common/status.hpp"
 #include "firmware/qp/dense_qp.hpp"
 #include "firmware/wpg/lipm.hpp"
@@ -96,7 +97,6 @@ constexpr const char* name(WpgStatus s) {
   return "unknown";
 }
 
-enum class Foot : std::uint8_t { left = 0, right = 1 };
 enum class SupportPhase : std::uint8_t { double_support = 0, left_support = 1, right_support = 2 };
 constexpr const char* name(SupportPhase p) {
   switch (p) {
@@ -260,7 +260,7 @@ struct WpgData {
   double tau = 0.0;            // [s] time in the current step
   double ds_current = 0.1;     // [s] double-support duration of the current step
   Foot support = Foot::left;   // support foot of the current step (single support)
-  FootPose feet[2];            // [left, right] ground poses (the swing foot: its lift-off pose)
+  FootPose feet[2];            // ground poses, feet[index(Foot)] (the swing foot: its lift-off pose)
   SwingAxis swing_x, swing_y, swing_yaw;  // swing foot state during single support
   double swing_z = 0.0;
   double target_x[kPreviewSteps] = {}, target_y[kPreviewSteps] = {}, target_yaw[kPreviewSteps] = {};

@@ -15,7 +15,6 @@ namespace walkreach::wpg::internal {
 inline constexpr double kTimeEps = 1e-9;  // [s] boundary tolerance of the schedule
 
 inline double clampd(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
-inline Foot other(Foot f) { return f == Foot::left ? Foot::right : Foot::left; }
 inline double side_of(Foot f) { return f == Foot::left ? 1.0 : -1.0; }  // +y for the left foot
 inline bool finite(double v) { return std::isfinite(v); }
 inline double half_length(const WpgModel& m) { return 0.5 * m.config.foot_length; }

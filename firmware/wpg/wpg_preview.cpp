@@ -9,7 +9,6 @@ namespace walkreach::wpg {
 namespace {
 
 using internal::kTimeEps;  // the schedule's boundary tolerance
-using internal::other;
 
 // Exact integration of one axis over `duration` with constant jerk.
 void integrate(double* c, double jerk, double duration) {
@@ -102,7 +101,7 @@ Status predict(const WpgModel& m, const WpgData& d, double t_ahead, WpgSample& o
   out.zmp[1] = cy[0] - hg * cy[2];
 
   // ---- feet and gait schedule ----------------------------------------------------------
-  FootPose feet[2] = {d.feet[0], d.feet[1]};
+  FootPose feet[2] = {d.feet[0], d.feet[1]};  // a copy, indexed by index(Foot)
   out.gait = d.gait;
   out.phase = SupportPhase::double_support;
   if (d.gait == GaitState::walking) {
@@ -121,7 +120,7 @@ Status predict(const WpgModel& m, const WpgData& d, double t_ahead, WpgSample& o
           out.beyond_footsteps = true;  // swing toward an unplanned landing: the foot is held
           break;
         }
-        FootPose& f = feet[static_cast<int>(other(support))];
+        FootPose& f = feet[index(other(support))];
         const double since_lift = tau - lift > 0.0 ? tau - lift : 0.0;
         if (i == 0 && d.tau > lift + kTimeEps) {
           // Current swing in flight: its quintic from the present state (SwingAxis).
@@ -141,7 +140,7 @@ Status predict(const WpgModel& m, const WpgData& d, double t_ahead, WpgSample& o
       }
       // Touch-down of step i on landing target i, at rest.
       const Foot swing = other(support);
-      FootPose& f = feet[static_cast<int>(swing)];
+      FootPose& f = feet[index(swing)];
       f.x = d.target_x[i];
       f.y = d.target_y[i];
       f.z = 0.0;
@@ -156,14 +155,15 @@ Status predict(const WpgModel& m, const WpgData& d, double t_ahead, WpgSample& o
       land = lift + ss;
     }
   }
-  out.left = feet[0];
-  out.right = feet[1];
+  out.left = feet[index(Foot::left)];
+  out.right = feet[index(Foot::right)];
 
   // ---- trunk yaw -------------------------------------------------------------------------
   double yaw = d.trunk_yaw;
   if (d.gait == GaitState::walking) yaw += d.ref_omega * d.velocity_scale * t_ahead;
-  const double lo = (feet[0].yaw > feet[1].yaw ? feet[0].yaw : feet[1].yaw) - c.hip_yaw_limit;
-  const double hi = (feet[0].yaw < feet[1].yaw ? feet[0].yaw : feet[1].yaw) + c.hip_yaw_limit;
+  const double yl = feet[index(Foot::left)].yaw, yr = feet[index(Foot::right)].yaw;
+  const double lo = (yl > yr ? yl : yr) - c.hip_yaw_limit;
+  const double hi = (yl < yr ? yl : yr) + c.hip_yaw_limit;
   if (lo <= hi) yaw = yaw < lo ? lo : (yaw > hi ? hi : yaw);
   out.trunk_yaw = yaw;
   return Status::ok;

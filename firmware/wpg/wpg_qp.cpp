@@ -63,7 +63,7 @@ void add_terminal_rows(const WpgModel& m, WpgData& d, double vx, double vy, int 
   FootExpr foot[kTailFeet];
   double seg_start[kTailFeet], seg_end[kTailFeet];
   const bool walking = d.gait == GaitState::walking;
-  const FootPose& sp = d.feet[static_cast<int>(d.support)];
+  const FootPose& sp = d.feet[index(d.support)];
   if (!walking) {
     foot[0] = {d.double_support_hull.cx, d.double_support_hull.cy, 0.0, 0.0};
     seg_start[0] = tN;
@@ -312,7 +312,7 @@ qp::QpStatus hessian_and_factor(const WpgModel& m, WpgData& d, std::uint32_t sti
 
 // Nominal footsteps (regularization target): previous foot + nominal step.
 void nominal_footsteps(const WpgModel& m, const WpgData& d, double vx, double vy, double* nom_x, double* nom_y) {
-  double px = d.feet[static_cast<int>(d.support)].x, py = d.feet[static_cast<int>(d.support)].y;
+  double px = d.feet[index(d.support)].x, py = d.feet[index(d.support)].y;
   for (int i = 1; i <= kPreviewSteps; ++i) {
     const double yaw = d.foot_yaw[i - 1];
     double lx, ly, wx, wy;
@@ -384,7 +384,7 @@ void sample_templates(const WpgModel& m, WpgData& d, const Support* sup) {
 void add_footstep_equalities(const WpgModel& m, WpgData& d, int ic) {
   if (d.gait != GaitState::walking) return;
   const WpgConfig& c = m.config;
-  const FootPose& sp = d.feet[static_cast<int>(d.support)];
+  const FootPose& sp = d.feet[index(d.support)];
   for (int i = 1; i <= kPreviewSteps; ++i) {
     if (i == ic) {
       const double yaw = d.foot_yaw[i - 1];
@@ -443,7 +443,7 @@ void add_support_switch_rows(const WpgModel& m, WpgData& d, int ic) {
     s.hx = half_length(m);
     s.hy = half_width(m);
     if (i == 0) {
-      const FootPose& f = d.feet[static_cast<int>(d.support)];
+      const FootPose& f = d.feet[index(d.support)];
       s.known = true;
       s.polygon = rectangle_polygon(f.x, f.y, f.yaw, s.hx, s.hy);
     } else {
@@ -469,7 +469,7 @@ void add_sample_rows(const WpgModel& m, WpgData& d, const Support* sup) {
 void add_reachable_rows(const WpgModel& m, WpgData& d, int ic) {
   if (d.gait != GaitState::walking) return;
   const WpgConfig& c = m.config;
-  const FootPose& sp = d.feet[static_cast<int>(d.support)];
+  const FootPose& sp = d.feet[index(d.support)];
   for (int i = 1; i <= kPreviewSteps; ++i) {
     if (i >= ic || (i == 1 && d.target_frozen)) continue;
     const double yaw = d.foot_yaw[i - 1];

@@ -111,7 +111,7 @@ int run_wpg(const WpgRunOptions& o) {
     csv.cell(wpg::name(out.phase)).cell(out.step_index).cell(out.trunk_yaw).cell(wpg::name(st));
     csv.cell(qp::name(out.qp_status)).cell(out.qp_iterations).cell(margin).end_row();
     if (out.step_index != prev_step) {
-      const bool left = data->support == wpg::Foot::left;
+      const bool left = data->support == Foot::left;
       const wpg::FootPose& f = left ? out.left : out.right;
       steps.cell(out.step_index).cell(left ? "left" : "right").cells({f.x, f.y, f.yaw, out.time}).end_row();
       prev_step = out.step_index;

@@ -134,8 +134,8 @@ ScenarioRun simulate(const WpgModel& model, const Scenario& sc) {
   const WpgConfig& c = model.config;
   const double hg = c.com_height / c.gravity;
   WpgOutput prev{};
-  prev.left = data.feet[0];
-  prev.right = data.feet[1];
+  prev.left = data.feet[index(Foot::left)];
+  prev.right = data.feet[index(Foot::right)];
   SupportPhase prev_phase = SupportPhase::double_support;
   int prev_step = 0;
   const int ticks = static_cast<int>(std::lround(sc.duration / kDt));
