@@ -37,13 +37,15 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "firmware/common/foot.hpp"
 #include "firmware/model/model.hpp"
 
 namespace walkreach::ik {
 
-// Side index of the leg, arm and per-side result arrays.
-inline constexpr int kRight = 0;
-inline constexpr int kLeft = 1;
+// Side index of the leg, arm and per-side result arrays: the one foot order of the project
+// (firmware/common/foot.hpp), so leg[index(stance foot)] is that foot's leg.
+inline constexpr int kRight = index(Foot::right);
+inline constexpr int kLeft = index(Foot::left);
 inline constexpr int kLegJoints = 6;      // hip yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll
 inline constexpr int kArmJoints = 7;      // shoulder pitch, roll, yaw, elbow, wrist yaw, pitch, gripper
 inline constexpr int kArmTaskJoints = 6;  // the arm joints that move the hand frame (not the gripper)
