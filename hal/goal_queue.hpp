@@ -9,13 +9,13 @@ class GoalQueue {
  public:
   static constexpr int kCapacity = 8;
 
-  bool push(const Goal& goal) {  // false when full: the goal is not queued
+  [[nodiscard]] bool push(const Goal& goal) {  // false when full: the goal is not queued
     if (count_ == kCapacity) return false;
     goals_[(head_ + count_) % kCapacity] = goal;
     ++count_;
     return true;
   }
-  bool pop(Goal& out) {  // false when empty
+  [[nodiscard]] bool pop(Goal& out) {  // false when empty
     if (count_ == 0) return false;
     out = goals_[head_];
     head_ = (head_ + 1) % kCapacity;

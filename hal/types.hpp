@@ -49,7 +49,7 @@ struct Goal {
 };
 
 // Typed return codes of every HAL call. Stable names.
-enum class HalStatus : std::uint8_t {
+enum class [[nodiscard]] HalStatus : std::uint8_t {
   ok = 0,
   wrong_state = 1,     // call not allowed in the current lifecycle state
   io_error = 2,        // socket / device error

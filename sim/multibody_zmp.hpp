@@ -25,7 +25,7 @@ class MultibodyZmp {
   // Adds the sample at time k*dt (root link pose in the world, joint positions in
   // robot.joints order). From the third sample on, writes the ZMP [m] and CoM [m] of the
   // *previous* sample (central differences) and returns true.
-  bool add(const Eigen::Isometry3d& root_pose, const double* q, double dt, Eigen::Vector2d& zmp_previous,
+  [[nodiscard]] bool add(const Eigen::Isometry3d& root_pose, const double* q, double dt, Eigen::Vector2d& zmp_previous,
            Eigen::Vector3d& com_previous);
   void reset() { count_ = 0; }
 

@@ -97,8 +97,13 @@ int run_can(const CanRuntimeOptions& options) {
   static hal::SensorFrame sensors;
   static hal::JointCommand command;
   std::uint64_t now_us = 0;
-  backend.wait_next_tick(now_us);
-  backend.read(now_us, capacity::kControlPeriodUs, sensors);
+  hs = hal::first_tick(backend, now_us, capacity::kControlPeriodUs, sensors);
+  // A drive fault before activation is no reason to stop here: activate() runs the enable
+  // sequence (fault reset included) and refuses if a drive does not reach operation enabled.
+  if (hs != hal::HalStatus::ok && hs != hal::HalStatus::device_fault) {
+    std::fprintf(stderr, "walkreach-controller: could not read the drives: %s: %s\n", hal::name(hs), backend.last_error());
+    return 1;
+  }
   hs = backend.activate();
   if (hs != hal::HalStatus::ok || controller.start(sensors) != Status::ok) {
     std::fprintf(stderr, "walkreach-controller: could not activate: %s: %s\n", hal::name(hs), backend.last_error());
@@ -133,8 +138,7 @@ int run_can(const CanRuntimeOptions& options) {
       std::fprintf(stderr, "walkreach-controller: public key refused: %s\n", canopen::name(slots.key_status()));
       return 2;
     }
-    slots.restore(files.load(buffers));
-    if (slots.active_slot() >= 0)
+    if (slots.restore(files.load(buffers)) == canopen::FlashStatus::activated)
       std::printf("active table: slot %c, generation %u, crc32 %08x, %u bytes\n", slots.active_slot() == 0 ? 'A' : 'B',
                   slots.active_generation(), slots.active_crc(), slots.active_table()->header().total_size);
     else
@@ -160,7 +164,9 @@ int run_can(const CanRuntimeOptions& options) {
   std::uint64_t k = 0;
   for (; k < ticks && !g_stop; ++k) {
     const std::uint64_t previous_us = now_us;
-    backend.wait_next_tick(now_us);
+    // A late tick (deadline_missed) is counted by the backend and reported below.
+    const hal::HalStatus waited = backend.wait_next_tick(now_us);
+    if (waited != hal::HalStatus::ok && waited != hal::HalStatus::deadline_missed) ++hal_errors;
     const double wake = monotonic_us();
     if (k > 0) {
       g_period.add(wake - last_wake);
@@ -257,7 +263,9 @@ int run_can(const CanRuntimeOptions& options) {
       }
     }
 
-    controller.tick(sensors, now_us, dt_us, command);
+    // The tick always writes a finite command (the held posture on bad sensors); a sensor
+    // fault is counted in telemetry().sensor_faults.
+    static_cast<void>(controller.tick(sensors, now_us, dt_us, command));
     if (backend.write(now_us, dt_us, command) != hal::HalStatus::ok) ++hal_errors;
 
     const control::ControllerTelemetry& t = controller.telemetry();
@@ -286,7 +294,9 @@ int run_can(const CanRuntimeOptions& options) {
     g_compute.add(monotonic_us() - wake);
   }
   const double elapsed_s = (monotonic_us() - started) * 1e-6;
-  backend.deactivate();
+  hs = backend.deactivate();
+  if (hs != hal::HalStatus::ok)
+    std::fprintf(stderr, "walkreach-controller: deactivate failed: %s: %s\n", hal::name(hs), backend.last_error());
 
   const control::ControllerTelemetry& t = controller.telemetry();
   std::printf("state %s after %u ticks, HAL errors %u, late ticks (>1 ms) %u, missed deadlines %u\n",

@@ -128,14 +128,21 @@ int main(int argc, char** argv) {
   static hal::SensorFrame sensors;
   static hal::JointCommand command;
   std::uint64_t now_us = 0;
-  backend.wait_next_tick(now_us);
-  backend.read(now_us, capacity::kControlPeriodUs, sensors);
+  hs = hal::first_tick(backend, now_us, capacity::kControlPeriodUs, sensors);
+  if (hs != hal::HalStatus::ok) {
+    std::fprintf(stderr, "walkreach-controller: could not read the sensors: %s\n", hal::name(hs));
+    return 1;
+  }
   if (backend.activate() != hal::HalStatus::ok || controller.start(sensors) != Status::ok) {
     std::fprintf(stderr, "walkreach-controller: could not activate\n");
     return 1;
   }
   // Scripted posture change: from the drives' start posture to half-sitting.
-  controller.request_posture(model::kHrp2HalfSitting, 2.0);
+  const Status posture = controller.request_posture(model::kHrp2HalfSitting, 2.0);
+  if (posture != Status::ok) {
+    std::fprintf(stderr, "walkreach-controller: half-sitting refused: %s\n", name(posture));
+    return 1;
+  }
 
   const auto ticks = static_cast<std::uint32_t>(options.seconds * 1e6 / capacity::kControlPeriodUs);
   std::printf("walkreach-controller: backend %s, %s, %u ticks of %u us\n", backend.backend_name(),
@@ -151,12 +158,15 @@ int main(int argc, char** argv) {
     const auto dt_us = static_cast<std::uint32_t>(now_us - previous_us);
     if (backend.read(now_us, dt_us, sensors) != hal::HalStatus::ok) ++hal_errors;
     hal::Goal goal;
-    while (backend.poll_goal(goal)) controller.submit_goal(goal);
-    controller.tick(sensors, now_us, dt_us, command);
+    // A refused goal is counted in telemetry().rejected_goals (last_verdict says why).
+    while (backend.poll_goal(goal)) static_cast<void>(controller.submit_goal(goal));
+    // The tick always writes a finite command (the held posture on bad sensors); a sensor
+    // fault is counted in telemetry().sensor_faults.
+    static_cast<void>(controller.tick(sensors, now_us, dt_us, command));
     if (backend.write(now_us, dt_us, command) != hal::HalStatus::ok) ++hal_errors;
     g_compute.add(monotonic_us() - wake);
   }
-  backend.deactivate();
+  if (backend.deactivate() != hal::HalStatus::ok) ++hal_errors;
 
   const control::ControllerTelemetry& t = controller.telemetry();
   std::printf("state %s after %u ticks, HAL errors %u, late ticks %u\n", control::name(t.state), t.tick, hal_errors,

@@ -21,7 +21,7 @@
 namespace walkreach::app {
 
 // Why a --public-key argument is refused. Names are stable.
-enum class PublicKeyStatus : std::uint8_t {
+enum class [[nodiscard]] PublicKeyStatus : std::uint8_t {
   ok = 0,
   unreadable = 1,         // not 64 hex digits and not a readable file
   not_64_hex_digits = 2,  // the text is not exactly 64 hex digits (whitespace around allowed)
@@ -37,24 +37,24 @@ const char* describe(PublicKeyStatus s);  // one human sentence
 PublicKeyStatus load_public_key(const char* arg, std::uint8_t key[32]);
 // The same, printing why a key is refused on stderr ("walkreach-controller: --public-key
 // ...: refused: NAME: SENTENCE"). true when the key is usable.
-bool load_public_key_or_report(const char* arg, std::uint8_t key[32]);
+[[nodiscard]] bool load_public_key_or_report(const char* arg, std::uint8_t key[32]);
 
 class SlotFiles final : public canopen::SlotStore {
  public:
   // Starts the worker; `dir` must exist. false with a message on failure.
-  bool open(const char* dir);
+  [[nodiscard]] bool open(const char* dir);
   // Reads ab-state and the slot files into `buffers`. A missing or damaged state file
   // gives an empty state (no active table).
   canopen::SlotState load(const canopen::SlotBuffers& buffers);
 
-  bool begin_commit(int slot, const std::uint8_t* image, std::size_t size, const canopen::SlotState& state) override;
+  [[nodiscard]] bool begin_commit(int slot, const std::uint8_t* image, std::size_t size, const canopen::SlotState& state) override;
   Result poll_commit() override;
   const char* error() const { return error_; }
 
  private:
   static void* worker_main(void* self);
-  bool commit();
-  bool write_atomic(const char* name, const std::uint8_t* data, std::size_t size);
+  [[nodiscard]] bool commit();
+  [[nodiscard]] bool write_atomic(const char* name, const std::uint8_t* data, std::size_t size);
 
   char dir_[200] = {};
   const char* error_ = "";

@@ -15,7 +15,7 @@ struct CanFrame {
 };
 
 // Why a frame was not decoded. Stable names (logs, status frames).
-enum class FrameStatus : std::uint8_t {
+enum class [[nodiscard]] FrameStatus : std::uint8_t {
   ok = 0,
   wrong_id = 1,     // not the identifier this decoder handles
   wrong_dlc = 2,    // data length differs from the documented length

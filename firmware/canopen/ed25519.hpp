@@ -24,7 +24,7 @@ inline constexpr std::size_t kEd25519PublicKeyBytes = 32;
 inline constexpr std::size_t kEd25519SignatureBytes = 64;
 
 // Why a point encoding (a public key, or R of a signature) is refused. Names are stable.
-enum class PointStatus : std::uint8_t {
+enum class [[nodiscard]] PointStatus : std::uint8_t {
   ok = 0,
   non_canonical = 1,  // y >= p, or x = 0 with the sign bit set (RFC 8032 5.1.3)
   not_on_curve = 2,   // no x with -x^2 + y^2 = 1 + d x^2 y^2
@@ -39,7 +39,7 @@ const char* describe(PointStatus s);  // one human sentence
 PointStatus check_public_key(const std::uint8_t key[32]);
 
 // Verdict of a verification. Names are stable (logs, tests).
-enum class VerifyStatus : std::uint8_t {
+enum class [[nodiscard]] VerifyStatus : std::uint8_t {
   pending = 0,
   valid = 1,
   invalid = 2,            // well-formed, but [S]B != R + [h]A: another key, message or signature

@@ -62,7 +62,7 @@ class HeartbeatConsumer {
   static constexpr int kMaxNodes = 64;
   // Monitors `count` nodes with one consumer time [us]. Returns false above kMaxNodes or
   // for an invalid node id.
-  bool configure(const std::uint8_t* node_ids, int count, std::uint32_t consumer_time_us);
+  [[nodiscard]] bool configure(const std::uint8_t* node_ids, int count, std::uint32_t consumer_time_us);
   // Feeds one received heartbeat. Returns the event it causes (rebooted/left operational).
   HeartbeatEvent on_heartbeat(std::uint8_t node_id, NmtState state, std::uint64_t now_us);
   // Checks for timeouts; each lost node is reported once (until it is heard again).

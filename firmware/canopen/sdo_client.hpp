@@ -16,7 +16,7 @@ CanFrame sdo_expedited_write(std::uint8_t node_id, std::uint16_t index, std::uin
 CanFrame sdo_upload_request(std::uint8_t node_id, std::uint16_t index, std::uint8_t sub);
 // Decodes a server response: true for a download confirmation / expedited upload (value
 // set), false with `abort` set for an abort frame or anything unexpected.
-bool sdo_decode_response(const CanFrame& response, std::uint32_t& value, SdoAbort& abort);
+[[nodiscard]] bool sdo_decode_response(const CanFrame& response, std::uint32_t& value, SdoAbort& abort);
 
 class SdoBlockDownload {
  public:

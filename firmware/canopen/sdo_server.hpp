@@ -13,7 +13,7 @@
 namespace walkreach::canopen {
 
 // SDO abort codes (CiA 301 Table 22). Names are stable.
-enum class SdoAbort : std::uint32_t {
+enum class [[nodiscard]] SdoAbort : std::uint32_t {
   none = 0,
   toggle_bit = 0x05030000,
   timeout = 0x05040000,
@@ -62,9 +62,9 @@ class SdoServer {
 
   void init(std::uint8_t node_id, SdoObjectDictionary* od, std::uint32_t timeout_us = 1000000);
   // A request (0x600 + node). Returns true when `response` (0x580 + node) must be sent.
-  bool on_request(const CanFrame& request, std::uint64_t now_us, CanFrame& response);
+  [[nodiscard]] bool on_request(const CanFrame& request, std::uint64_t now_us, CanFrame& response);
   // Timeout supervision: true with an abort in `response` when a transfer stalled.
-  bool process(std::uint64_t now_us, CanFrame& response);
+  [[nodiscard]] bool process(std::uint64_t now_us, CanFrame& response);
   bool busy() const { return state_ != State::idle; }
   SdoAbort last_abort() const { return last_abort_; }
 

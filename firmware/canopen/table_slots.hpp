@@ -28,7 +28,7 @@ inline constexpr std::uint16_t x1f51_program_control = 0x1F51;
 inline constexpr std::uint16_t x1f56_program_identification = 0x1F56;
 inline constexpr std::uint16_t x1f57_flash_status = 0x1F57;
 
-enum class FlashStatus : std::uint8_t {
+enum class [[nodiscard]] FlashStatus : std::uint8_t {
   idle = 0,
   receiving = 1,
   received = 2,           // complete, waiting for 0x1F51 = 1
@@ -59,8 +59,8 @@ struct SlotState {
 // commit() may complete later (a worker thread): poll_commit() reports it.
 class SlotStore {
  public:
-  enum class Result : std::uint8_t { pending = 0, done = 1, failed = 2 };
-  virtual bool begin_commit(int slot, const std::uint8_t* image, std::size_t size, const SlotState& state) = 0;
+  enum class [[nodiscard]] Result : std::uint8_t { pending = 0, done = 1, failed = 2 };
+  [[nodiscard]] virtual bool begin_commit(int slot, const std::uint8_t* image, std::size_t size, const SlotState& state) = 0;
   virtual Result poll_commit() = 0;
 
  protected:

@@ -7,7 +7,7 @@
 
 namespace walkreach {
 
-enum class Status : std::uint8_t {
+enum class [[nodiscard]] Status : std::uint8_t {
   ok = 0,
   invalid_argument = 1,   // a NaN, an out-of-range value, a null pointer
   capacity_exceeded = 2,  // more than a compile-time capacity allows

@@ -8,7 +8,7 @@
 
 namespace walkreach::control {
 
-enum class GoalVerdict : std::uint8_t {
+enum class [[nodiscard]] GoalVerdict : std::uint8_t {
   accepted = 0,
   non_finite = 1,             // NaN or infinity in a field
   distance_out_of_range = 2,  // drawer distance outside [kMinDistance, kMaxDistance]

@@ -76,7 +76,7 @@ struct WalkTransition {
 const WalkTransition* find_transition(WalkState state, WalkEvent event);
 
 // Why a goal was refused (beyond the frame checks of check_goal()).
-enum class GoalRefusal : std::uint8_t {
+enum class [[nodiscard]] GoalRefusal : std::uint8_t {
   none = 0,
   invalid = 1,        // check_goal() refused it (see GoalVerdict)
   behind = 2,         // the drawer is behind the pelvis (distance <= standoff)

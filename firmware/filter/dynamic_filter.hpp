@@ -72,7 +72,7 @@ constexpr const char* name(FilterMode m) {
 
 // Outcome of a tick, most severe first where several apply. Numbers are stable; append new
 // values at the end.
-enum class FilterStatus : std::uint8_t {
+enum class [[nodiscard]] FilterStatus : std::uint8_t {
   ok = 0,
   invalid_input = 1,       // NaN / infinity in the WPG prediction, the upper body or a ZMP, a
                            // missing input, an IK refusing its input: zero correction, the

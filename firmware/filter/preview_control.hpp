@@ -27,7 +27,7 @@ namespace walkreach::filter {
 
 inline constexpr int kMaxPreviewSamples = capacity::kPreviewControlSamples;  // N_L capacity
 
-enum class PreviewStatus : std::uint8_t {
+enum class [[nodiscard]] PreviewStatus : std::uint8_t {
   ok = 0,
   invalid_config = 1,        // non-finite or out-of-range parameter, N_L beyond capacity
   riccati_not_converged = 2, // value iteration did not reach the tolerance

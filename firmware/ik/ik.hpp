@@ -55,7 +55,7 @@ inline constexpr int kMaxIterationsBound = 100;  // upper bound of every IkConfi
 // solve() returns the most severe condition in this order: invalid_model, invalid_input,
 // leg_out_of_reach, joint_limit_clamped, velocity_limited, com_not_converged (priority 1
 // inexact), hand_not_converged (priority 2 inexact), ok. IkData::events has every one seen.
-enum class IkStatus : std::uint8_t {
+enum class [[nodiscard]] IkStatus : std::uint8_t {
   ok = 0,
   leg_out_of_reach = 1,     // a sole target beyond the leg's reach: nearest leg pose, foot error > 0
   joint_limit_clamped = 2,  // a leg joint clamped to its position limit: foot error > 0
@@ -175,7 +175,7 @@ IkStatus solve(const IkModel& m, IkData& d, const IkTargets& t, const model::Con
 // joint angles of leg `side` that put its sole frame at `sole` with the base at
 // (waist_p, waist_R); angles are wrapped to (-pi, pi], limits not applied. Returns false
 // if the target is beyond reach (then the nearest pose along the hip-ankle line).
-bool solve_leg(const IkModel& m, int side, const Eigen::Vector3d& waist_p, const Eigen::Matrix3d& waist_R,
+[[nodiscard]] bool solve_leg(const IkModel& m, int side, const Eigen::Vector3d& waist_p, const Eigen::Matrix3d& waist_R,
                const Pose& sole, double q_leg[kLegJoints]);
 
 }  // namespace walkreach::ik

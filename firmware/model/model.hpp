@@ -55,7 +55,7 @@ enum class JointType : std::uint8_t {
 const char* name(JointType type);
 
 // Why a model, a table or an algorithm call was refused. Names are stable.
-enum class ModelStatus : std::uint8_t {
+enum class [[nodiscard]] ModelStatus : std::uint8_t {
   ok = 0,
   wrong_kind = 1,            // the table is not a model table / unsupported layout version
   missing_section = 2,

@@ -18,7 +18,7 @@
 
 namespace walkreach::planner {
 
-enum class PlannerStatus : std::uint8_t {
+enum class [[nodiscard]] PlannerStatus : std::uint8_t {
   ok = 0,
   goal_invalid = 1,      // non-finite distance or depth, distance <= 0 or depth < 0
   goal_unreachable = 2,  // no step sequence within kMaxActions fits the step ranges

@@ -38,7 +38,7 @@ enum HeaderField : int {
   kHdrFieldCount = 16
 };
 
-enum class PrimitiveStatus : std::uint8_t {
+enum class [[nodiscard]] PrimitiveStatus : std::uint8_t {
   ok = 0,
   table_invalid = 1,       // the container was refused (see the TableStatus)
   missing_section = 2,

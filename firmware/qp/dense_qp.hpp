@@ -41,7 +41,7 @@
 namespace walkreach::qp {
 
 // Named outcomes. Numbers are stable; append new values at the end.
-enum class QpStatus : std::uint8_t {
+enum class [[nodiscard]] QpStatus : std::uint8_t {
   ok = 0,
   infeasible = 1,       // constraints inconsistent; certificate() holds a Farkas vector
   iteration_limit = 2,  // Settings::max_iterations reached; x is the last dual-feasible point

@@ -37,7 +37,7 @@ const char* name(ElementType type);
 std::size_t element_bytes(ElementType type);  // 0 for an unknown type
 
 // Why a table was refused. Names are stable (logs, status frames, CLI messages).
-enum class TableStatus : std::uint8_t {
+enum class [[nodiscard]] TableStatus : std::uint8_t {
   ok = 0,
   too_small = 1,            // shorter than an empty table
   too_large = 2,            // above capacity::kMaxTableBytes

@@ -77,7 +77,7 @@ inline constexpr int kTemplateTerminal = kTemplateFootstep + kPreviewSteps;
 
 using WpgQpSolver = qp::DenseQpSolver<kQpVariables, kQpConstraints>;
 
-enum class WpgStatus : std::uint8_t {
+enum class [[nodiscard]] WpgStatus : std::uint8_t {
   ok = 0,
   qp_fallback = 1,         // QP failed this tick: last feasible plan kept, velocity reduced
   fallback_exhausted = 2,  // the kept plan ran out: CoM acceleration damped

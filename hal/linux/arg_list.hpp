@@ -27,6 +27,8 @@ class ArgList {
   const char* value(const char* name, const char* fallback = nullptr) const;
   // The value as a number (the whole text must parse, finite); refuses (and records the
   // error) a malformed one. Absent: `out` keeps its value and the call returns true.
+  // Not [[nodiscard]]: the refusal is recorded, so a program reads every option and then
+  // checks ok() once (the result is for a caller that needs it at once).
   bool number(const char* name, double& out);
   bool integer(const char* name, long& out);
   bool hex(const char* name, unsigned long long& out);

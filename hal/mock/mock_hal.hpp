@@ -34,12 +34,12 @@ class MockHal final : public HardwareInterface {
   HalStatus wait_next_tick(std::uint64_t& now_us) override;
   HalStatus read(std::uint64_t now_us, std::uint32_t dt_us, SensorFrame& out) override;
   HalStatus write(std::uint64_t now_us, std::uint32_t dt_us, const JointCommand& command) override;
-  bool poll_goal(Goal& out) override;
+  [[nodiscard]] bool poll_goal(Goal& out) override;
   int joint_count() const override { return config_.joint_count; }
   const char* backend_name() const override { return "mock"; }
 
   // Test and script hooks.
-  bool push_goal(const Goal& goal);  // false when the 8-entry queue is full
+  [[nodiscard]] bool push_goal(const Goal& goal);  // false when the 8-entry queue is full
   std::uint32_t late_ticks() const { return late_ticks_; }
   const double* targets() const { return q_ref_; }
 

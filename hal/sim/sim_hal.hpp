@@ -36,12 +36,12 @@ class SimHal final : public HardwareInterface {
   HalStatus wait_next_tick(std::uint64_t& now_us) override;
   HalStatus read(std::uint64_t now_us, std::uint32_t dt_us, SensorFrame& out) override;
   HalStatus write(std::uint64_t now_us, std::uint32_t dt_us, const JointCommand& command) override;
-  bool poll_goal(Goal& out) override;
+  [[nodiscard]] bool poll_goal(Goal& out) override;
   int joint_count() const override { return sim_.joint_count(); }
   const char* backend_name() const override { return "sim"; }
 
   // Script hooks: goals (the scene's goal, or any) and a physics-step observer.
-  bool push_goal(const Goal& goal);  // false when the 8-entry queue is full
+  [[nodiscard]] bool push_goal(const Goal& goal);  // false when the 8-entry queue is full
   void set_observer(StepObserver* observer) { observer_ = observer; }
   sim::Simulation& simulation() { return sim_; }
   std::uint32_t period_us() const { return period_us_; }

@@ -25,7 +25,7 @@ class CanSocket {
   // `receive_buffer` sizes the kernel queues, receive and send [bytes]: large for the drive buses (a
   // descheduled process loses nothing), small for an untrusted bus (a flood is dropped by
   // the kernel instead of delaying the frames behind it).
-  bool open(const char* ifname, const CanFilter* filters = nullptr, int count = 0,
+  [[nodiscard]] bool open(const char* ifname, const CanFilter* filters = nullptr, int count = 0,
             int receive_buffer = 4 * 1024 * 1024);
   void close();
   bool is_open() const { return fd_ >= 0; }
@@ -35,7 +35,7 @@ class CanSocket {
   // Non-blocking send; false when the kernel queue is full (counted in tx_dropped).
   bool send(const canopen::CanFrame& frame);
   // Non-blocking receive; false when nothing is pending.
-  bool receive(canopen::CanFrame& frame);
+  [[nodiscard]] bool receive(canopen::CanFrame& frame);
   // Batched variants (one sendmmsg / recvmmsg system call): the number of frames sent /
   // received. Up to kBatch frames per call.
   static constexpr int kBatch = 64;

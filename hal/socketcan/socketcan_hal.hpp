@@ -84,7 +84,7 @@ class SocketCanHal final : public HardwareInterface {
   HalStatus wait_next_tick(std::uint64_t& now_us) override;
   HalStatus read(std::uint64_t now_us, std::uint32_t dt_us, SensorFrame& out) override;
   HalStatus write(std::uint64_t now_us, std::uint32_t dt_us, const JointCommand& command) override;
-  bool poll_goal(Goal& out) override;  // goals come on the node bus (firmware/app): false
+  [[nodiscard]] bool poll_goal(Goal& out) override;  // goals come on the node bus (firmware/app): false
   int joint_count() const override { return config_.joint_count; }
   const char* backend_name() const override { return "socketcan"; }
 
@@ -134,7 +134,7 @@ class SocketCanHal final : public HardwareInterface {
   void send_sync();  // queues SYNC on every bus and flushes
   void send_rpdos(canopen::Cia402Goal goal);
   int joint_of(int bus, std::uint8_t node) const;
-  bool sdo_write_all(std::uint16_t index, std::uint8_t sub, std::uint32_t value, std::uint8_t bytes);
+  [[nodiscard]] bool sdo_write_all(std::uint16_t index, std::uint8_t sub, std::uint32_t value, std::uint8_t bytes);
   HalStatus run_state_machine(canopen::Cia402Goal goal, std::uint32_t timeout_us);
 
   SocketCanConfig config_;

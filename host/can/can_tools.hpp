@@ -22,11 +22,11 @@ class HostBus {
   void send(const canopen::CanFrame& frame);     // retries briefly when the queue is full
   int send_many(const canopen::CanFrame* frames, int count);
   // Next frame within timeout_s; false on timeout.
-  bool receive(canopen::CanFrame& frame, double timeout_s);
+  [[nodiscard]] bool receive(canopen::CanFrame& frame, double timeout_s);
   // A frame already queued, or one arriving before `deadline` (now_s() clock). Queued frames
   // are read even after the deadline: a tool descheduled past its deadline (a loaded host,
   // UML's one CPU shared with real-time processes) still sees the answers that came in time.
-  bool receive_until(canopen::CanFrame& frame, double deadline);
+  [[nodiscard]] bool receive_until(canopen::CanFrame& frame, double deadline);
   int fd() const { return socket_.fd(); }
 
  private:

@@ -42,7 +42,8 @@ int send_goal(const GoalOptions& o) {
         break;
       }
   }
-  canopen::encode_goal(goal, frame);
+  // Only the sequence changed since the encode_goal above accepted the values.
+  static_cast<void>(canopen::encode_goal(goal, frame));
   bus.send(frame);
   const double until = host::now_s() + timeout;
   canopen::CanFrame f;

@@ -37,7 +37,7 @@ struct Command {
 };
 
 // Registers a command; called by WALKREACH_COMMAND at static-initialisation time.
-bool register_command(const Command& command);
+[[nodiscard]] bool register_command(const Command& command);
 const std::vector<Command>& commands();
 
 // A usage error found after parsing (a combination CLI11 cannot express): exit 2.

@@ -7,7 +7,7 @@
 
 namespace walkreach::host {
 
-enum class PlotResult {
+enum class [[nodiscard]] PlotResult {
   written,    // the script ran and exited 0
   no_python,  // no python3 that imports matplotlib (toolchain/install-deps.sh installs one)
   failed,     // the script ran and failed; its own message went to stderr

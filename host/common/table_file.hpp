@@ -45,7 +45,7 @@ class TableBuilder {
 // Kind-specific printer for `walkreach table check`: prints what the table holds and
 // validates its content; returns false (after printing why) if the content is invalid.
 using TableDescriber = bool (*)(const tables::TableView& view, std::string& error);
-bool register_table_describer(tables::TableKind kind, TableDescriber describer);
+[[nodiscard]] bool register_table_describer(tables::TableKind kind, TableDescriber describer);
 TableDescriber table_describer(tables::TableKind kind);
 
 }  // namespace walkreach::host

@@ -79,7 +79,9 @@ WALKREACH_COMMAND(model_build, "model build", "build the model table from a URDF
     host::load_model_image(image, o->out);  // the firmware loader accepts what we wrote
     host::write_file_atomic(o->out, image);
     tables::TableView view;
-    view.parse(image.data(), image.size());
+    const tables::TableStatus parsed = view.parse(image.data(), image.size());
+    if (parsed != tables::TableStatus::ok)
+      throw host::TableFileError(o->out + ": written table refused: " + tables::describe(parsed));
     std::printf("%s: model table, %d joints, %zu frames, %.4f kg, %zu bytes, model hash %016" PRIx64 "%s\n",
                 o->out.c_str(), robot.joint_count(), robot.frames.size(), robot.total_mass(), image.size(),
                 view.header().model_hash, robot.has_half_sitting ? "" : " (no half_sitting configuration)");

@@ -179,7 +179,11 @@ int plan_approach(const PlanOptions& o) {
   }
   static planner::PlannerModel planner_model;
   static planner::Plan plan;
-  primitives::load_planner_model(model, planner_model);  // ok: the primitive table was bound
+  const auto ms = primitives::load_planner_model(model, planner_model);
+  if (ms != planner::PlannerStatus::ok) {
+    std::fprintf(stderr, "%s: planner model refused: %s\n", path.c_str(), planner::name(ms));
+    return 1;
+  }
   const planner::PlanGoal goal{o.distance, o.depth};
   const auto gs = planner::plan_goal(planner_model, goal, plan);
   if (gs != planner::PlannerStatus::ok) {
@@ -236,7 +240,11 @@ int plan_approach(const PlanOptions& o) {
       }
     }
     const double t = data.tick * 0.005;
-    primitives::synthesize_tick(model, data);
+    const auto ss = primitives::synthesize_tick(model, data);
+    if (ss != primitives::PrimitiveStatus::ok) {  // the tick did not advance: the loop would not end
+      std::fprintf(stderr, "synthesis stopped at tick %u: %s\n", data.tick, primitives::name(ss));
+      return 1;
+    }
     csv.cell(t).cell(data.action_index).cell(static_cast<int>(data.plan.actions[data.action_index].action));
     csv.cells({data.v_ref, data.omega_ref, data.pelvis_x});
     for (int i = 0; i < model.nj; ++i) csv.cell(data.q[i]);

@@ -258,8 +258,8 @@ RunResult run_simulation(const RunConfig& config) {
   command = hal::JointCommand{};
   std::uint64_t now_us = 0;
   if (hal.configure() != hal::HalStatus::ok) throw std::runtime_error("simulation backend did not configure");
-  hal.wait_next_tick(now_us);
-  hal.read(now_us, hal.period_us(), sensors);
+  const hal::HalStatus first = hal::first_tick(hal, now_us, hal.period_us(), sensors);
+  if (first != hal::HalStatus::ok) throw std::runtime_error(std::string("simulation backend did not read: ") + hal::name(first));
   if (hal.activate() != hal::HalStatus::ok || controller.start(sensors) != Status::ok)
     throw std::runtime_error("could not activate the controller");
   if (walk.enabled) {
@@ -303,7 +303,8 @@ RunResult run_simulation(const RunConfig& config) {
     if (ts == hal::HalStatus::stopped) break;
     const double t = static_cast<double>(now_us) * 1e-6;
     while (next_cue < cues.size() && t >= cues[next_cue].t) {
-      controller.request_posture(cues[next_cue].q->data(), cues[next_cue].duration);
+      const Status cue = controller.request_posture(cues[next_cue].q->data(), cues[next_cue].duration);
+      if (cue != Status::ok) throw std::runtime_error(std::string("scripted posture refused: ") + name(cue));
       ++next_cue;
     }
     if (config.push.time_s >= 0.0 && std::fabs(t - config.push.time_s) < 0.5 * hal.period_us() * 1e-6)
@@ -313,7 +314,7 @@ RunResult run_simulation(const RunConfig& config) {
     const std::uint64_t before_tick = HeapCounter::count();
     const auto t0 = Clock::now();
     HeapCounter::enable(true);
-    hal.read(now_us, dt_us, sensors);
+    if (hal.read(now_us, dt_us, sensors) != hal::HalStatus::ok) ++result.tick_errors;
     hal::Goal goal;
     if (walk.enabled) {
       while (hal.poll_goal(goal)) {
@@ -322,12 +323,13 @@ RunResult run_simulation(const RunConfig& config) {
         result.goal_verdict = refusal == control::GoalRefusal::invalid ? std::string("invalid: ") + control::name(g_walk.last_verdict)
                                                                         : std::string(control::name(refusal));
       }
-      control::tick(g_walk_model, g_walk, sensors, command);
+      if (control::tick(g_walk_model, g_walk, sensors, command) != Status::ok) ++result.tick_errors;
     } else {
-      while (hal.poll_goal(goal)) controller.submit_goal(goal);
-      controller.tick(sensors, now_us, dt_us, command);
+      // A refused goal is counted in telemetry().rejected_goals (last_verdict says why).
+      while (hal.poll_goal(goal)) static_cast<void>(controller.submit_goal(goal));
+      if (controller.tick(sensors, now_us, dt_us, command) != Status::ok) ++result.tick_errors;
     }
-    hal.write(now_us, dt_us, command);
+    if (hal.write(now_us, dt_us, command) != hal::HalStatus::ok) ++result.tick_errors;
     HeapCounter::enable(false);
     g_tick_us.add(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
     heap_tick += HeapCounter::count() - before_tick;
@@ -340,7 +342,7 @@ RunResult run_simulation(const RunConfig& config) {
       // goals: the first relative to the pelvis now; a jump relative to the pelvis then
       const Eigen::Vector3d pelvis = s.root_pose.translation();
       if (!goal_sent && t >= walk.goal_at_s) {
-        hal.push_goal(walk.goal);
+        if (!hal.push_goal(walk.goal)) throw std::runtime_error("goal queue full: the scripted goal was not sent");
         goal_sent = true;
       }
       if (!jump_sent && walk.jump_at_s >= 0.0 && t >= walk.jump_at_s) {
@@ -348,7 +350,7 @@ RunResult run_simulation(const RunConfig& config) {
         g.drawer_distance_m = walk.jump_to_m - pelvis.x();
         g.lateral_offset_m = walk.goal.lateral_offset_m - pelvis.y();
         g.sequence = static_cast<std::uint16_t>(walk.goal.sequence + 1);
-        hal.push_goal(g);
+        if (!hal.push_goal(g)) throw std::runtime_error("goal queue full: the scripted goal jump was not sent");
         jump_sent = true;
       }
       if (result.state_sequence.back() != control::name(w.state)) result.state_sequence.push_back(control::name(w.state));
@@ -471,7 +473,7 @@ RunResult run_simulation(const RunConfig& config) {
   if (log) log->close();
   if (frames) frames->close();
   result.wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  hal.deactivate();
+  if (hal.deactivate() != hal::HalStatus::ok) ++result.tick_errors;
 
   const sim::SimSensors& s = simulation.sensors();
   result.fell = s.fell;

@@ -22,10 +22,10 @@ enum class Motion : std::uint8_t {
   weight_shift = 2,  // hip/ankle roll 0.12 rad: pelvis over the left foot, over the right, back
 };
 const char* name(Motion m);
-bool parse_motion(const std::string& text, Motion& out);
+[[nodiscard]] bool parse_motion(const std::string& text, Motion& out);
 
 // Named postures the run can start from and hold ("half-sitting").
-bool named_posture(const std::string& posture, std::vector<double>& q);
+[[nodiscard]] bool named_posture(const std::string& posture, std::vector<double>& q);
 std::vector<std::string> posture_names();
 
 struct Push {
@@ -70,6 +70,9 @@ struct RunResult {
   double fall_time_s = -1.0;
   double simulated_s = 0.0;
   std::uint64_t ticks = 0;
+  // Ticks where the HAL refused a read or a write or the controller's tick failed (and a
+  // refused deactivate): 0 in a healthy run.
+  std::uint64_t tick_errors = 0;
   double wall_s = 0.0;
   double real_time_factor = 0.0;
   // ZMP [mm]: measured (ankle F/T) against the reference (CoM ground projection while no

@@ -84,7 +84,7 @@ int run_wpg(const WpgRunOptions& o) {
   auto model = std::make_unique<wpg::WpgModel>();
   if (wpg::init_model(config, *model) != Status::ok) throw cli::UsageError{"invalid WPG configuration"};
   auto data = std::make_unique<wpg::WpgData>();
-  wpg::init(*model, *data);
+  if (wpg::init(*model, *data) != Status::ok) throw cli::UsageError{"WPG did not start from the configured stance"};
   wpg::request_start(*data);
   make_dir(dir);
   host::CsvWriter csv(dir + "/wpg.csv",

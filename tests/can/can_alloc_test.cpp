@@ -57,12 +57,12 @@ TEST(CanAllocations, protocol_path_allocates_nothing) {
 
   linux_support::HeapCounter::begin();
   std::uint64_t now = 0;
-  int refused = 0;
+  int refused = 0, failed_calls = 0;  // statuses counted here, checked after the counted loop
   for (int tick = 0; tick < 10000; ++tick, now += 5000) {
     // a goal flood frame and a drive feedback frame per tick
     hal::Goal g{2.0, 0.0, 0.2, static_cast<std::uint16_t>(tick)};
     CanFrame f;
-    encode_goal(g, f);
+    if (encode_goal(g, f) != FrameStatus::ok) ++failed_calls;
     (void)node.on_frame(f, now);
     std::uint8_t id;
     DriveFeedback fb;
@@ -88,15 +88,20 @@ TEST(CanAllocations, protocol_path_allocates_nothing) {
         n = next;
       }
       CanFrame reply;
-      server.on_request(sdo_expedited_write(kControllerNodeId, x1f51_program_control, 1, 1, 1), now, reply);
+      if (!server.on_request(sdo_expedited_write(kControllerNodeId, x1f51_program_control, 1, 1, 1), now, reply))
+        ++failed_calls;
     }
     slots.process();
-    if (slots.status() == FlashStatus::signature_invalid) ++refused, slots.write(x1f51_program_control, 1,
-                                                                                 reinterpret_cast<const std::uint8_t*>("\3"), 1);
+    if (slots.status() == FlashStatus::signature_invalid) {
+      ++refused;
+      if (slots.write(x1f51_program_control, 1, reinterpret_cast<const std::uint8_t*>("\3"), 1) != SdoAbort::none)
+        ++failed_calls;
+    }
   }
   const std::uint64_t allocations = linux_support::HeapCounter::end();
   EXPECT_EQ(allocations, 0u);
   EXPECT_EQ(refused, 10);  // every flash went through verification
+  EXPECT_EQ(failed_calls, 0);
 }
 
 }  // namespace

@@ -104,7 +104,8 @@ struct Slots : ::testing::Test {
     EXPECT_TRUE(server.on_request(sdo_expedited_write(kNode, x1f51_program_control, 1, value, 1), 0, r));
     std::uint32_t v;
     SdoAbort abort;
-    sdo_decode_response(r, v, abort);
+    const bool confirmed = sdo_decode_response(r, v, abort);
+    EXPECT_EQ(confirmed, abort == SdoAbort::none);
     return abort;
   }
 
@@ -284,7 +285,8 @@ TEST_F(Slots, small_order_key_is_refused_at_init_and_nothing_activates) {
             FlashStatus::idle);
   EXPECT_EQ(good.restore(state), FlashStatus::activated);  // the same image under the real key
   TableSlots refused;
-  refused.init(SlotBuffers{{a.data(), b.data()}, a.size()}, tables::TableKind::primitives, zero, kModel, &store);
+  EXPECT_EQ(refused.init(SlotBuffers{{a.data(), b.data()}, a.size()}, tables::TableKind::primitives, zero, kModel, &store),
+            FlashStatus::key_refused);
   EXPECT_EQ(refused.restore(state), FlashStatus::key_refused);
   EXPECT_EQ(refused.active_table(), nullptr);
 }
@@ -307,12 +309,14 @@ TEST_F(Slots, restart_restores_the_stored_active_slot_and_falls_back_when_it_is_
   std::memcpy(a2.data(), store.slot[0].data(), store.slot[0].size());
   std::memcpy(b2.data(), store.slot[1].data(), store.slot[1].size());
   TableSlots restarted;
-  restarted.init(SlotBuffers{{a2.data(), b2.data()}, a2.size()}, tables::TableKind::primitives, pk, kModel, &store);
+  ASSERT_EQ(restarted.init(SlotBuffers{{a2.data(), b2.data()}, a2.size()}, tables::TableKind::primitives, pk, kModel, &store),
+            FlashStatus::idle);
   EXPECT_EQ(restarted.restore(store.state), FlashStatus::activated);
   EXPECT_EQ(restarted.active_slot(), 1);
   b2[50] ^= 0xFF;  // the active slot's file got damaged: the other slot is used
   TableSlots damaged;
-  damaged.init(SlotBuffers{{a2.data(), b2.data()}, a2.size()}, tables::TableKind::primitives, pk, kModel, &store);
+  ASSERT_EQ(damaged.init(SlotBuffers{{a2.data(), b2.data()}, a2.size()}, tables::TableKind::primitives, pk, kModel, &store),
+            FlashStatus::idle);
   EXPECT_EQ(damaged.restore(store.state), FlashStatus::activated);
   EXPECT_EQ(damaged.active_slot(), 0);
 }
@@ -326,12 +330,14 @@ TEST_F(Slots, restart_without_an_active_record_tries_both_slots_newest_first) {
   SlotState no_active = store.state;
   no_active.active = -1;
   TableSlots restarted;
-  restarted.init(SlotBuffers{{a2.data(), b2.data()}, a2.size()}, tables::TableKind::primitives, pk, kModel, &store);
+  ASSERT_EQ(restarted.init(SlotBuffers{{a2.data(), b2.data()}, a2.size()}, tables::TableKind::primitives, pk, kModel, &store),
+            FlashStatus::idle);
   EXPECT_EQ(restarted.restore(no_active), FlashStatus::activated);
   EXPECT_EQ(restarted.active_slot(), 1);  // the newer table, not only slot A
   b2[50] ^= 0xFF;
   TableSlots damaged;
-  damaged.init(SlotBuffers{{a2.data(), b2.data()}, a2.size()}, tables::TableKind::primitives, pk, kModel, &store);
+  ASSERT_EQ(damaged.init(SlotBuffers{{a2.data(), b2.data()}, a2.size()}, tables::TableKind::primitives, pk, kModel, &store),
+            FlashStatus::idle);
   EXPECT_EQ(damaged.restore(no_active), FlashStatus::activated);
   EXPECT_EQ(damaged.active_slot(), 0);
 }

@@ -69,7 +69,7 @@ void start(Fixture& f) {
 }
 
 void step(Fixture& f) {
-  control::tick(f.walking, f.data, f.sensors, f.command);
+  benchmark::DoNotOptimize(control::tick(f.walking, f.data, f.sensors, f.command));
   for (int j = 0; j < f.robot->n_joints; ++j) f.sensors.q[j] = f.command.q_ref[j];
   const bool left = f.data.wpg_out.phase != wpg::SupportPhase::right_support;
   const bool right = f.data.wpg_out.phase != wpg::SupportPhase::left_support;

@@ -39,8 +39,10 @@ void run(benchmark::State& state, const FilterConfig& config) {
   in.wpg_model = &wm;
   in.wpg_data = &wd;
   in.upper = UpperBodySource{test::upper_sample, &um};
-  wpg::init_model(test::wpg_config(r), wm);
-  init_model(config, *r.model, *r.ik, fm);
+  if (wpg::init_model(test::wpg_config(r), wm) != Status::ok || init_model(config, *r.model, *r.ik, fm) != FilterStatus::ok) {
+    state.SkipWithError("configuration refused");
+    return;
+  }
   constexpr int kTicks = 1600;
   std::vector<double> best(kTicks, 1e30);
   std::vector<int> evaluated(kTicks, 0);
@@ -50,12 +52,14 @@ void run(benchmark::State& state, const FilterConfig& config) {
   FilterOutput out;
   for (auto _ : state) {
     if (k == kTicks) {
-      wpg::init(wm, wd, r.left, r.right);
+      if (wpg::init(wm, wd, r.left, r.right) != Status::ok || init(fm, fd) != FilterStatus::ok) {
+        state.SkipWithError("init refused");
+        break;
+      }
       wpg::request_start(wd);
-      init(fm, fd);
       k = 0;
     }
-    wpg::tick(wm, wd, wpg::WpgInput{0.2, 0.0, 0.0}, wo);
+    benchmark::DoNotOptimize(wpg::tick(wm, wd, wpg::WpgInput{0.2, 0.0, 0.0}, wo));
     um.now = wd.time;
     const auto t0 = Clock::now();
     const FilterStatus st = tick(fm, fd, in, out);

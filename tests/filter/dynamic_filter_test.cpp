@@ -168,7 +168,7 @@ struct FilterRig {
     wpg::request_start(*wd);
   }
   FilterStatus step(FilterOutput& out) {
-    wpg::tick(*wm, *wd, wpg::WpgInput{0.2, 0.0, 0.0}, wo);
+    EXPECT_EQ(wpg::tick(*wm, *wd, wpg::WpgInput{0.2, 0.0, 0.0}, wo), wpg::WpgStatus::ok);
     um.now = wd->time;
     return tick(*fm, *fd, in, out);
   }

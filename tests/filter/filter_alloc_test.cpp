@@ -50,7 +50,7 @@ TEST(FilterAllocation, zero_allocations_over_1200_filter_ticks) {
     setup_ok += wpg::init(wm, wd, r.left, r.right) == Status::ok;
     wpg::request_start(wd);
     for (int k = 0; k < 400; ++k) {
-      wpg::tick(wm, wd, wpg::WpgInput{0.2, 0.0, 0.0}, wo);
+      EXPECT_EQ(wpg::tick(wm, wd, wpg::WpgInput{0.2, 0.0, 0.0}, wo), wpg::WpgStatus::ok);
       um.now = wd.time;
       um.poison = k == 250;
       if (tick(fm, fd, in, out) == FilterStatus::ok) ++ok_ticks;

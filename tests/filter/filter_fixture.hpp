@@ -160,10 +160,12 @@ inline Walk run_walk(const Robot& r, const FilterConfig& fc, const WalkSpec& spe
   wpg::WpgOutput wo;
   for (int k = 0; k < ticks; ++k) {
     if (k == 10) wpg::request_start(*wd);
-    wpg::tick(*wm, *wd, wpg::WpgInput{spec.vx, spec.vy, spec.omega}, wo);
+    // A QP fallback is the WPG's own recovery (kept in the walk); a refused input is a bug.
+    const wpg::WpgStatus ws = wpg::tick(*wm, *wd, wpg::WpgInput{spec.vx, spec.vy, spec.omega}, wo);
+    if (ws == wpg::WpgStatus::invalid_input || ws == wpg::WpgStatus::not_initialized) throw std::runtime_error("wpg tick");
     um.now = wd->time;
     wpg::WpgSample s;
-    wpg::predict(*wm, *wd, 0.0, s);
+    if (wpg::predict(*wm, *wd, 0.0, s) != Status::ok) throw std::runtime_error("wpg predict");
     UpperBodyTargets u;
     upper_at(um, um.now, u);
     FilterOutput fo;

@@ -128,7 +128,7 @@ TEST(PreviewControl, gains_round_trip_through_a_preview_gains_table) {
   std::size_t other = 0;
   tables::TableWriter w(buffer.data(), buffer.size());
   const double one = 1.0;
-  w.add_f64(1, &one, 1);
+  ASSERT_EQ(w.add_f64(1, &one, 1), tables::TableStatus::ok);
   ASSERT_EQ(w.finish(tables::TableKind::wpg, 1, 0, "x", other), tables::TableStatus::ok);
   ASSERT_EQ(view.parse(buffer.data(), other), tables::TableStatus::ok);
   EXPECT_EQ(load_preview_table(view, *loaded, ts), PreviewStatus::invalid_table);

@@ -39,7 +39,7 @@ TEST(WpgPreview, zero_ahead_reproduces_the_output_of_the_tick) {
   for (int k = 0; k < 1200; ++k) {
     const WpgInput in{k < 600 ? 0.3 : 0.1, k > 700 ? 0.05 : 0.0, k > 400 ? 0.2 : 0.0};
     if (k == 900) request_stop(*w.data, 1);
-    w.step(in);
+    ASSERT_EQ(w.step(in), WpgStatus::ok);
     WpgSample s;
     ASSERT_EQ(predict(*w.model, *w.data, 0.0, s), Status::ok);
     for (int i = 0; i < 2; ++i) {
@@ -89,7 +89,7 @@ TEST(WpgPreview, swing_foot_with_a_frozen_target_is_predicted_exactly) {
   int checked = 0;
   double worst = 0.0;
   for (int k = 0; k < 800; ++k) {
-    w.step(WpgInput{0.3, 0.0, 0.0});
+    ASSERT_EQ(w.step(WpgInput{0.3, 0.0, 0.0}), WpgStatus::ok);
     if (!w.data->target_frozen || w.out.phase == SupportPhase::double_support) continue;
     // The landing point is fixed: run a copy of the WPG to touch-down and compare.
     auto copy = std::make_unique<WpgData>(*w.data);
@@ -97,7 +97,7 @@ TEST(WpgPreview, swing_foot_with_a_frozen_target_is_predicted_exactly) {
     const int ticks = static_cast<int>(std::floor(remaining / w.model->config.control_period + 1e-9));
     WpgOutput o;
     for (int j = 1; j <= ticks; ++j) {
-      tick(*w.model, *copy, WpgInput{0.3, 0.0, 0.0}, o);
+      ASSERT_EQ(tick(*w.model, *copy, WpgInput{0.3, 0.0, 0.0}, o), WpgStatus::ok);
       WpgSample s;
       ASSERT_EQ(predict(*w.model, *w.data, j * w.model->config.control_period, s), Status::ok);
       worst = std::max({worst, foot_distance(s.left, o.left), foot_distance(s.right, o.right),
@@ -118,14 +118,14 @@ TEST(WpgPreview, window_prediction_follows_the_replanning_wpg_loosely) {
   // docs/filter.md "Reuse" has what this costs the sliding window.
   Wpg w;
   request_start(*w.data);
-  for (int k = 0; k < 600; ++k) w.step(WpgInput{0.3, 0.0, 0.0});
+  for (int k = 0; k < 600; ++k) ASSERT_EQ(w.step(WpgInput{0.3, 0.0, 0.0}), WpgStatus::ok);
   double com = 0.0, zmp = 0.0, feet = 0.0;
   for (int trial = 0; trial < 8; ++trial) {
-    for (int k = 0; k < 20; ++k) w.step(WpgInput{0.3, 0.0, 0.0});
+    for (int k = 0; k < 20; ++k) ASSERT_EQ(w.step(WpgInput{0.3, 0.0, 0.0}), WpgStatus::ok);
     auto copy = std::make_unique<WpgData>(*w.data);
     WpgOutput o;
     for (int j = 1; j <= 140; ++j) {
-      tick(*w.model, *copy, WpgInput{0.3, 0.0, 0.0}, o);
+      ASSERT_EQ(tick(*w.model, *copy, WpgInput{0.3, 0.0, 0.0}, o), WpgStatus::ok);
       WpgSample s;
       ASSERT_EQ(predict(*w.model, *w.data, j * w.model->config.control_period, s), Status::ok);
       com = std::max(com, std::hypot(s.com_pos[0] - o.com_pos[0], s.com_pos[1] - o.com_pos[1]));
@@ -142,16 +142,16 @@ TEST(WpgPreview, window_prediction_follows_the_replanning_wpg_loosely) {
 
 TEST(WpgPreview, standing_feet_stay_and_a_closing_step_ends_in_standing) {
   Wpg w;
-  w.step(WpgInput{});
+  ASSERT_EQ(w.step(WpgInput{}), WpgStatus::ok);
   WpgSample s;
   ASSERT_EQ(predict(*w.model, *w.data, 0.5, s), Status::ok);
   EXPECT_EQ(s.gait, GaitState::standing);
   EXPECT_EQ(s.left.x, w.out.left.x);
   EXPECT_EQ(s.right.y, w.out.right.y);
   request_start(*w.data);
-  for (int k = 0; k < 400; ++k) w.step(WpgInput{0.2, 0.0, 0.0});
+  for (int k = 0; k < 400; ++k) ASSERT_EQ(w.step(WpgInput{0.2, 0.0, 0.0}), WpgStatus::ok);
   request_stop(*w.data, 0);
-  w.step(WpgInput{0.2, 0.0, 0.0});
+  ASSERT_EQ(w.step(WpgInput{0.2, 0.0, 0.0}), WpgStatus::ok);
   // The closing step lands within two steps: the prediction far enough ahead is standing,
   // feet side by side at the rest distance.
   ASSERT_EQ(predict(*w.model, *w.data, 2.0, s), Status::ok);
@@ -172,7 +172,7 @@ TEST(WpgPreview, bad_arguments_are_refused) {
   auto fresh = std::make_unique<WpgData>();
   EXPECT_EQ(predict(*w.model, *fresh, 0.1, s), Status::not_ready);
   // Beyond the plan's horizon the CoM is extrapolated and flagged.
-  w.step(WpgInput{});
+  ASSERT_EQ(w.step(WpgInput{}), WpgStatus::ok);
   ASSERT_EQ(predict(*w.model, *w.data, 3.0, s), Status::ok);
   EXPECT_TRUE(s.beyond_plan);
   EXPECT_TRUE(std::isfinite(s.com_pos[0]) && std::isfinite(s.zmp[1]));

@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -118,7 +119,9 @@ const Sequence& sequence(int kind) {
       g->targets.right_hand += Eigen::Vector3d(1.0, -0.5, 0.0);
       g->targets.left_hand += Eigen::Vector3d(1.0, 0.5, 0.0);
     }
-    solve(ik, *d, g->targets, q, kDt, q);
+    // An inexact solve is a sample too (kind 2 puts the hands out of reach); a refusal is a bug.
+    const IkStatus st = solve(ik, *d, g->targets, q, kDt, q);
+    if (st == IkStatus::invalid_input || st == IkStatus::invalid_model) std::abort();
     s.solution.push_back(q);
     s.samples.push_back(std::move(g));
   }
@@ -263,9 +266,11 @@ void LegsSolve(benchmark::State& state) {
     const ConfigVector& w = s.solution[k];
     const Eigen::Matrix3d Rw = model::base_rotation(w);
     const auto t0 = Clock::now();
-    solve_leg(ik, kRight, w.head<3>(), Rw, s.samples[k]->targets.right_sole, q[0]);
-    solve_leg(ik, kLeft, w.head<3>(), Rw, s.samples[k]->targets.left_sole, q[1]);
+    const bool right_reached = solve_leg(ik, kRight, w.head<3>(), Rw, s.samples[k]->targets.right_sole, q[0]);
+    const bool left_reached = solve_leg(ik, kLeft, w.head<3>(), Rw, s.samples[k]->targets.left_sole, q[1]);
     const auto t1 = Clock::now();
+    benchmark::DoNotOptimize(right_reached);
+    benchmark::DoNotOptimize(left_reached);
     benchmark::DoNotOptimize(q);
     const double sec = std::chrono::duration<double>(t1 - t0).count();
     state.SetIterationTime(sec);

@@ -38,7 +38,7 @@ TEST(ModelAllocations, algorithms_and_loader_never_allocate) {
   double sink = 0.0;
   linux_support::HeapCounter::begin();
   for (int k = 0; k < 10000; ++k) {
-    view.parse(buffer, size);
+    ASSERT_EQ(view.parse(buffer, size), tables::TableStatus::ok);
     ASSERT_EQ(load_model(view, *model), ModelStatus::ok);
     const ConfigVector& q = model->half_sitting;
     sink += rnea(*model, *data, q, st.v, st.a)[6];
@@ -49,7 +49,7 @@ TEST(ModelAllocations, algorithms_and_loader_never_allocate) {
     update_frame_placements(*model, *data);
     frame_jacobian(*model, *data, 5, J);
     sink += J(0, 6);
-    multibody_zmp(*model, *data, q, st.v, st.a, 0.0, zmp);
+    ASSERT_EQ(multibody_zmp(*model, *data, q, st.v, st.a, 0.0, zmp), ModelStatus::ok);
     sink += zmp.x();
   }
   const std::uint64_t allocations = linux_support::HeapCounter::end();

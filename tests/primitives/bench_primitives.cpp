@@ -24,20 +24,24 @@ bool setup() {
 }
 
 // Step planner and LWLR of a fresh approach to `goal` (what a goal frame triggers).
-void start_approach(const planner::PlanGoal& goal) {
-  planner::plan_goal(g_planner, goal, g_plan);
-  start_plan(g_model, g_plan, g_data);
+bool start_approach(const planner::PlanGoal& goal) {
+  return planner::plan_goal(g_planner, goal, g_plan) == planner::PlannerStatus::ok &&
+         start_plan(g_model, g_plan, g_data) == PrimitiveStatus::ok;
 }
 
 void PlanWhole(benchmark::State& state) {
   if (!setup()) state.SkipWithError("table");
   for (auto _ : state) {
     // 1280 ticks: re-plan the goal as far as needed and run the ticks
-    start_approach({2.4, 0.2});
+    if (!start_approach({2.4, 0.2})) {
+      state.SkipWithError("plan");
+      break;
+    }
     int ticks = 0;
     while (ticks < 1280) {
-      if (finished(g_data)) start_approach({2.4, 0.2});
-      synthesize_tick(g_model, g_data);
+      // the goal was planned once above: the same goal plans again
+      if (finished(g_data)) benchmark::DoNotOptimize(start_approach({2.4, 0.2}));
+      benchmark::DoNotOptimize(synthesize_tick(g_model, g_data));
       ++ticks;
     }
     benchmark::DoNotOptimize(g_data.q[0]);
@@ -47,10 +51,10 @@ BENCHMARK(PlanWhole)->Name("PlanWhole/walkreach")->Unit(benchmark::kMicrosecond)
 
 void SynthTick(benchmark::State& state) {
   if (!setup()) state.SkipWithError("table");
-  start_approach({3.9, 0.2});
+  if (!start_approach({3.9, 0.2})) state.SkipWithError("plan");
   for (auto _ : state) {
-    if (finished(g_data)) start_approach({3.9, 0.2});
-    synthesize_tick(g_model, g_data);
+    if (finished(g_data)) benchmark::DoNotOptimize(start_approach({3.9, 0.2}));  // planned once above
+    benchmark::DoNotOptimize(synthesize_tick(g_model, g_data));
     benchmark::DoNotOptimize(g_data.q[0]);
   }
 }

@@ -60,9 +60,9 @@ TEST(PrimitivesFirmware, wrong_model_hash_kind_or_crc_refused) {
   static std::uint8_t other[4096];
   tables::TableWriter w(other, sizeof other);
   const double x = 1;
-  w.add_f64(1, &x, 1);
+  ASSERT_EQ(w.add_f64(1, &x, 1), tables::TableStatus::ok);
   std::size_t n = 0;
-  w.finish(tables::TableKind::model, 1, 0, "model", n);
+  ASSERT_EQ(w.finish(tables::TableKind::model, 1, 0, "model", n), tables::TableStatus::ok);
   EXPECT_EQ(load_primitive_table(other, n, 0, v, m, &ts), PrimitiveStatus::table_invalid);
 }
 
@@ -98,14 +98,14 @@ TEST(PrimitivesFirmware, replan_keeps_started_actions_and_blends) {
   const int before = f.data.plan.normal_steps;
   const double first = f.data.plan.actions[0].step_length;
   double prev[capacity::kMaxJoints];
-  for (int k = 0; k < 200; ++k) synthesize_tick(f.model, f.data);
+  for (int k = 0; k < 200; ++k) EXPECT_EQ(synthesize_tick(f.model, f.data), PrimitiveStatus::ok);
   for (int i = 0; i < f.model.nj; ++i) prev[i] = f.data.q[i];
   ASSERT_EQ(planner::replan(f.planner, {3.2, 0.2}, f.data.tick, f.plan), planner::PlannerStatus::ok);
   ASSERT_EQ(update_plan(f.model, f.plan, f.data), PrimitiveStatus::ok);
   EXPECT_EQ(f.data.plan.actions[0].step_length, first);
   EXPECT_GT(f.data.plan.normal_steps, before);
   while (!finished(f.data)) {
-    synthesize_tick(f.model, f.data);
+    EXPECT_EQ(synthesize_tick(f.model, f.data), PrimitiveStatus::ok);
     for (int i = 0; i < f.model.nj; ++i) {
       ASSERT_LE(std::abs(f.data.q[i] - prev[i]), f.model.vmax[i] * 0.005);
       prev[i] = f.data.q[i];

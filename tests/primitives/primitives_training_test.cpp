@@ -225,7 +225,7 @@ TEST(PrimitivesSynthesis, training_examples_reconstructed_with_q_above_095) {
     EXPECT_NEAR(d.plan.reach, ex.reach, 0.03);
     std::vector<std::vector<double>> q;
     while (!finished(d)) {
-      synthesize_tick(t.model, d);
+      EXPECT_EQ(synthesize_tick(t.model, d), PrimitiveStatus::ok);
       q.emplace_back(d.q, d.q + t.model.nj);
     }
     for (std::size_t s = 0; s < ex.instances.size(); ++s) {
@@ -256,7 +256,7 @@ TEST(PrimitivesSynthesis, novel_goals_continuous_and_within_limits) {
       std::vector<double> prev(t.model.nj);
       bool first = true;
       while (!finished(d)) {
-        synthesize_tick(t.model, d);
+        EXPECT_EQ(synthesize_tick(t.model, d), PrimitiveStatus::ok);
         for (int i = 0; i < t.model.nj; ++i) {
           const int j = static_cast<int>(t.model.joint_index[i]);
           ASSERT_GE(d.q[i], t.limits[j].lower);
@@ -290,7 +290,7 @@ TEST(PrimitivesPlanner, goal_jump_mid_approach_adds_a_step_smoothly) {
       ASSERT_EQ(update_plan(t.model, plan, d), PrimitiveStatus::ok);
       jumped = true;
     }
-    synthesize_tick(t.model, d);
+    EXPECT_EQ(synthesize_tick(t.model, d), PrimitiveStatus::ok);
     for (int i = 0; i < t.model.nj; ++i) {
       if (!first) ASSERT_LE(std::abs(d.q[i] - prev[i]), t.model.vmax[i] * kDt);
       prev[i] = d.q[i];

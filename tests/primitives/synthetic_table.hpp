@@ -20,6 +20,8 @@ inline std::size_t make_synthetic_table(std::uint8_t* buffer, std::size_t capaci
                                         std::uint64_t model_hash = kSynthModelHash) {
   constexpr double kPi = 3.14159265358979323846;
   tables::TableWriter w(buffer, capacity_bytes);
+  // The writer keeps its first refusal and finish() returns it (checked at the end), so
+  // the adds need no check of their own.
   const int J = kSynthK1 + kSynthK2;
   std::uint32_t header[kHdrFieldCount] = {};
   header[kHdrJoints] = kSynthJoints;
@@ -32,31 +34,31 @@ inline std::size_t make_synthetic_table(std::uint8_t* buffer, std::size_t capaci
     header[kHdrLwlrCount + a] = kSynthMemory;
     header[kHdrLwlrParams + a] = a == 2 ? 2 : 1;
   }
-  w.add(kSecHeader, tables::ElementType::u32, header, kHdrFieldCount);
+  static_cast<void>(w.add(kSecHeader, tables::ElementType::u32, header, kHdrFieldCount));
   std::uint32_t idx[kSynthJoints];
   double lim[kSynthJoints * 3];
   for (int i = 0; i < kSynthJoints; ++i) {
     idx[i] = static_cast<std::uint32_t>(12 + i);
     lim[3 * i] = -3.0, lim[3 * i + 1] = 3.0, lim[3 * i + 2] = 4.0;
   }
-  w.add(kSecJointIndex, tables::ElementType::u32, idx, kSynthJoints);
-  w.add_f64(kSecJointLimits, lim, kSynthJoints * 3, 3);
+  static_cast<void>(w.add(kSecJointIndex, tables::ElementType::u32, idx, kSynthJoints));
+  static_cast<void>(w.add_f64(kSecJointLimits, lim, kSynthJoints * 3, 3));
   const double timing[4] = {1.6, 2.0, 0.4, 0.0};
-  w.add_f64(kSecTiming, timing, 4);
+  static_cast<void>(w.add_f64(kSecTiming, timing, 4));
   static double phase[J * kSynthPhase];
   for (int j = 0; j < J; ++j)
     for (int k = 0; k < kSynthPhase; ++k) {
       const double th = 2 * kPi * k / kSynthPhase;
       phase[j * kSynthPhase + k] = std::sin((j / 2 + 1) * th + 0.3 * j) + 0.2 * std::cos(3 * th + j);
     }
-  w.add_f64(kSecPhaseTable, phase, J * kSynthPhase, kSynthPhase);
+  static_cast<void>(w.add_f64(kSecPhaseTable, phase, J * kSynthPhase, kSynthPhase));
   static double delays[kSynthJoints * J], params[kSynthMemory * 2], weights[kSynthMemory * kSynthJoints * (2 + J)];
   double bw[2], prof[kSynthPelvis], yaw[kSynthPelvis];
   for (int a = 0; a < 3; ++a) {
     const int Ja = a == 0 ? kSynthK1 : J;
     for (int i = 0; i < kSynthJoints; ++i)
       for (int j = 0; j < Ja; ++j) delays[i * Ja + j] = 0.37 * i - 0.21 * j + 0.1 * a;
-    w.add_f64(static_cast<std::uint16_t>(kSecDelays + a), delays, kSynthJoints * Ja, Ja);
+    static_cast<void>(w.add_f64(static_cast<std::uint16_t>(kSecDelays + a), delays, kSynthJoints * Ja, Ja));
     const int P = a == 2 ? 2 : 1;
     for (int e = 0; e < kSynthMemory; ++e) {
       params[e * P] = a == 2 ? 0.45 + 0.02 * e : (a == 0 ? 0.48 + 0.02 * e : 0.15 + 0.05 * e);
@@ -68,27 +70,27 @@ inline std::size_t make_synthetic_table(std::uint8_t* buffer, std::size_t capaci
         for (int j = 0; j < Ja; ++j) r[2 + j] = 0.04 / (1 + j) * (1 + 0.05 * e) * std::cos(i + j);
       }
     }
-    w.add_f64(static_cast<std::uint16_t>(kSecLwlrParams + a), params, kSynthMemory * P, P);
-    w.add_f64(static_cast<std::uint16_t>(kSecLwlrWeights + a), weights,
-              kSynthMemory * kSynthJoints * (2 + Ja), kSynthJoints * (2 + Ja));
+    static_cast<void>(w.add_f64(static_cast<std::uint16_t>(kSecLwlrParams + a), params, kSynthMemory * P, P));
+    static_cast<void>(w.add_f64(static_cast<std::uint16_t>(kSecLwlrWeights + a), weights,
+              kSynthMemory * kSynthJoints * (2 + Ja), kSynthJoints * (2 + Ja)));
     bw[0] = 0.05, bw[1] = 0.05;
-    w.add_f64(static_cast<std::uint16_t>(kSecLwlrBandwidth + a), bw, P);
+    static_cast<void>(w.add_f64(static_cast<std::uint16_t>(kSecLwlrBandwidth + a), bw, P));
     for (int k = 0; k < kSynthPelvis; ++k) {
       const double u = double(k) / (kSynthPelvis - 1);
       prof[k] = a == 2 ? 0.0 : (a == 0 ? (1 + 0.15 * std::cos(4 * kPi * u)) / 1.6 : 2 * (1 - u) / 1.6);
       yaw[k] = 0.05 * std::cos(2 * kPi * u);
     }
-    w.add_f64(static_cast<std::uint16_t>(kSecPelvisSpeed + a), prof, kSynthPelvis);
-    w.add_f64(static_cast<std::uint16_t>(kSecPelvisYawRate + a), yaw, kSynthPelvis);
+    static_cast<void>(w.add_f64(static_cast<std::uint16_t>(kSecPelvisSpeed + a), prof, kSynthPelvis));
+    static_cast<void>(w.add_f64(static_cast<std::uint16_t>(kSecPelvisYawRate + a), yaw, kSynthPelvis));
     double zero[kSynthPelvis] = {};
-    w.add_f64(static_cast<std::uint16_t>(kSecPelvisSpeedPrev + a), zero, kSynthPelvis);
+    static_cast<void>(w.add_f64(static_cast<std::uint16_t>(kSecPelvisSpeedPrev + a), zero, kSynthPelvis));
   }
   double planner[planner::kPlnFieldCount] = {};
   planner[planner::kPlnReach0] = 0.48, planner[planner::kPlnReachDepth] = 0.2, planner[planner::kPlnReachStep] = -0.1;
   planner[planner::kPlnDrawerPull] = 0.2, planner[planner::kPlnL1Nominal] = 0.53, planner[planner::kPlnL1Min] = 0.38, planner[planner::kPlnL1Max] = 0.64;
   planner[planner::kPlnL2Nominal] = 0.25, planner[planner::kPlnL2Min] = 0.08, planner[planner::kPlnL2Max] = 0.45;
   planner[planner::kPlnL1Sigma] = 0.02, planner[planner::kPlnL2Sigma] = 0.08;
-  w.add_f64(kSecPlanner, planner, planner::kPlnFieldCount);
+  static_cast<void>(w.add_f64(kSecPlanner, planner, planner::kPlnFieldCount));
   std::size_t size = 0;
   if (w.finish(tables::TableKind::primitives, kPrimitiveTableVersion, model_hash, "synthetic test", size) !=
       tables::TableStatus::ok)

@@ -18,8 +18,8 @@ int run(double seconds, double push_N, bool& fell, hal::HalStatus& last) {
   static hal::SensorFrame sensors;
   static hal::JointCommand command;
   std::uint64_t now = 0;
-  backend.wait_next_tick(now);
-  backend.read(now, 5000, sensors);
+  EXPECT_EQ(backend.wait_next_tick(now), hal::HalStatus::ok);
+  EXPECT_EQ(backend.read(now, 5000, sensors), hal::HalStatus::ok);
   EXPECT_EQ(backend.activate(), hal::HalStatus::ok);
   command.joint_count = backend.joint_count();
   command.enable = true;

@@ -61,30 +61,37 @@ TEST(AllocationCount, zero_allocations_over_10000_controller_ticks) {
   std::uint64_t ticks_run = 0;
   double zero[model::kHrp2JointCount] = {};
 
+  // Every status is counted here and checked after the counted loop.
+  std::uint64_t failed_calls = 0, refused_goals = 0;
   linux_support::HeapCounter::begin();
-  hal.wait_next_tick(now);
-  hal.read(now, 5000, sensors);
-  hal.activate();
-  controller.start(sensors);
+  if (hal::first_tick(hal, now, 5000, sensors) != hal::HalStatus::ok) ++failed_calls;
+  if (hal.activate() != hal::HalStatus::ok) ++failed_calls;
+  if (controller.start(sensors) != Status::ok) ++failed_calls;
   for (int k = 0; k < 10000; ++k) {
     const std::uint64_t previous = now;
-    hal.wait_next_tick(now);
+    if (hal.wait_next_tick(now) != hal::HalStatus::ok) ++failed_calls;
     const auto dt = static_cast<std::uint32_t>(now - previous);
-    hal.read(now, dt, sensors);
+    if (hal.read(now, dt, sensors) != hal::HalStatus::ok) ++failed_calls;
     if (k % 500 == 0) {
-      hal.push_goal({2.0 + 0.0001 * k, 0.0, 0.2, static_cast<std::uint16_t>(k)});
-      hal.push_goal({std::numeric_limits<double>::quiet_NaN(), 0.0, 0.2, 1});
+      if (!hal.push_goal({2.0 + 0.0001 * k, 0.0, 0.2, static_cast<std::uint16_t>(k)})) ++failed_calls;
+      if (!hal.push_goal({std::numeric_limits<double>::quiet_NaN(), 0.0, 0.2, 1})) ++failed_calls;
     }
     hal::Goal goal;
-    while (hal.poll_goal(goal)) controller.submit_goal(goal);
-    if (k % 1000 == 0) controller.request_posture((k / 1000) % 2 ? zero : model::kHrp2HalfSitting, 1.0);
-    if (k % 250 == 0) views[(k / 250) % 2].parse(table.data(), table.size());
+    while (hal.poll_goal(goal))
+      if (controller.submit_goal(goal) != control::GoalVerdict::accepted) ++refused_goals;
+    if (k % 1000 == 0 &&
+        controller.request_posture((k / 1000) % 2 ? zero : model::kHrp2HalfSitting, 1.0) != Status::ok)
+      ++failed_calls;
+    if (k % 250 == 0 && views[(k / 250) % 2].parse(table.data(), table.size()) != tables::TableStatus::ok)
+      ++failed_calls;
     if (k == 9900) controller.stop();
-    controller.tick(sensors, now, dt, command);
-    hal.write(now, dt, command);
+    if (controller.tick(sensors, now, dt, command) != Status::ok) ++failed_calls;
+    if (hal.write(now, dt, command) != hal::HalStatus::ok) ++failed_calls;
     ++ticks_run;
   }
   const std::uint64_t allocations = linux_support::HeapCounter::end();
+  EXPECT_EQ(failed_calls, 0u);
+  EXPECT_EQ(refused_goals, 20u);  // the NaN goals
   std::printf("heap allocations over %llu controller ticks: %llu\n", static_cast<unsigned long long>(ticks_run),
               static_cast<unsigned long long>(allocations));
   EXPECT_EQ(ticks_run, 10000u);

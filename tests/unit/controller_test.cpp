@@ -52,7 +52,7 @@ TEST(Controller, posture_change_is_minimum_jerk_and_within_velocity_limits) {
   double peak_velocity = 0.0;
   int ticks = 0;
   while (ticks < 2000) {
-    c.tick(s, 0, 5000, out);
+    EXPECT_EQ(c.tick(s, 0, 5000, out), Status::ok);
     ++ticks;
     for (int i = 0; i < kJoints; ++i) {
       peak_velocity = std::fmax(peak_velocity, std::fabs(out.q_ref[i] - previous[i]) / 0.005);
@@ -77,7 +77,7 @@ TEST(Controller, instant_posture_change_without_velocity_limits_is_applied) {
   const double target[kJoints] = {0.5, -0.5, 0.25, 0.0};
   ASSERT_EQ(c.request_posture(target, 0.0), Status::ok);
   hal::JointCommand out;
-  c.tick(s, 0, 5000, out);
+  EXPECT_EQ(c.tick(s, 0, 5000, out), Status::ok);
   for (int i = 0; i < kJoints; ++i) EXPECT_DOUBLE_EQ(out.q_ref[i], target[i]);
   EXPECT_EQ(c.telemetry().state, ControllerState::standing);
 }
@@ -90,7 +90,7 @@ TEST(Controller, posture_targets_are_clamped_to_joint_limits) {
   const double target[kJoints] = {5.0, -5.0, 0.0, 0.0};
   ASSERT_EQ(c.request_posture(target, 0.1), Status::ok);
   hal::JointCommand out;
-  for (int k = 0; k < 2000; ++k) c.tick(s, 0, 5000, out);
+  for (int k = 0; k < 2000; ++k) EXPECT_EQ(c.tick(s, 0, 5000, out), Status::ok);
   EXPECT_DOUBLE_EQ(out.q_ref[0], 2.0);
   EXPECT_DOUBLE_EQ(out.q_ref[1], -2.0);
 }
@@ -107,7 +107,7 @@ TEST(Controller, bad_posture_requests_leave_the_motion_untouched) {
   target[2] = 0.0;
   EXPECT_EQ(c.request_posture(target, -1.0), Status::invalid_argument);
   hal::JointCommand out;
-  c.tick(s, 0, 5000, out);
+  EXPECT_EQ(c.tick(s, 0, 5000, out), Status::ok);
   for (int i = 0; i < kJoints; ++i) EXPECT_DOUBLE_EQ(out.q_ref[i], 0.1);
 }
 
@@ -147,10 +147,10 @@ TEST(Controller, stop_disables_motion_and_holds) {
   const double target[kJoints] = {1.0, 1.0, 1.0, 1.0};
   ASSERT_EQ(c.request_posture(target, 2.0), Status::ok);
   hal::JointCommand out;
-  for (int k = 0; k < 50; ++k) c.tick(s, 0, 5000, out);
+  for (int k = 0; k < 50; ++k) EXPECT_EQ(c.tick(s, 0, 5000, out), Status::ok);
   const double held = out.q_ref[0];
   c.stop();
-  for (int k = 0; k < 50; ++k) c.tick(s, 0, 5000, out);
+  for (int k = 0; k < 50; ++k) EXPECT_EQ(c.tick(s, 0, 5000, out), Status::ok);
   EXPECT_FALSE(out.enable);
   EXPECT_DOUBLE_EQ(out.q_ref[0], held);
   EXPECT_EQ(c.telemetry().state, ControllerState::stopped);

@@ -69,8 +69,8 @@ TEST(MockHal, servo_follows_first_order_lag_and_respects_velocity_limit) {
   ASSERT_EQ(hal.activate(), HalStatus::ok);
   std::uint64_t now = 0;
   SensorFrame s;
-  hal.wait_next_tick(now);
-  hal.read(now, 5000, s);
+  ASSERT_EQ(hal.wait_next_tick(now), HalStatus::ok);
+  ASSERT_EQ(hal.read(now, 5000, s), HalStatus::ok);
   JointCommand cmd;
   cmd.joint_count = 3;
   cmd.enable = true;
@@ -80,8 +80,8 @@ TEST(MockHal, servo_follows_first_order_lag_and_respects_velocity_limit) {
   ASSERT_EQ(hal.write(now, 5000, cmd), HalStatus::ok);
   const std::uint64_t t0 = now;
   for (int k = 0; k < 20; ++k) {
-    hal.wait_next_tick(now);
-    hal.read(now, 5000, s);
+    ASSERT_EQ(hal.wait_next_tick(now), HalStatus::ok);
+    ASSERT_EQ(hal.read(now, 5000, s), HalStatus::ok);
     const double t = static_cast<double>(now - t0) * 1e-6;
     EXPECT_NEAR(s.q[0], 0.2 - 0.1 * std::exp(-t / c.servo_time_constant_s), 1e-12);
     EXPECT_LE(std::fabs(s.dq[1]), 0.5 + 1e-12);
@@ -141,7 +141,10 @@ TEST(MockHal, real_time_mode_keeps_the_period) {
   std::uint64_t now = 0;
   timespec a{}, b{};
   clock_gettime(CLOCK_MONOTONIC, &a);
-  for (int k = 0; k < 20; ++k) hal.wait_next_tick(now);
+  for (int k = 0; k < 20; ++k) {
+    const HalStatus waited = hal.wait_next_tick(now);  // a loaded machine may run a tick late
+    EXPECT_TRUE(waited == HalStatus::ok || waited == HalStatus::deadline_missed) << name(waited);
+  }
   clock_gettime(CLOCK_MONOTONIC, &b);
   const double elapsed = static_cast<double>(b.tv_sec - a.tv_sec) + 1e-9 * static_cast<double>(b.tv_nsec - a.tv_nsec);
   EXPECT_GE(elapsed, 0.095);  // 20 absolute 5 ms deadlines cannot pass sooner than 100 ms

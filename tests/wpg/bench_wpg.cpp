@@ -24,6 +24,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -48,7 +49,7 @@ const WpgModel& model() {
   static WpgModel m;
   static bool done = false;
   if (!done) {
-    init_model(WpgConfig{}, m);
+    if (init_model(WpgConfig{}, m) != Status::ok) std::abort();  // the default configuration
     done = true;
   }
   return m;
@@ -59,11 +60,12 @@ const std::vector<std::unique_ptr<Recorded>>& recorded() {
   static std::vector<std::unique_ptr<Recorded>> qps;
   if (!qps.empty()) return qps;
   static WpgData d;
-  init(model(), d);
+  if (init(model(), d) != Status::ok) std::abort();
   request_start(d);
   WpgOutput o;
   for (int k = 0; k < 2200; ++k) {
-    tick(model(), d, testing::benchmark_walk_reference(k * 0.005), o);
+    // a fallback tick is no error here: o.qp_status below picks the QPs to record
+    static_cast<void>(tick(model(), d, testing::benchmark_walk_reference(k * 0.005), o));
     if (k % 4 == 0 && o.qp_status == qp::QpStatus::ok) {
       auto r = std::make_unique<Recorded>();
       r->problem = d.solver.least_distance();
@@ -85,11 +87,12 @@ const std::vector<std::unique_ptr<RecordedGeneral>>& recorded_general() {
   static std::vector<std::unique_ptr<RecordedGeneral>> qps;
   if (!qps.empty()) return qps;
   static WpgData d;
-  init(model(), d);
+  if (init(model(), d) != Status::ok) std::abort();
   request_start(d);
   WpgOutput o;
   for (int k = 0; k < 2200; ++k) {
-    tick(model(), d, testing::benchmark_walk_reference(k * 0.005), o);
+    // a fallback tick is no error here: o.qp_status below picks the QPs to record
+    static_cast<void>(tick(model(), d, testing::benchmark_walk_reference(k * 0.005), o));
     if (k % 8 == 0 && o.qp_status == qp::QpStatus::ok) {
       auto r = std::make_unique<RecordedGeneral>();
       assemble_qp(d, r->qp);
@@ -258,14 +261,14 @@ void WpgTick(benchmark::State& state) {
   double raw_max = 0.0;
   int k = 0;
   double hessian_hits = 0.0, hessian_misses = 0.0;  // of the walks, the Hessian cache's
-  init(model(), d);
+  if (init(model(), d) != Status::ok) std::abort();
   request_start(d);
   WpgOutput o;
   for (auto _ : state) {
     if (k == kTicks) {
       hessian_hits += static_cast<double>(d.hessian_cache.hits);
       hessian_misses += static_cast<double>(d.hessian_cache.misses);
-      init(model(), d);
+      if (init(model(), d) != Status::ok) std::abort();
       request_start(d);
       k = 0;
     }

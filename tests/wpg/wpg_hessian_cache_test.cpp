@@ -149,7 +149,9 @@ TEST(WpgHessianCache, steady_walking_reuses_every_factor_and_a_stop_is_a_new_pha
   // covers the samples beyond it. The very next tick must not reuse the walking factor.
   misses = d.hessian_cache.misses;
   request_stop(d, 0);
-  tick(model, d, {0.3, 0.0, 0.0}, o);
+  // Only the cache is checked here. The status is not: at this phase the immediate stop's
+  // QP is infeasible and the tick falls back (qp_fallback).
+  static_cast<void>(tick(model, d, {0.3, 0.0, 0.0}, o));
   EXPECT_EQ(d.hessian_cache.misses, misses + 1);
 }
 
@@ -171,7 +173,7 @@ TEST(WpgHessianCache, a_failed_factorization_is_reported_and_not_cached) {
   EXPECT_EQ(phases_cached(d.hessian_cache), 0);
   EXPECT_TRUE(std::isfinite(o.com_pos[0]) && std::isfinite(o.com_pos[1]));
   // The next tick factors again (nothing stale), and fails again.
-  tick(model, d, {0.0, 0.0, 0.0}, o);
+  EXPECT_EQ(tick(model, d, {0.0, 0.0, 0.0}, o), WpgStatus::fallback_exhausted);
   EXPECT_EQ(o.qp_status, qp::QpStatus::ill_conditioned);
   EXPECT_EQ(d.hessian_cache.misses, 2u);
 }

@@ -231,7 +231,9 @@ void on_sdo(VirtualDrive& d, const CanFrame& f) {
 void send_tpdo1(VirtualDrive& d) {
   canopen::DriveFeedback fb;
   fb.x6041_statusword = canopen::encode_statusword(d.state);
-  canopen::radians_to_counts(d.q, fb.x6064_position_actual);
+  // A non-finite simulated position (a diverged simulation) sends no TPDO1: the controller
+  // counts it missing instead of reading a made-up position.
+  if (canopen::radians_to_counts(d.q, fb.x6064_position_actual) != canopen::FrameStatus::ok) return;
   const double permille = std::clamp(std::round(d.tau / kRatedTorque * 1000.0), -32767.0, 32767.0);
   fb.x6077_torque_actual = static_cast<std::int16_t>(permille);
   send(d.bus, canopen::encode_tpdo1(d.node, fb));
