@@ -18,12 +18,13 @@ walkreach::tables::TableView g_table;
 int main() {
   using namespace walkreach;
   g_config.joint_count = model::kHrp2JointCount;
-  g_controller.configure(g_config);
+  if (g_controller.configure(g_config) != Status::ok) return 1;
   g_sensors.joint_count = model::kHrp2JointCount;
   for (int i = 0; i < model::kHrp2JointCount; ++i) g_sensors.q[i] = model::kHrp2HalfSitting[i];
-  g_controller.start(g_sensors);
-  g_controller.tick(g_sensors, 5000, 5000, g_command);
+  if (g_controller.start(g_sensors) != Status::ok) return 1;
+  // Sensors without valid joints: the tick holds the posture and says invalid_argument.
+  if (g_controller.tick(g_sensors, 5000, 5000, g_command) == Status::not_ready) return 1;
   static const std::uint8_t empty[8] = {};
-  g_table.parse(empty, sizeof empty);
+  if (g_table.parse(empty, sizeof empty) == tables::TableStatus::ok) return 1;  // 8 bytes are no table
   return static_cast<int>(crc32(empty, sizeof empty) & 1u);
 }
