@@ -31,6 +31,7 @@ TEST(SimMotion, squat_stays_upright_and_zmp_matches_multibody) {
   EXPECT_LT(r.zmp_multibody_rms_mm, 5.0);
   EXPECT_LE(r.torque_limit_ratio_max, 1.0 + 1e-9);
   EXPECT_EQ(r.heap_allocations, 0u);
+  EXPECT_EQ(r.tick_errors, 0u);
 }
 
 TEST(SimMotion, weight_shift_stays_upright_and_zmp_matches_multibody) {

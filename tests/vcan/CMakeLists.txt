@@ -1,6 +1,7 @@
 # SocketCAN tests run inside User-Mode Linux (toolchain/uml-vcan.sh), label vcan. In the
 # aarch64 build the test binaries run under qemu-aarch64 inside UML.
 add_executable(can_smoke can_smoke.cpp)
+target_compile_options(can_smoke PRIVATE ${WALKREACH_UNUSED_RESULT_ERROR})
 set(walkreach_vcan_harness ${PROJECT_SOURCE_DIR}/toolchain/uml-vcan.sh)
 if(CMAKE_CROSSCOMPILING_EMULATOR)
   set(walkreach_vcan_emulator ${CMAKE_CROSSCOMPILING_EMULATOR})
@@ -35,6 +36,7 @@ else()
   if(TARGET wr_hal_socketcan)
     add_executable(can_flood can_flood.cpp)
     target_link_libraries(can_flood PRIVATE wr_hal_socketcan)
+    target_compile_options(can_flood PRIVATE ${WALKREACH_UNUSED_RESULT_ERROR})
     set(walkreach_vcan_flood $<TARGET_FILE:can_flood>)
   endif()
   if(TARGET walkreach-sim)
