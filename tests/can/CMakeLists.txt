@@ -43,3 +43,10 @@ if(TARGET walkreach-controller AND NOT CMAKE_CROSSCOMPILING)
                    $<TARGET_FILE:walkreach-controller>)
   set_tests_properties(controller_refuses_options_that_do_not_apply PROPERTIES LABELS unit TIMEOUT 60)
 endif()
+
+# The virtual drives' options (hal/linux ArgList): defaults parse, bad options refused.
+if(TARGET walkreach-sim AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME virtual_drives_options_test
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/virtual_drives_options_test.sh $<TARGET_FILE:walkreach-sim>)
+  set_tests_properties(virtual_drives_options_test PROPERTIES LABELS unit TIMEOUT 60)
+endif()

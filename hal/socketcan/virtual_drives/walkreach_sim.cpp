@@ -478,8 +478,8 @@ int main(int argc, char** argv) {
       {"report", true},      {"rt-priority", true},
   };
   linux_support::ArgList args(argc, argv, kOptions, static_cast<int>(sizeof kOptions / sizeof kOptions[0]));
-  static char bus_list[256] = "vcan0,vcan1,vcan2,vcan3";
-  std::snprintf(bus_list, sizeof bus_list, "%s", args.value("buses", bus_list));
+  static char bus_list[256];  // split in place below
+  std::snprintf(bus_list, sizeof bus_list, "%s", args.value("buses", "vcan0,vcan1,vcan2,vcan3"));
   const char* names[4] = {};
   const char* report = args.value("report");
   const char* initial = args.value("initial", "half-sitting");
@@ -509,7 +509,10 @@ int main(int argc, char** argv) {
     return usage();
   }
   g_bus_count = split_buses(bus_list, names);
-  if (g_bus_count < 1) return usage();
+  if (g_bus_count < 1) {
+    std::fprintf(stderr, "walkreach-sim: --buses: no bus in '%s'\n", bus_list);
+    return usage();
+  }
 
   static hal::SocketCanConfig map;
   hal::hrp2_default_bus_map(map);
