@@ -94,9 +94,10 @@ check(len(flood_rejects) > 0, "goal flood rate limited: %d REJECTs with reason 1
       "while it ran" % (len(flood_rejects), goal_flood["first_sequence"], goal_flood["last_sequence"]))
 # The REJECT frames' running total is the controller's own count of refused frames, and
 # every node-bus frame the controller received got a verdict. How many flood frames it
-# receives at all depends on how fast it runs: natively (10,000 frames/s against at most
-# 25,600 handled per second) more than 20,000 of the 30,000; an emulated controller sees
-# fewer (the kernel queue drops the rest), so there only the accounting is judged.
+# receives at all depends on how fast it runs (natively, on a quiet machine, more than
+# 20,000 of the 30,000; emulated or on a loaded machine fewer: the kernel queue drops the
+# rest and the controller counts those drops), so the check is the accounting: every frame
+# the floods sent was refused, accepted, or counted as dropped by the kernel queue.
 reject_max = max([r["total"] for r in rejects] or [0])
 m = re.search(r"node bus: (\d+) frames received, (\d+) rejected, (\d+) goals accepted", ctrl)
 if m:
@@ -107,10 +108,21 @@ if m:
           "%d goals accepted (the rest: accepted commands)" % (received, rejected, accepted))
 else:
     check(False, "the controller's node-bus summary line")
-if os.environ.get("WALKREACH_VCAN_EMULATED") == "1":
-    print("emulated controller: reject_total %d reported (the flood sent 30,000 goal frames)" % reject_max)
+m = re.search(r"node bus: (\d+) frames received, (\d+) rejected, (\d+) goals accepted, \d+ tx dropped, (\d+) dropped by "
+              r"the kernel queue", ctrl)
+if m:
+    received, rejected, accepted, kernel_dropped = (int(g) for g in m.groups())
+    sent = goal_flood["frames"] + random_flood["frames"]
+    accounting = ("the floods are accounted for: %d rejected + %d accepted + %d dropped by the kernel queue >= %d sent "
+                  "(%d received by the controller)" % (rejected, accepted, kernel_dropped, sent, received))
+    if os.environ.get("WALKREACH_VCAN_EMULATED") == "1":
+        # qemu-user may not pass the kernel's drop count (SO_RXQ_OVFL) through: reported only
+        print("emulated controller: %s: %s" % ("holds" if rejected + accepted + kernel_dropped >= sent else "not shown",
+                                               accounting))
+    else:
+        check(rejected + accepted + kernel_dropped >= sent, accounting)
 else:
-    check(reject_max > 20000, "reject_total counts the flood (%d)" % reject_max)
+    check(False, "the controller's node-bus summary line with the kernel queue drops")
 # At most one REJECT frame per tick: the flood does not turn into a reply flood.
 if len(rejects) > 1:
     span = rejects[-1]["t"] - rejects[0]["t"]
