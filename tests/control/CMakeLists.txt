@@ -1,5 +1,6 @@
 # Controller tests (docs/control.md). The closed loop in simulation: tests/sim/walk_cli_test.sh.
 walkreach_test(walking_state_test unit SOURCES walking_state_test.cpp LIBS wr_control)
+walkreach_test(tick_loop_test unit SOURCES tick_loop_test.cpp LIBS wr_control)
 if(WALKREACH_HOST_TOOLS)
   walkreach_benchmark(bench_controller SOURCES bench_controller.cpp
     LIBS wr_control wr_host_primitives wr_host_demos wr_host_model)
