@@ -31,6 +31,14 @@ FAULTS = {1: "heartbeat_lost", 2: "drive_fault"}
 half_sitting = {"RLEG_JOINT3": 0.8727, "LLEG_JOINT2": -0.4538, "RARM_JOINT0": 0.2618, "LARM_JOINT3": -0.5236}
 
 
+def resume_times(name):
+    """Guest clock when the script saw the stop and when it sent the resume (marks file)."""
+    marks = open(os.path.join(work, name + ".ctrl.marks")).read()
+    seen = re.search(r"stop seen ([\d.]+)", marks)
+    sent = re.search(r"resume sent ([\d.]+)", marks)
+    return (float(seen.group(1)) if seen else None), (float(sent.group(1)) if sent else None)
+
+
 def load(name):
     ctrl = open(os.path.join(work, name + ".ctrl.out")).read()
     sim = json.load(open(os.path.join(work, name + ".sim.json")))
@@ -74,11 +82,24 @@ for name, fault, node in (("silent", 1, 13), ("emcy", 2, 20)):
                   "silent: node 13's last heartbeat on vcan0 precedes the stop (%d heartbeats)" % len(hb))
             resumed = any(s["state"] in (1, 2) and s["t"] > first["t"] and s["fault"] == 0 for s in status)
             check(not resumed and status[-1]["state"] == STOPPED, "silent: resume refused while the drive is silent")
+            # ... and refused for the right reason: the controller received the resume and
+            # answered it (a REJECT), instead of never seeing it
+            nb = re.search(r"node bus: (\d+) frames received, (\d+) rejected", ctrl)
+            check(nb is not None and int(nb.group(1)) >= 1 and int(nb.group(2)) >= 1,
+                  "silent: the controller received the resume and refused it (%s)" %
+                  (nb.group(0) if nb else "no summary"))
         else:  # node 20's EMCY (0x094 on vcan2, non-zero error code) came before the stop
             emcy = [t for t, fid, d in drives if fid == 0x80 + node and len(d) == 8 and d[0:2] != b"\0\0"]
             check(len(emcy) > 0 and emcy[0] < first["t"], "emcy: node 20's EMCY on vcan2 precedes the stop")
-            resumed = any(s["state"] in (1, 2) and s["t"] > first["t"] and s["fault"] == 0 for s in status)
-            check(resumed, "emcy: resume resets the drive fault and clears the stop")
+            resumed = [s for s in status if s["state"] in (1, 2) and s["t"] > first["t"] and s["fault"] == 0]
+            check(len(resumed) > 0, "emcy: resume resets the drive fault and clears the stop")
+    seen, sent = resume_times(name)
+    last = status[-1]["t"] if status else None
+    print("%s: stop in STATUS at %s, seen by the script %s, resume sent %s, last STATUS %s (s after the stop)" %
+          (name, "%.3f" % first["t"] if first else "-", *("%+.2f" % (x - first["t"]) if x and first else "-"
+                                                           for x in (seen, sent, last))))
+    check(sent is not None and last is not None and sent < last - 1.0,
+          "%s: the resume went out while the controller ran (more than 1 s before its last STATUS)" % name)
     held(name, sim)
     figures(name, ctrl, sim)
 

@@ -51,11 +51,14 @@ run_case() {  # name controller-seconds drive-bus-candump-filter sim-args...
     kill -CONT $ctrl_pid
     echo "stopped for $(( 2 * timeout_ms )) ms" >> "$work/$name.ctrl.marks"
   else
-    # resume once the stop was reported (fault injected 3 s after NMT start)
+    # resume once the stop was reported (fault injected 3 s after NMT start); the marks
+    # carry the guest's clock, the clock of the candump stamps, so the check can tell when
+    # the resume went out against the controller's STATUS frames
     for _ in $(seq 1 200); do grep -q "controlled stop" "$work/$name.ctrl.out" && break; sleep 0.1; done
+    echo "stop seen $(date +%s.%N)" >> "$work/$name.ctrl.marks"
     sleep 1
-    cansend vcan4 310#0300
-    echo "resume sent" >> "$work/$name.ctrl.marks"
+    cansend vcan4 310#0300 || fail "$name: cansend of the resume"
+    echo "resume sent $(date +%s.%N)" >> "$work/$name.ctrl.marks"
   fi
   wait $ctrl_pid
   sleep 0.3
@@ -63,8 +66,8 @@ run_case() {  # name controller-seconds drive-bus-candump-filter sim-args...
   kill $dump_pid $drives_pid 2>/dev/null; wait $dump_pid $drives_pid 2>/dev/null
   echo "--- $name"; cat "$work/$name.sim.out" "$work/$name.ctrl.out"
 }
-run_case silent 12 vcan0,70D:7FF --silence-node 13 --silence-at 3    # evidence: node 13's heartbeat
-run_case emcy 12 vcan2,094:7FF --fault-node 20 --fault-at 3         # node 20's EMCY
+run_case silent 20 vcan0,70D:7FF --silence-node 13 --silence-at 3    # evidence: node 13's heartbeat
+run_case emcy 20 vcan2,094:7FF --fault-node 20 --fault-at 3         # node 20's EMCY
 run_case stall 6 vcan0,701:7FF                                 # node 1's heartbeat
 echo "network backlog drops during the test: $(( $(softnet_dropped) - dropped_before ))"
 python3 "$here/can_check_heartbeat.py" "$work" $timeout_ms || fail "checks"
