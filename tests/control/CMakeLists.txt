@@ -4,4 +4,7 @@ walkreach_test(tick_loop_test unit SOURCES tick_loop_test.cpp LIBS wr_control)
 if(WALKREACH_HOST_TOOLS)
   walkreach_benchmark(bench_controller SOURCES bench_controller.cpp
     LIBS wr_control wr_host_primitives wr_host_demos wr_host_model)
+  if(TARGET bench_controller)
+    target_compile_definitions(bench_controller PRIVATE WALKREACH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
 endif()

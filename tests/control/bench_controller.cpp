@@ -40,6 +40,7 @@ Fixture& fixture() {
   static std::unique_ptr<Fixture> f = [] {
     auto p = std::make_unique<Fixture>();
     demos::GeneratorOptions g;
+    g.urdf = WALKREACH_SOURCE_DIR "/sim/robot/hrp2.urdf";  // ctest runs it from its build folder
     const auto trials = demos::generate_demonstrations(g);
     p->model_image = host::build_model_table(host::parse_urdf_file(g.urdf));
     p->robot = host::load_model_image(p->model_image, "hrp2");
