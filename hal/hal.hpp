@@ -39,13 +39,4 @@ class HardwareInterface {
   virtual const char* backend_name() const = 0;
 };
 
-// The start-up tick before activate(): wait for the first tick, then read the sensors the
-// controller starts from. A late first tick (deadline_missed, counted by the backend) is not
-// an error; any other failure of the wait is returned without reading (`out` unchanged).
-inline HalStatus first_tick(HardwareInterface& hal, std::uint64_t& now_us, std::uint32_t dt_us, SensorFrame& out) {
-  const HalStatus waited = hal.wait_next_tick(now_us);
-  if (waited != HalStatus::ok && waited != HalStatus::deadline_missed) return waited;
-  return hal.read(now_us, dt_us, out);
-}
-
 }  // namespace walkreach::hal

@@ -20,6 +20,7 @@
 #include "firmware/canopen/controller_node.hpp"
 #include "firmware/common/latency_histogram.hpp"
 #include "firmware/control/controller.hpp"
+#include "firmware/control/tick_loop.hpp"
 #include "firmware/model/hrp2_robot.hpp"
 #include "hal/socketcan/can_socket.hpp"
 #include "hal/socketcan/socketcan_hal.hpp"
@@ -97,7 +98,7 @@ int run_can(const CanRuntimeOptions& options) {
   static hal::SensorFrame sensors;
   static hal::JointCommand command;
   std::uint64_t now_us = 0;
-  hs = hal::first_tick(backend, now_us, capacity::kControlPeriodUs, sensors);
+  hs = control::first_tick(backend, capacity::kControlPeriodUs, now_us, sensors);
   // A drive fault before activation is no reason to stop here: activate() runs the enable
   // sequence (fault reset included) and refuses if a drive does not reach operation enabled.
   if (hs != hal::HalStatus::ok && hs != hal::HalStatus::device_fault) {

@@ -17,6 +17,7 @@
 #include "firmware/app/slot_files.hpp"
 #include "firmware/common/latency_histogram.hpp"
 #include "firmware/control/controller.hpp"
+#include "firmware/control/tick_loop.hpp"
 #include "firmware/model/hrp2_robot.hpp"
 #include "hal/hal.hpp"
 #include "hal/linux/arg_list.hpp"
@@ -128,7 +129,7 @@ int main(int argc, char** argv) {
   static hal::SensorFrame sensors;
   static hal::JointCommand command;
   std::uint64_t now_us = 0;
-  hs = hal::first_tick(backend, now_us, capacity::kControlPeriodUs, sensors);
+  hs = control::first_tick(backend, capacity::kControlPeriodUs, now_us, sensors);
   if (hs != hal::HalStatus::ok) {
     std::fprintf(stderr, "walkreach-controller: could not read the sensors: %s\n", hal::name(hs));
     return 1;

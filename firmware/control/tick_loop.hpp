@@ -54,11 +54,13 @@ struct TickHooks {
 
 // The first tick, before the loop: waits for it and reads the sensors with the nominal
 // period, so the controller can start from the measured posture. Not the HAL's activate:
-// the caller activates the backend and starts its controller from `sensors`.
+// the caller activates the backend and starts its controller from `sensors`. A late first
+// tick (deadline_missed: the CAN backend's grid starts at configure, which can take longer
+// than a period) still reads, as in run_ticks; any other failed wait returns unread.
 inline hal::HalStatus first_tick(hal::HardwareInterface& hal, std::uint32_t period_us, std::uint64_t& now_us,
                                  hal::SensorFrame& sensors) {
   const hal::HalStatus waited = hal.wait_next_tick(now_us);
-  if (waited != hal::HalStatus::ok) return waited;
+  if (waited != hal::HalStatus::ok && waited != hal::HalStatus::deadline_missed) return waited;
   return hal.read(now_us, period_us, sensors);
 }
 

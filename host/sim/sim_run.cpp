@@ -10,6 +10,7 @@
 
 #include "firmware/common/latency_histogram.hpp"
 #include "firmware/control/controller.hpp"
+#include "firmware/control/tick_loop.hpp"
 #include "firmware/model/hrp2_robot.hpp"
 #include "firmware/control/walking.hpp"
 #include "firmware/model/model.hpp"
@@ -258,7 +259,7 @@ RunResult run_simulation(const RunConfig& config) {
   command = hal::JointCommand{};
   std::uint64_t now_us = 0;
   if (hal.configure() != hal::HalStatus::ok) throw std::runtime_error("simulation backend did not configure");
-  const hal::HalStatus first = hal::first_tick(hal, now_us, hal.period_us(), sensors);
+  const hal::HalStatus first = control::first_tick(hal, hal.period_us(), now_us, sensors);
   if (first != hal::HalStatus::ok) throw std::runtime_error(std::string("simulation backend did not read: ") + hal::name(first));
   if (hal.activate() != hal::HalStatus::ok || controller.start(sensors) != Status::ok)
     throw std::runtime_error("could not activate the controller");

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "firmware/control/controller.hpp"
+#include "firmware/control/tick_loop.hpp"
 #include "firmware/model/hrp2_robot.hpp"
 #include "firmware/tables/table.hpp"
 #include "hal/mock/mock_hal.hpp"
@@ -64,7 +65,7 @@ TEST(AllocationCount, zero_allocations_over_10000_controller_ticks) {
   // Every status is counted here and checked after the counted loop.
   std::uint64_t failed_calls = 0, refused_goals = 0;
   linux_support::HeapCounter::begin();
-  if (hal::first_tick(hal, now, 5000, sensors) != hal::HalStatus::ok) ++failed_calls;
+  if (control::first_tick(hal, 5000, now, sensors) != hal::HalStatus::ok) ++failed_calls;
   if (hal.activate() != hal::HalStatus::ok) ++failed_calls;
   if (controller.start(sensors) != Status::ok) ++failed_calls;
   for (int k = 0; k < 10000; ++k) {
