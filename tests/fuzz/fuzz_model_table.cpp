@@ -3,8 +3,10 @@
 // input patches a valid synthetic model table (tests/model/synthetic_model.hpp: a 5-body
 // tree with every joint type) byte by byte behind a resealed CRC, so the fuzzer reaches the
 // content checks.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 
 #include "firmware/common/checksum.hpp"
@@ -67,6 +69,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   model::Matrix6x J;
   for (int f = 0; f < m.n_frames; ++f) model::frame_jacobian(m, d, f, J);
   model::Vector3 zmp;
-  model::multibody_zmp(m, d, q, v, a, 0.0, zmp);
+  // Any status is an answer (no_support for a fuzzed mass distribution); no_support must
+  // leave the documented NaN.
+  if (model::multibody_zmp(m, d, q, v, a, 0.0, zmp) == model::ModelStatus::no_support && !std::isnan(zmp.x()))
+    std::abort();
   return 0;
 }
