@@ -148,25 +148,38 @@ int main(int argc, char** argv) {
   const auto ticks = static_cast<std::uint32_t>(options.seconds * 1e6 / capacity::kControlPeriodUs);
   std::printf("walkreach-controller: backend %s, %s, %u ticks of %u us\n", backend.backend_name(),
               options.lockstep ? "lockstep" : "real time", ticks, capacity::kControlPeriodUs);
-  double last_wake = monotonic_us();
-  std::uint32_t hal_errors = 0;
-  for (std::uint32_t k = 0; k < ticks; ++k) {
-    const std::uint64_t previous_us = now_us;
-    hs = backend.wait_next_tick(now_us);
-    const double wake = monotonic_us();
-    if (k > 0) g_period.add(wake - last_wake);
-    last_wake = wake;
-    const auto dt_us = static_cast<std::uint32_t>(now_us - previous_us);
-    if (backend.read(now_us, dt_us, sensors) != hal::HalStatus::ok) ++hal_errors;
-    hal::Goal goal;
-    // A refused goal is counted in telemetry().rejected_goals (last_verdict says why).
-    while (backend.poll_goal(goal)) static_cast<void>(controller.submit_goal(goal));
-    // The tick always writes a finite command (the held posture on bad sensors); a sensor
-    // fault is counted in telemetry().sensor_faults.
-    static_cast<void>(controller.tick(sensors, now_us, dt_us, command));
-    if (backend.write(now_us, dt_us, command) != hal::HalStatus::ok) ++hal_errors;
-    g_compute.add(monotonic_us() - wake);
-  }
+  // The tick loop (firmware/control/tick_loop.hpp): goals from the backend's queue, the
+  // controller's tick, the wake-up period and the compute time of each tick.
+  struct MockTicks : control::TickHooks {
+    hal::HardwareInterface* backend = nullptr;
+    control::Controller* controller = nullptr;
+    double last_wake = 0.0, wake = 0.0;
+    bool on_wake(const control::TickTime& t, hal::HalStatus) {
+      wake = monotonic_us();
+      if (t.index > 0) g_period.add(wake - last_wake);
+      last_wake = wake;
+      return true;
+    }
+    bool control(const control::TickTime& t, hal::HalStatus, const hal::SensorFrame& s, hal::JointCommand& c) {
+      hal::Goal goal;
+      // A refused goal is counted in telemetry().rejected_goals (last_verdict says why).
+      while (backend->poll_goal(goal)) static_cast<void>(controller->submit_goal(goal));
+      // The tick always writes a finite command (the held posture on bad sensors); a sensor
+      // fault is counted in telemetry().sensor_faults.
+      static_cast<void>(controller->tick(s, t.now_us, t.dt_us, c));
+      return true;
+    }
+    bool on_written(const control::TickTime&, hal::HalStatus) {
+      g_compute.add(monotonic_us() - wake);
+      return true;
+    }
+  } hooks;
+  hooks.backend = &backend;
+  hooks.controller = &controller;
+  hooks.last_wake = monotonic_us();
+  const control::TickLoopResult loop = control::run_ticks(backend, ticks, now_us, sensors, command, hooks);
+  // late ticks are counted by the backend (late_ticks below); any other failed call is an error
+  std::uint32_t hal_errors = loop.wait_errors + loop.read_errors + loop.write_errors;
   if (backend.deactivate() != hal::HalStatus::ok) ++hal_errors;
 
   const control::ControllerTelemetry& t = controller.telemetry();

@@ -52,6 +52,28 @@ struct TickHooks {
   bool on_written(const TickTime& /*time*/, hal::HalStatus /*write_status*/) { return true; }
 };
 
+// Hooks made of callables, for a loop whose state lives in the caller's function (the
+// simulation run): before_wait(index), on_wake(time, status), control(time, status,
+// sensors, command), on_written(time, status), each returning false to stop.
+template <class BeforeWait, class OnWake, class Control, class OnWritten>
+struct CallableHooks {
+  BeforeWait before_wait_fn;
+  OnWake on_wake_fn;
+  Control control_fn;
+  OnWritten on_written_fn;
+  bool before_wait(std::uint64_t index) { return before_wait_fn(index); }
+  bool on_wake(const TickTime& time, hal::HalStatus status) { return on_wake_fn(time, status); }
+  bool control(const TickTime& time, hal::HalStatus status, const hal::SensorFrame& sensors, hal::JointCommand& command) {
+    return control_fn(time, status, sensors, command);
+  }
+  bool on_written(const TickTime& time, hal::HalStatus status) { return on_written_fn(time, status); }
+};
+template <class BeforeWait, class OnWake, class Control, class OnWritten>
+CallableHooks<BeforeWait, OnWake, Control, OnWritten> callable_hooks(BeforeWait before_wait, OnWake on_wake,
+                                                                     Control control, OnWritten on_written) {
+  return {before_wait, on_wake, control, on_written};
+}
+
 // The first tick, before the loop: waits for it and reads the sensors with the nominal
 // period, so the controller can start from the measured posture. Not the HAL's activate:
 // the caller activates the backend and starts its controller from `sensors`. A late first

@@ -292,17 +292,21 @@ RunResult run_simulation(const RunConfig& config) {
   HeapCounter::reset();
   std::uint64_t heap_tick = 0, heap_sim = 0;
   const auto wall_start = Clock::now();
-  std::uint64_t k = 0;
-  for (; k < ticks; ++k) {
-    const std::uint64_t previous_us = now_us;
-    const std::uint64_t before_sim = HeapCounter::count();
+  // The tick loop of every backend (firmware/control/tick_loop.hpp); the simulation's
+  // own work (cues, pushes, the heap and time accounting, goals, metrics, logs) is in its
+  // hooks. The heap is counted apart for the simulator's step (the wait) and for the tick
+  // (read, controller, write).
+  std::uint64_t before_sim = 0, before_tick = 0;
+  Clock::time_point t0;
+  auto before_wait = [&](std::uint64_t) {
+    before_sim = HeapCounter::count();
     HeapCounter::enable(true);
-    const hal::HalStatus ts = hal.wait_next_tick(now_us);
+    return true;
+  };
+  auto on_wake = [&](const control::TickTime& tt, hal::HalStatus) {
     HeapCounter::enable(false);
     heap_sim += HeapCounter::count() - before_sim;
-    const sim::SimSensors& s = simulation.sensors();
-    if (ts == hal::HalStatus::stopped) break;
-    const double t = static_cast<double>(now_us) * 1e-6;
+    const double t = static_cast<double>(tt.now_us) * 1e-6;
     while (next_cue < cues.size() && t >= cues[next_cue].t) {
       const Status cue = controller.request_posture(cues[next_cue].q->data(), cues[next_cue].duration);
       if (cue != Status::ok) throw std::runtime_error(std::string("scripted posture refused: ") + name(cue));
@@ -310,12 +314,12 @@ RunResult run_simulation(const RunConfig& config) {
     }
     if (config.push.time_s >= 0.0 && std::fabs(t - config.push.time_s) < 0.5 * hal.period_us() * 1e-6)
       simulation.push(config.push.force, config.push.duration_s);
-    const auto dt_us = static_cast<std::uint32_t>(now_us - previous_us);
-
-    const std::uint64_t before_tick = HeapCounter::count();
-    const auto t0 = Clock::now();
+    before_tick = HeapCounter::count();
+    t0 = Clock::now();
     HeapCounter::enable(true);
-    if (hal.read(now_us, dt_us, sensors) != hal::HalStatus::ok) ++result.tick_errors;
+    return true;
+  };
+  auto control_tick = [&](const control::TickTime& tt, hal::HalStatus, const hal::SensorFrame& in, hal::JointCommand& out) {
     hal::Goal goal;
     if (walk.enabled) {
       while (hal.poll_goal(goal)) {
@@ -324,16 +328,20 @@ RunResult run_simulation(const RunConfig& config) {
         result.goal_verdict = refusal == control::GoalRefusal::invalid ? std::string("invalid: ") + control::name(g_walk.last_verdict)
                                                                         : std::string(control::name(refusal));
       }
-      if (control::tick(g_walk_model, g_walk, sensors, command) != Status::ok) ++result.tick_errors;
+      if (control::tick(g_walk_model, g_walk, in, out) != Status::ok) ++result.tick_errors;
     } else {
       // A refused goal is counted in telemetry().rejected_goals (last_verdict says why).
       while (hal.poll_goal(goal)) static_cast<void>(controller.submit_goal(goal));
-      if (controller.tick(sensors, now_us, dt_us, command) != Status::ok) ++result.tick_errors;
+      if (controller.tick(in, tt.now_us, tt.dt_us, out) != Status::ok) ++result.tick_errors;
     }
-    if (hal.write(now_us, dt_us, command) != hal::HalStatus::ok) ++result.tick_errors;
+    return true;
+  };
+  auto on_written = [&](const control::TickTime& tt, hal::HalStatus) {
     HeapCounter::enable(false);
     g_tick_us.add(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
     heap_tick += HeapCounter::count() - before_tick;
+    const sim::SimSensors& s = simulation.sensors();
+    const double t = static_cast<double>(tt.now_us) * 1e-6;
 
     // metrics
     Eigen::Vector2d zmp_ref = s.com.head<2>();  // the CoM projection when no WPG runs (standing tests)
@@ -405,12 +413,10 @@ RunResult run_simulation(const RunConfig& config) {
       if (goal_sent && result.state_sequence.size() == 1 && result.goal_verdict != "none" && done_since < 0.0)
         done_since = t;
       if (done_since >= 0.0 && t - done_since >= walk.settle_s) {
-        ++k;
-        break;
+        return false;
       }
       if (w.state == control::WalkState::stopped) {
-        ++k;
-        break;
+        return false;
       }
     }
     const Eigen::Vector2d e = s.zmp_measured - zmp_ref;
@@ -459,7 +465,7 @@ RunResult run_simulation(const RunConfig& config) {
                s.root_pose.translation().x(), s.root_pose.translation().y()});
       f.end_row();
     }
-    if (frames && k % static_cast<std::uint64_t>(std::max(1, config.frames_every_ticks)) == 0) {
+    if (frames && tt.index % static_cast<std::uint64_t>(std::max(1, config.frames_every_ticks)) == 0) {
       CsvWriter& f = *frames;
       f.cell(s.time);
       for (const Eigen::Isometry3d& p : simulation.body_poses())
@@ -470,7 +476,12 @@ RunResult run_simulation(const RunConfig& config) {
       }
       f.end_row();
     }
-  }
+    return true;
+  };
+  auto hooks = control::callable_hooks(before_wait, on_wake, control_tick, on_written);
+  const control::TickLoopResult loop = control::run_ticks(hal, ticks, now_us, sensors, command, hooks);
+  HeapCounter::enable(false);  // a loop the simulation ended (stopped) ends in its wait
+  result.tick_errors += loop.wait_errors + loop.read_errors + loop.write_errors;
   if (log) log->close();
   if (frames) frames->close();
   result.wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
@@ -479,7 +490,7 @@ RunResult run_simulation(const RunConfig& config) {
   const sim::SimSensors& s = simulation.sensors();
   result.fell = s.fell;
   if (s.fell) result.fall_time_s = s.time;
-  result.ticks = k + 1;  // with the start-up tick
+  result.ticks = loop.ticks + 1;  // with the start-up tick
   result.simulated_s = s.time;
   result.real_time_factor = result.wall_s > 0.0 ? result.simulated_s / result.wall_s : 0.0;
   if (zmp_count > 0) {

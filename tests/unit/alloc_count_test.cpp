@@ -68,28 +68,46 @@ TEST(AllocationCount, zero_allocations_over_10000_controller_ticks) {
   if (control::first_tick(hal, 5000, now, sensors) != hal::HalStatus::ok) ++failed_calls;
   if (hal.activate() != hal::HalStatus::ok) ++failed_calls;
   if (controller.start(sensors) != Status::ok) ++failed_calls;
-  for (int k = 0; k < 10000; ++k) {
-    const std::uint64_t previous = now;
-    if (hal.wait_next_tick(now) != hal::HalStatus::ok) ++failed_calls;
-    const auto dt = static_cast<std::uint32_t>(now - previous);
-    if (hal.read(now, dt, sensors) != hal::HalStatus::ok) ++failed_calls;
-    if (k % 500 == 0) {
-      if (!hal.push_goal({2.0 + 0.0001 * k, 0.0, 0.2, static_cast<std::uint16_t>(k)})) ++failed_calls;
-      if (!hal.push_goal({std::numeric_limits<double>::quiet_NaN(), 0.0, 0.2, 1})) ++failed_calls;
+  // The tick loop every backend uses (firmware/control/tick_loop.hpp), with goals, posture
+  // changes, table parses and a stop mixed in: none of it may allocate.
+  struct Ticks : control::TickHooks {
+    hal::MockHal* hal = nullptr;
+    control::Controller* controller = nullptr;
+    tables::TableView* views = nullptr;
+    const std::vector<std::uint8_t>* table = nullptr;
+    const double* zero = nullptr;
+    std::uint64_t failed_calls = 0, refused_goals = 0, ticks_run = 0;
+    bool control(const control::TickTime& t, hal::HalStatus, const hal::SensorFrame& s, hal::JointCommand& c) {
+      const auto k = static_cast<int>(t.index);
+      if (k % 500 == 0) {
+        if (!hal->push_goal({2.0 + 0.0001 * k, 0.0, 0.2, static_cast<std::uint16_t>(k)})) ++failed_calls;
+        if (!hal->push_goal({std::numeric_limits<double>::quiet_NaN(), 0.0, 0.2, 1})) ++failed_calls;
+      }
+      hal::Goal goal;
+      while (hal->poll_goal(goal))
+        if (controller->submit_goal(goal) != control::GoalVerdict::accepted) ++refused_goals;
+      if (k % 1000 == 0 &&
+          controller->request_posture((k / 1000) % 2 ? zero : model::kHrp2HalfSitting, 1.0) != Status::ok)
+        ++failed_calls;
+      if (k % 250 == 0 && views[(k / 250) % 2].parse(table->data(), table->size()) != tables::TableStatus::ok)
+        ++failed_calls;
+      if (k == 9900) controller->stop();
+      if (controller->tick(s, t.now_us, t.dt_us, c) != Status::ok) ++failed_calls;
+      ++ticks_run;
+      return true;
     }
-    hal::Goal goal;
-    while (hal.poll_goal(goal))
-      if (controller.submit_goal(goal) != control::GoalVerdict::accepted) ++refused_goals;
-    if (k % 1000 == 0 &&
-        controller.request_posture((k / 1000) % 2 ? zero : model::kHrp2HalfSitting, 1.0) != Status::ok)
-      ++failed_calls;
-    if (k % 250 == 0 && views[(k / 250) % 2].parse(table.data(), table.size()) != tables::TableStatus::ok)
-      ++failed_calls;
-    if (k == 9900) controller.stop();
-    if (controller.tick(sensors, now, dt, command) != Status::ok) ++failed_calls;
-    if (hal.write(now, dt, command) != hal::HalStatus::ok) ++failed_calls;
-    ++ticks_run;
-  }
+  } ticks;
+  ticks.hal = &hal;
+  ticks.controller = &controller;
+  ticks.views = views;
+  ticks.table = &table;
+  ticks.zero = zero;
+  const control::TickLoopResult loop = control::run_ticks(hal, 10000, now, sensors, command, ticks);
+  failed_calls += ticks.failed_calls + loop.late_ticks + loop.wait_errors + loop.read_errors + loop.write_errors;
+  refused_goals = ticks.refused_goals;
+  ticks_run = ticks.ticks_run;
+  EXPECT_EQ(loop.end, control::TickLoopEnd::ticks_done);
+  EXPECT_EQ(loop.ticks, 10000u);
   const std::uint64_t allocations = linux_support::HeapCounter::end();
   EXPECT_EQ(failed_calls, 0u);
   EXPECT_EQ(refused_goals, 20u);  // the NaN goals
