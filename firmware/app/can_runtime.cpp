@@ -162,20 +162,27 @@ int run_can(const CanRuntimeOptions& options) {
   const double started = last_wake;
   std::uint32_t hal_errors = 0;
   std::uint32_t last_period_us = 0;
-  std::uint64_t k = 0;
-  for (; k < ticks && !g_stop; ++k) {
-    const std::uint64_t previous_us = now_us;
+  // The tick loop of every backend (firmware/control/tick_loop.hpp). This backend's own
+  // work is in the hooks: a signal ends the loop before the next wait; after the read, the
+  // drive faults, the node bus (goals, commands, flashing) and the controller's tick; after
+  // the write, STATUS, TELEMETRY and FLASH to the node bus.
+  double wake = 0.0;
+  auto before_wait = [&](std::uint64_t) { return g_stop == 0; };
+  auto on_wake = [&](const control::TickTime& tt, hal::HalStatus) {
     // A late tick (deadline_missed) is counted by the backend and reported below.
-    const hal::HalStatus waited = backend.wait_next_tick(now_us);
-    if (waited != hal::HalStatus::ok && waited != hal::HalStatus::deadline_missed) ++hal_errors;
-    const double wake = monotonic_us();
-    if (k > 0) {
+    wake = monotonic_us();
+    if (tt.index > 0) {
       g_period.add(wake - last_wake);
       last_period_us = static_cast<std::uint32_t>(wake - last_wake);
     }
     last_wake = wake;
-    const auto dt_us = static_cast<std::uint32_t>(now_us - previous_us);
-    hs = backend.read(now_us, dt_us, sensors);
+    return true;
+  };
+  auto control_tick = [&](const control::TickTime& tt, hal::HalStatus read, const hal::SensorFrame&,
+                          hal::JointCommand&) {
+    const std::uint64_t k = tt.index;
+    const std::uint32_t dt_us = tt.dt_us;
+    hs = read;
     if (hs == hal::HalStatus::device_fault && fault == canopen::RobotFault::none) {
       fault = backend.fault();
       fault_node = backend.fault_node();
@@ -267,7 +274,9 @@ int run_can(const CanRuntimeOptions& options) {
     // The tick always writes a finite command (the held posture on bad sensors); a sensor
     // fault is counted in telemetry().sensor_faults.
     static_cast<void>(controller.tick(sensors, now_us, dt_us, command));
-    if (backend.write(now_us, dt_us, command) != hal::HalStatus::ok) ++hal_errors;
+    return true;
+  };
+  auto on_written = [&](const control::TickTime&, hal::HalStatus) {
 
     const control::ControllerTelemetry& t = controller.telemetry();
     canopen::NodeStatus status;
@@ -293,7 +302,12 @@ int run_can(const CanRuntimeOptions& options) {
     for (int i = 0; i < n_out; ++i)
       if (!node_bus.send(out[i])) ++node_tx_dropped;
     g_compute.add(monotonic_us() - wake);
-  }
+    return true;
+  };
+  auto hooks = control::callable_hooks(before_wait, on_wake, control_tick, on_written);
+  const control::TickLoopResult loop = control::run_ticks(backend, ticks, now_us, sensors, command, hooks);
+  // read errors are counted by the control hook (a drive fault is a stop, not an error)
+  hal_errors += loop.wait_errors + loop.write_errors;
   const double elapsed_s = (monotonic_us() - started) * 1e-6;
   hs = backend.deactivate();
   if (hs != hal::HalStatus::ok)
