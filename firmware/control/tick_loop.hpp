@@ -91,40 +91,28 @@ template <class Hooks>
 TickLoopResult run_ticks(hal::HardwareInterface& hal, std::uint64_t max_ticks, std::uint64_t& now_us,
                          hal::SensorFrame& sensors, hal::JointCommand& command, Hooks& hooks) {
   TickLoopResult r;
+  const auto ended = [&r](TickLoopEnd end) {
+    r.end = end;
+    return r;
+  };
   for (std::uint64_t k = 0; k < max_ticks; ++k) {
-    if (!hooks.before_wait(k)) {
-      r.end = TickLoopEnd::hooks_stopped;
-      return r;
-    }
+    if (!hooks.before_wait(k)) return ended(TickLoopEnd::hooks_stopped);
     const std::uint64_t previous_us = now_us;
     const hal::HalStatus waited = hal.wait_next_tick(now_us);
-    if (waited == hal::HalStatus::stopped) {
-      r.end = TickLoopEnd::hal_stopped;
-      return r;
-    }
+    if (waited == hal::HalStatus::stopped) return ended(TickLoopEnd::hal_stopped);
     if (waited == hal::HalStatus::deadline_missed) ++r.late_ticks;
     else if (waited != hal::HalStatus::ok) ++r.wait_errors;
     const TickTime time{k, now_us, static_cast<std::uint32_t>(now_us - previous_us)};
-    if (!hooks.on_wake(time, waited)) {
-      r.end = TickLoopEnd::hooks_stopped;
-      return r;
-    }
+    if (!hooks.on_wake(time, waited)) return ended(TickLoopEnd::hooks_stopped);
     const hal::HalStatus read = hal.read(time.now_us, time.dt_us, sensors);
     if (read != hal::HalStatus::ok) ++r.read_errors;
-    if (!hooks.control(time, read, sensors, command)) {
-      r.end = TickLoopEnd::hooks_stopped;
-      return r;
-    }
+    if (!hooks.control(time, read, sensors, command)) return ended(TickLoopEnd::hooks_stopped);
     const hal::HalStatus written = hal.write(time.now_us, time.dt_us, command);
     if (written != hal::HalStatus::ok) ++r.write_errors;
     ++r.ticks;
-    if (!hooks.on_written(time, written)) {
-      r.end = TickLoopEnd::hooks_stopped;
-      return r;
-    }
+    if (!hooks.on_written(time, written)) return ended(TickLoopEnd::hooks_stopped);
   }
-  r.end = TickLoopEnd::ticks_done;
-  return r;
+  return ended(TickLoopEnd::ticks_done);
 }
 
 inline const char* name(TickLoopEnd end) {

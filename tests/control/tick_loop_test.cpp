@@ -114,16 +114,21 @@ TEST(TickLoop, counts_each_hal_status_and_hands_the_read_status_to_the_hook) {
   EXPECT_EQ(hooks.read_seen, seen);
 }
 
+// Runs the scripted HAL with logging hooks until the loop ends (at most 100 ticks).
+control::TickLoopResult run_until_end(ScriptedHal& hal, LoggingHooks& hooks) {
+  hooks.hal = &hal;
+  hal::SensorFrame s;
+  hal::JointCommand c;
+  std::uint64_t now = 0;
+  return control::run_ticks(hal, 100, now, s, c, hooks);
+}
+
 TEST(TickLoop, ends_when_a_hook_or_the_hal_says_so) {
   {  // a hook stops at the wake-up of tick 3: three whole ticks ran, no read for the fourth
     ScriptedHal hal;
     LoggingHooks hooks;
-    hooks.hal = &hal;
     hooks.stop_in_wake_at = 3;
-    hal::SensorFrame s;
-    hal::JointCommand c;
-    std::uint64_t now = 0;
-    const control::TickLoopResult r = control::run_ticks(hal, 100, now, s, c, hooks);
+    const control::TickLoopResult r = run_until_end(hal, hooks);
     EXPECT_EQ(r.end, control::TickLoopEnd::hooks_stopped);
     EXPECT_EQ(r.ticks, 3u);
     EXPECT_EQ(hal.reads, 3);
@@ -131,12 +136,8 @@ TEST(TickLoop, ends_when_a_hook_or_the_hal_says_so) {
   {  // the control hook stops: no write for that tick
     ScriptedHal hal;
     LoggingHooks hooks;
-    hooks.hal = &hal;
     hooks.stop_in_control_at = 1;
-    hal::SensorFrame s;
-    hal::JointCommand c;
-    std::uint64_t now = 0;
-    const control::TickLoopResult r = control::run_ticks(hal, 100, now, s, c, hooks);
+    const control::TickLoopResult r = run_until_end(hal, hooks);
     EXPECT_EQ(r.end, control::TickLoopEnd::hooks_stopped);
     EXPECT_EQ(r.ticks, 1u);
     EXPECT_EQ(hal.writes, 1);
@@ -145,11 +146,7 @@ TEST(TickLoop, ends_when_a_hook_or_the_hal_says_so) {
     ScriptedHal hal;
     hal.wait_status = {HalStatus::ok, HalStatus::ok, HalStatus::stopped};
     LoggingHooks hooks;
-    hooks.hal = &hal;
-    hal::SensorFrame s;
-    hal::JointCommand c;
-    std::uint64_t now = 0;
-    const control::TickLoopResult r = control::run_ticks(hal, 100, now, s, c, hooks);
+    const control::TickLoopResult r = run_until_end(hal, hooks);
     EXPECT_EQ(r.end, control::TickLoopEnd::hal_stopped);
     EXPECT_EQ(r.ticks, 2u);
     EXPECT_STREQ(control::name(r.end), "hal_stopped");
