@@ -124,7 +124,12 @@ void update_odometry(const WalkingModel& m, WalkingData& d, const hal::SensorFra
   }
   if (reset) o.imu_yaw_offset = imu_yaw;
   o.base_yaw = imu_yaw - o.imu_yaw_offset;
-  const Eigen::Matrix3d rb = yaw_rotation(o.base_yaw);
+  // the base orientation: the IMU's yaw (relative to the start) and its tilt
+  const Eigen::Vector3d tilt_vector(o.base_tilt[0], o.base_tilt[1], 0.0);
+  const double tilt_angle = tilt_vector.norm();
+  const Eigen::Matrix3d tilt = tilt_angle > 1e-12 ? Eigen::AngleAxisd(tilt_angle, tilt_vector / tilt_angle).toRotationMatrix()
+                                                  : Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d rb = tilt * yaw_rotation(o.base_yaw);
   const int sole[2] = {m.ik.leg[ik::kRight].sole_frame, m.ik.leg[ik::kLeft].sole_frame};
   // stance: the foot carrying clearly more weight (hysteresis: 60 %)
   const double fz[2] = {s.foot_wrench[0].force[2], s.foot_wrench[1].force[2]};
@@ -140,7 +145,11 @@ void update_odometry(const WalkingModel& m, WalkingData& d, const hal::SensorFra
     const Eigen::Vector3d sp = base + rb * md.opf[sole[stance]];
     for (int i = 0; i < 3; ++i) o.stance_position[i] = sp[i];
   } else if (stance != o.stance) {
-    const Eigen::Vector3d sp = base + rb * md.opf[sole[stance]];
+    // the new stance sole from the base of this tick's joints on the old stance sole (not
+    // the last tick's base: the pelvis moves by about 1.5 mm per tick while walking)
+    const Eigen::Vector3d old_sp(o.stance_position[0], o.stance_position[1], o.stance_position[2]);
+    const Eigen::Vector3d base_now = old_sp - rb * md.opf[sole[o.stance]];
+    const Eigen::Vector3d sp = base_now + rb * md.opf[sole[stance]];
     for (int i = 0; i < 3; ++i) o.stance_position[i] = sp[i];
   }
   o.stance = stance;
@@ -230,7 +239,41 @@ void reach_targets(const WalkingModel& m, WalkingData& d) {
   if (t >= t4) raise(d, WalkEvent::reach_done);
 }
 
+// The planner's footsteps in the odometry frame (the WPG's world), fixed in the WPG
+// (docs/control.md "Footsteps"): the plan's x along the plan's axis from the pelvis at the
+// plan's start, its y beside the pelvis line, plus the goal's lateral offset spread over
+// the footsteps (the last two, side by side, carry all of it).
+bool set_planned_footsteps(WalkingData& d) {
+  wpg::FootstepPlan& fp = d.footstep_plan;
+  const planner::Plan& p = d.plan;
+  const double c = std::cos(d.plan_yaw), s = std::sin(d.plan_yaw);
+  const double ox = d.plan_origin_x, oy = d.plan_origin_y;
+  const double lateral = -s * (d.goal_drawer_x - ox) + c * (d.goal_drawer_y - oy);
+  const int n = p.footstep_count < wpg::kMaxFixedFootsteps ? p.footstep_count : wpg::kMaxFixedFootsteps;
+  fp.count = n;
+  fp.close_on_last = true;
+  for (int i = 0; i < n; ++i) {
+    const planner::Footstep& f = p.footsteps[i];
+    const double share = n >= 2 ? (i + 1 >= n - 1 ? 1.0 : (i + 1.0) / (n - 1.0)) : 1.0;
+    const double y = f.y + share * lateral;
+    wpg::FixedFootstep& w = fp.steps[i];
+    w.step = d.walk_start_step + 1 + i;
+    w.foot = f.side;
+    w.x = ox + c * f.x - s * y;
+    w.y = oy + s * f.x + c * y;
+  }
+  return wpg::set_footstep_plan(d.wpg, fp) == Status::ok;
+}
+
 }  // namespace
+
+const char* name(FootstepSource s) {
+  switch (s) {
+    case FootstepSource::planner: return "planner";
+    case FootstepSource::wpg: return "wpg";
+  }
+  return "unknown";
+}
 
 const char* name(WalkState s) {
   switch (s) {
@@ -326,6 +369,7 @@ Status start(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& sens
   d.produced = d.consumed = 0;
   d.stop_requested = false;
   d.replans = d.refused = 0;
+  d.footstep_plan.count = 0;
   d.steps_completed = 0;
   d.q = m.half_sitting;
   for (int j = 0; j < m.robot->n_joints; ++j) d.q[7 + j] = sensors.q[j];
@@ -388,17 +432,26 @@ GoalRefusal submit_goal(const WalkingModel& m, WalkingData& d, const hal::Goal& 
       d.goal_yaw = o.base_yaw;
       d.goal = goal;
       d.has_goal = true;
+      const bool planned_footsteps = m.config.footsteps == FootstepSource::planner;
       if (d.state == WalkState::standing) {
         d.plan_origin_x = o.base_position[0];
         d.plan_origin_y = o.base_position[1];
+        d.plan_yaw = o.base_yaw;
+        d.walk_start_step = d.wpg.step;
         d.produced = d.consumed = 0;
         d.synthesis_active = true;
-        d.stop_requested = false;
-        wpg::request_start(d.wpg);
+        // planned footsteps: the stop is the plan's last footstep (no request_stop)
+        d.stop_requested = planned_footsteps;
+        if (planned_footsteps && d.plan.footstep_count > 0) wpg::request_start(d.wpg, d.plan.footsteps[0].side);
+        else wpg::request_start(d.wpg);
         raise(d, WalkEvent::goal_accepted);
       } else {
         ++d.replans;
         raise(d, WalkEvent::goal_changed);
+      }
+      if (planned_footsteps && !set_planned_footsteps(d)) {
+        wpg::clear_footstep_plan(d.wpg);  // the WPG places them, and the stop is requested as for FootstepSource::wpg
+        d.stop_requested = false;
       }
       // side steps: the lateral offset spread over the planned walk (docs/control.md "Lateral")
       const std::uint32_t walk_ticks = d.synthesis.plan.count > 1

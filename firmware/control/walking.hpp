@@ -91,6 +91,13 @@ enum class HandMode : std::uint8_t {
   ik = 1,          // + priority-2 hand tasks toward the handle and the object
 };
 
+// Where the footsteps come from (docs/control.md "Footsteps").
+enum class FootstepSource : std::uint8_t {
+  planner = 0,  // the step planner's footsteps, fixed in the WPG (the robot stands where the plan says)
+  wpg = 1,      // the WPG places them from the velocity reference (Herdt et al. 2010)
+};
+const char* name(FootstepSource s);
+
 struct WalkingConfig {
   // Scene geometry the goal frame does not carry (docs/control.md "Goal"), the task's of
   // firmware/common/drawer_task.hpp: [m], laterals left of the drawer's centre line
@@ -112,6 +119,7 @@ struct WalkingConfig {
   double lift_time = 0.8;          // before it: the right hand back out over the drawer front
   double gripper_closed = -0.3;    // [rad] gripper target when closed (sim grasp below 0)
   HandMode hands = HandMode::ik;
+  FootstepSource footsteps = FootstepSource::planner;
   filter::FilterConfig filter;
   // com_height is replaced by the model's (half-sitting CoM). Two departures from the WPG's
   // defaults, measured in the ODE simulation with the servos open loop (docs/control.md
@@ -178,6 +186,9 @@ struct WalkingData {
   double goal_drawer_x = 0.0, goal_drawer_y = 0.0, goal_depth = 0.0;  // [m] odometry frame
   double goal_yaw = 0.0;           // [rad] the goal frame's x axis (pelvis yaw at arrival)
   double plan_origin_x = 0.0, plan_origin_y = 0.0;  // [m] pelvis when the plan started
+  double plan_yaw = 0.0;           // [rad] the plan's x axis (the goal frame's when the plan started)
+  int walk_start_step = 0;         // the WPG's step when the walk started (footstep n supports step + 1 + n)
+  wpg::FootstepPlan footstep_plan; // the planner's footsteps, odometry frame (FootstepSource::planner)
   double lateral_velocity = 0.0;   // [m/s] side-step reference, odometry frame
   bool has_goal = false;
   GoalRefusal last_refusal = GoalRefusal::none;

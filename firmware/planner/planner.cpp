@@ -30,7 +30,10 @@ bool valid_goal(const PlanGoal& g) {
 }
 
 // Heel strikes of every walking action (docs/planner.md "Footsteps"): the right foot at
-// mid-action, the left one at its end; none during the standing reach.
+// mid-action, the left one at its end; none during the standing reach. In steady walking
+// each foot lands a quarter of the action's pelvis advance ahead of the pelvis; from
+// standstill the two steps of the first action are equal; the shortened step ends with
+// both feet side by side under the final pelvis position (the stance of the reach).
 void compute_footsteps(const PlannerModel& m, Plan& p) {
   p.footstep_count = 0;
   const std::uint32_t tpa = m.ticks_per_action;
@@ -39,8 +42,10 @@ void compute_footsteps(const PlannerModel& m, Plan& p) {
     if (a.action == Action::standing_reach) break;
     const bool normal = a.action == Action::normal_step;
     const double t0 = a.start_tick * kDt, L = a.step_length;
-    const Footstep r{Foot::right, t0 + 0.5 * tpa * kDt, a.start_x + (normal ? 0.75 * L : 0.6 * L), -kFootHalfWidth};
-    const Footstep l{Foot::left, t0 + tpa * kDt, a.start_x + (normal ? 1.25 * L : L), kFootHalfWidth};
+    const double right_x = !normal ? L : (c == 0 ? 0.625 * L : 0.75 * L);
+    const double left_x = normal ? 1.25 * L : L;
+    const Footstep r{Foot::right, t0 + 0.5 * tpa * kDt, a.start_x + right_x, -kFootHalfWidth};
+    const Footstep l{Foot::left, t0 + tpa * kDt, a.start_x + left_x, kFootHalfWidth};
     p.footsteps[p.footstep_count++] = r;
     p.footsteps[p.footstep_count++] = l;
   }

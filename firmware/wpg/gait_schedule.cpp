@@ -159,7 +159,7 @@ void apply_gait_requests(const WpgModel& m, WpgData& d, double vy, double omega)
   if (d.gait == GaitState::standing && d.start_request) {
     d.gait = GaitState::walking;
     // The first swing foot is the one on the side of the lateral / turning motion.
-    const bool left_first = vy > 0.0 || (vy == 0.0 && omega > 0.0);
+    const bool left_first = d.start_swing_given ? d.start_swing == Foot::left : vy > 0.0 || (vy == 0.0 && omega > 0.0);
     d.support = left_first ? Foot::right : Foot::left;
     d.tau = 0.0;
     d.ds_current = m.config.start_double_support;  // start in double support (docs/wpg.md "Gait")
@@ -172,6 +172,35 @@ void apply_gait_requests(const WpgModel& m, WpgData& d, double vy, double omega)
     if (d.gait == GaitState::walking) d.closing_step = d.step + 1 + d.stop_request + (d.target_frozen ? 1 : 0);
     d.stop_request = -1;
   }
+  if (d.fixed_close_pending && d.gait == GaitState::walking) {
+    // The plan's last footstep closes the walk, unless its landing is frozen or past.
+    const int last = d.fixed.steps[d.fixed.count - 1].step;
+    const int earliest = d.step + 1 + (d.target_frozen ? 1 : 0);
+    d.closing_step = last >= earliest ? last : earliest;
+    d.fixed_close_pending = false;
+  }
+}
+
+bool fixed_footstep(const WpgData& d, int step, Foot foot, double& x, double& y) {
+  for (int i = 0; i < d.fixed.count; ++i) {
+    const FixedFootstep& f = d.fixed.steps[i];
+    if (f.step != step) continue;
+    if (f.foot != foot) return false;
+    x = f.x, y = f.y;
+    return true;
+  }
+  return false;
+}
+
+double clamp_to_reachable(const WpgModel& m, double px, double py, double yaw, Foot foot, double& x, double& y) {
+  const WpgConfig& c = m.config;
+  const double ca = std::cos(yaw), sa = std::sin(yaw), side = side_of(foot);
+  const double dx = x - px, dy = y - py;
+  const double ahead = ca * dx + sa * dy, lateral = side * (-sa * dx + ca * dy);
+  const double a = clampd(ahead, c.step_x_min, c.step_x_max), l = clampd(lateral, c.step_y_min, c.step_y_max);
+  x = px + ca * a - sa * side * l;
+  y = py + sa * a + ca * side * l;
+  return std::sqrt((a - ahead) * (a - ahead) + (l - lateral) * (l - lateral));
 }
 
 void advance_step_cycle(const WpgModel& m, WpgData& d) {

@@ -212,6 +212,8 @@ void write_output(const WpgModel& m, const WpgData& d, const QpResult& qp, WpgOu
   out.qp_status = qp.status;
   out.qp_iterations = qp.iterations;
   out.velocity_scale = d.velocity_scale;
+  out.fixed_footsteps = (d.fixed_mask & 1u ? 1 : 0) + (d.fixed_mask & 2u ? 1 : 0);
+  out.fixed_clamp = d.fixed_clamp;
 }
 
 }  // namespace
@@ -287,6 +289,10 @@ Status init(const WpgModel& model, WpgData& data, const FootPose& left, const Fo
   data.closing_step = -1;
   data.stop_request = -1;
   data.start_request = false;
+  data.start_swing_given = false;
+  clear_footstep_plan(data);
+  data.fixed_mask = 0;
+  data.fixed_clamp = 0.0;
   data.trunk_yaw = 0.5 * (left.yaw + right.yaw);
   data.velocity_scale = 1.0;
   data.ref_vx = data.ref_vy = data.ref_omega = 0.0;
@@ -327,7 +333,38 @@ Status init(const WpgModel& model, WpgData& data) {
   return init(model, data, l, r);
 }
 
-void request_start(WpgData& data) { data.start_request = true; }
+void request_start(WpgData& data) {
+  data.start_request = true;
+  data.start_swing_given = false;
+}
+
+void request_start(WpgData& data, Foot first_swing) {
+  data.start_request = true;
+  data.start_swing_given = true;
+  data.start_swing = first_swing;
+}
+
+Status set_footstep_plan(WpgData& data, const FootstepPlan& plan) {
+  if (plan.count < 0 || plan.count > kMaxFixedFootsteps) return Status::invalid_argument;
+  for (int i = 0; i < plan.count; ++i) {
+    const FixedFootstep& f = plan.steps[i];
+    if (!finite(f.x) || !finite(f.y) || f.step < 0) return Status::invalid_argument;
+    if (i > 0 && (f.step != plan.steps[i - 1].step + 1 || f.foot == plan.steps[i - 1].foot)) {
+      return Status::invalid_argument;
+    }
+  }
+  data.fixed.count = plan.count;
+  for (int i = 0; i < plan.count; ++i) data.fixed.steps[i] = plan.steps[i];
+  data.fixed.close_on_last = plan.close_on_last;
+  data.fixed_close_pending = plan.close_on_last && plan.count > 0;
+  return Status::ok;
+}
+
+void clear_footstep_plan(WpgData& data) {
+  data.fixed.count = 0;
+  data.fixed.close_on_last = false;
+  data.fixed_close_pending = false;
+}
 
 void request_stop(WpgData& data, int more_steps) { data.stop_request = more_steps < 0 ? 0 : more_steps; }
 

@@ -190,6 +190,27 @@ Status init_model(const WpgConfig& config, WpgModel& model);
 // The checks of init_model() alone.
 Status check_config(const WpgConfig& config);
 
+// Fixed footsteps (docs/wpg.md "Fixed footsteps"): landing points given by the caller, a
+// step planner's, instead of chosen by the QP. Each is the sole centre of the support foot
+// of absolute step `step` (the landing that ends step `step - 1`; WpgData::step counts the
+// steps since init), world frame. A fixed footstep becomes an equality on its footstep
+// variable while it is previewed, moved into the reachable region of the footstep before
+// it if it lies outside (WpgOutput::fixed_clamp says by how much); the CoM is still
+// optimized (jerks, velocity and ZMP terms), so the QP keeps its shape and its constraints.
+struct FixedFootstep {
+  int step = 0;
+  Foot foot = Foot::right;
+  double x = 0.0, y = 0.0;  // [m]
+};
+inline constexpr int kMaxFixedFootsteps = 2 * capacity::kMaxPlannedSteps;
+struct FootstepPlan {
+  int count = 0;  // steps[0..count): strictly increasing `step`, alternating feet
+  FixedFootstep steps[kMaxFixedFootsteps];
+  // The last fixed footstep is the closing step: the walk stops on it (request_stop's
+  // closing step, beside the footstep before it at feet_distance, whatever its x and y).
+  bool close_on_last = false;
+};
+
 struct WpgInput {
   double vx = 0.0, vy = 0.0;  // [m/s] CoM velocity reference, trunk frame
   double omega = 0.0;         // [rad/s] yaw-rate reference
@@ -208,6 +229,8 @@ struct WpgOutput {
   qp::QpStatus qp_status = qp::QpStatus::not_solved;
   int qp_iterations = 0;
   double velocity_scale = 1.0;
+  int fixed_footsteps = 0;   // previewed footsteps fixed by the FootstepPlan this tick (0..2)
+  double fixed_clamp = 0.0;  // [m] largest move of a fixed footstep into its reachable region
 };
 
 // One constraint row of the condensed QP: per-axis template r (see WpgData::templates)
@@ -271,6 +294,12 @@ struct WpgData {
   double trunk_yaw = 0.0;      // [rad]
   ConvexPolygon double_support_hull;  // hull of the two feet on the ground (DS / standing)
   double velocity_scale = 1.0;
+  FootstepPlan fixed;          // fixed footsteps (set_footstep_plan), empty: the QP places them
+  bool fixed_close_pending = false;  // close_on_last to be applied once walking
+  bool start_swing_given = false;    // request_start(data, foot)
+  Foot start_swing = Foot::right;
+  std::uint8_t fixed_mask = 0;       // this tick: bit i - 1, footstep F_i fixed
+  double fixed_clamp = 0.0;          // this tick [m]
   double ref_vx = 0.0, ref_vy = 0.0, ref_omega = 0.0;  // rate-limited references (trunk frame)
   // CoM positions of the past ticks (ring buffer), for the windowed velocity.  [m]
   static constexpr int kHistory = 2 * capacity::kPreviewControlSamples + 1;
@@ -312,7 +341,17 @@ Status init(const WpgModel& model, WpgData& data, const FootPose& left, const Fo
 Status init(const WpgModel& model, WpgData& data);
 
 // Requests walking from standstill (takes effect at the next tick; ignored when walking).
+// The first swing foot is the one on the side of the lateral / turning reference, or the
+// one given.
 void request_start(WpgData& data);
+void request_start(WpgData& data, Foot first_swing);
+// Replaces the fixed footsteps (FootstepPlan). invalid_argument, and the plan unchanged,
+// if a position is not finite, the count is beyond the capacity, the steps do not
+// increase or the feet do not alternate. With close_on_last the walk's closing step becomes
+// the last one, unless that landing is already frozen or past (then the stop comes at
+// the next possible step, as request_stop(data, 0)).
+Status set_footstep_plan(WpgData& data, const FootstepPlan& plan);
+void clear_footstep_plan(WpgData& data);
 // Requests a stop: `more_steps` normal steps after the current one, then a closing step
 // that puts the feet side by side, then standing.
 void request_stop(WpgData& data, int more_steps);

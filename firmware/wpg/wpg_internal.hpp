@@ -55,6 +55,11 @@ void begin_step(const WpgModel& m, WpgData& d);
 // Start and stop requests, taken at the beginning of a tick (vy, omega: this tick's
 // references, they choose the first swing foot).
 void apply_gait_requests(const WpgModel& m, WpgData& d, double vy, double omega);
+// The fixed footstep of absolute step `step` if the FootstepPlan has one for that foot.
+bool fixed_footstep(const WpgData& d, int step, Foot foot, double& x, double& y);
+// Moves (x, y) into the reachable region of foot `foot` from the previous footstep at
+// (px, py) with yaw `yaw` (Herdt eq. 14's region); returns the distance moved [m].
+double clamp_to_reachable(const WpgModel& m, double px, double py, double yaw, Foot foot, double& x, double& y);
 // One control period of the step cycle: swing foot toward its landing point, touch-down,
 // next step, standing after the closing step.
 void advance_step_cycle(const WpgModel& m, WpgData& d);

@@ -380,12 +380,19 @@ void sample_templates(const WpgModel& m, WpgData& d, const Support* sup) {
   d.templates(kTemplateFootstep + 1, J) = -1.0;
 }
 
-// Equalities: closing footstep (side by side with the previous one), frozen landing.
+// Equalities: closing footstep (side by side with the previous one), frozen landing, fixed
+// footsteps of the FootstepPlan (docs/wpg.md "Fixed footsteps"; a fixed footstep needs the
+// one before it known, so that its reachable region is known too).
 void add_footstep_equalities(const WpgModel& m, WpgData& d, int ic) {
+  d.fixed_mask = 0;
+  d.fixed_clamp = 0.0;
   if (d.gait != GaitState::walking) return;
   const WpgConfig& c = m.config;
   const FootPose& sp = d.feet[index(d.support)];
+  double known_x = sp.x, known_y = sp.y;  // the footstep before F_i, if known
+  bool known = true;
   for (int i = 1; i <= kPreviewSteps; ++i) {
+    double fx = 0.0, fy = 0.0;
     if (i == ic) {
       const double yaw = d.foot_yaw[i - 1];
       const double w = side_of(d.foot_of[i]) * c.feet_distance;
@@ -393,9 +400,22 @@ void add_footstep_equalities(const WpgModel& m, WpgData& d, int ic) {
       const double oy = std::cos(yaw) * w + (i == 1 ? sp.y : 0.0);
       add_row(d, kTemplateFootstep + i - 1, 1.0, 0.0, ox, make_tag(4, d.step + i, 0, 0));
       add_row(d, kTemplateFootstep + i - 1, 0.0, 1.0, oy, make_tag(4, d.step + i, 0, 1));
+      known = false;
     } else if (i == 1 && d.target_frozen) {
       add_row(d, kTemplateFootstep, 1.0, 0.0, d.target_x[0], make_tag(5, d.step + 1, 0, 0));
       add_row(d, kTemplateFootstep, 0.0, 1.0, d.target_y[0], make_tag(5, d.step + 1, 0, 1));
+      known_x = d.target_x[0], known_y = d.target_y[0];
+    } else if (known && fixed_footstep(d, d.step + i, d.foot_of[i], fx, fy)) {
+      const double moved = clamp_to_reachable(m, known_x, known_y, d.foot_yaw[i - 1], d.foot_of[i], fx, fy);
+      if (moved > d.fixed_clamp) d.fixed_clamp = moved;
+      // template F_i - F_{i-1} for i = 2: the known F_1 moves to the right-hand side
+      const double bx = i == 1 ? fx : fx - known_x, by = i == 1 ? fy : fy - known_y;
+      add_row(d, kTemplateFootstep + i - 1, 1.0, 0.0, bx, make_tag(6, d.step + i, 0, 0));
+      add_row(d, kTemplateFootstep + i - 1, 0.0, 1.0, by, make_tag(6, d.step + i, 0, 1));
+      d.fixed_mask |= static_cast<std::uint8_t>(1u << (i - 1));
+      known_x = fx, known_y = fy;
+    } else {
+      known = false;
     }
   }
 }
@@ -471,7 +491,7 @@ void add_reachable_rows(const WpgModel& m, WpgData& d, int ic) {
   const WpgConfig& c = m.config;
   const FootPose& sp = d.feet[index(d.support)];
   for (int i = 1; i <= kPreviewSteps; ++i) {
-    if (i >= ic || (i == 1 && d.target_frozen)) continue;
+    if (i >= ic || (i == 1 && d.target_frozen) || (d.fixed_mask & (1u << (i - 1)))) continue;
     const double yaw = d.foot_yaw[i - 1];
     const double ca = std::cos(yaw), sa = std::sin(yaw), side = side_of(d.foot_of[i]);
     const double n[4][2] = {{ca, sa}, {-ca, -sa}, {-sa * side, ca * side}, {sa * side, -ca * side}};

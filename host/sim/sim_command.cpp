@@ -26,7 +26,7 @@ struct SimOptions {
   // the walk to the drawer
   double distance_m = 0.0, depth_m = 0.2, lateral_m = 0.0;
   double jump_at_s = 0.0, jump_to_m = 0.0;
-  std::string filter = "legs", hands = "ik", model, table;
+  std::string filter = "legs", hands = "ik", footsteps = "planner", model, table;
   double max_duration_s = 40.0;
   bool no_plots = false;
   // which options were given (CLI11 counts)
@@ -74,6 +74,8 @@ int simulate(const SimOptions& o) {
                                : o.filter == "off" ? filter::FilterMode::off
                                                    : filter::FilterMode::legs;
     w.controller.hands = o.hands == "primitives" ? control::HandMode::primitives : control::HandMode::ik;
+    // docs/control.md "Footsteps"
+    w.controller.footsteps = o.footsteps == "wpg" ? control::FootstepSource::wpg : control::FootstepSource::planner;
     w.max_duration_s = o.max_duration_s;
   }
   const host::RunResult r = host::run_simulation(rc);
@@ -143,6 +145,9 @@ WALKREACH_COMMAND(sim, "sim", "simulate HRP-2 in ODE: stand, a motion, or the wa
       ->needs(distance);
   app.add_option("--hands", o->hands, "walk: hand tasks by the IK, or the primitives' arms as planned")
       ->check(CLI::IsMember({"ik", "primitives"}))
+      ->needs(distance);
+  app.add_option("--footsteps", o->footsteps, "walk: the planner's footsteps fixed in the WPG, or the WPG's own (docs/control.md)")
+      ->check(CLI::IsMember({"planner", "wpg"}))
       ->needs(distance);
   cli::add_number(app, "--max-duration", o->max_duration_s, "walk: stop the run after this long [s]")
       ->check(CLI::Range(1.0, 3600.0))

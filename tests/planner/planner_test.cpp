@@ -266,7 +266,7 @@ TEST(Planner, footsteps_alternate_right_then_left_on_their_side_of_the_pelvis) {
     EXPECT_NEAR(r.time, (c + 0.5) * kPeriod, 1e-12);
     EXPECT_NEAR(l.time, (c + 1.0) * kPeriod, 1e-12);
     EXPECT_GT(r.x, last_x);
-    EXPECT_GT(l.x, r.x);
+    if (c + 1 < walking) EXPECT_GT(l.x, r.x);  // the shortened step ends side by side
     last_x = l.x;
   }
   // the last heel strike (end of the shortened step) is under the final pelvis position
@@ -275,6 +275,29 @@ TEST(Planner, footsteps_alternate_right_then_left_on_their_side_of_the_pelvis) {
   EXPECT_EQ(index(Foot::right), 0);
   EXPECT_EQ(index(Foot::left), 1);
   EXPECT_EQ(other(Foot::right), Foot::left);
+}
+
+// The gait the footsteps describe (docs/planner.md "Footsteps"), checked from the plan's
+// own step lengths: each foot advances by the pelvis advance of every normal action after
+// the first, the first action's two steps from standstill are equal, and the walk ends
+// with the feet side by side under the final pelvis position.
+TEST(Planner, footsteps_start_with_two_equal_steps_and_end_side_by_side) {
+  const Fixture& f = fx();
+  ASSERT_TRUE(f.bound);
+  static Plan p;
+  ASSERT_EQ(plan_goal(f.model, {3.0, 0.2}, p), PlannerStatus::ok);
+  ASSERT_GE(p.normal_steps, 2);
+  const Footstep* s = p.footsteps;
+  EXPECT_NEAR(s[0].x, s[1].x - s[0].x, 1e-12);  // from standstill: two equal steps
+  for (int c = 1; c < p.normal_steps; ++c) {
+    const double L = p.actions[c].step_length;
+    if (c >= 2) EXPECT_NEAR(s[2 * c].x - s[2 * c - 2].x, L, 1e-12);
+    EXPECT_NEAR(s[2 * c + 1].x - s[2 * c - 1].x, L, 1e-12);
+  }
+  const int last = p.footstep_count - 1;
+  EXPECT_EQ(s[last].x, s[last - 1].x);
+  EXPECT_NEAR(s[last].x, travel(p), 1e-12);
+  EXPECT_NEAR(s[last].y - s[last - 1].y, 2 * kHalfWidth, 1e-12);
 }
 
 TEST(Planner, replan_keeps_started_actions_and_covers_the_new_distance) {

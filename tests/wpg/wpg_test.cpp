@@ -94,6 +94,8 @@ struct Scenario {
   double stop_at = -1.0;  // request_stop time
   int stop_steps = 1;
   bool check_kkt = false;
+  const FootstepPlan* footsteps = nullptr;  // fixed footsteps (set before the start)
+  Foot first_swing = Foot::right;           // with footsteps
 };
 
 void add_kkt(ScenarioRun& run, const WpgData& d) {
@@ -130,7 +132,12 @@ ScenarioRun simulate(const WpgModel& model, const Scenario& sc) {
   static WpgData data;
   ScenarioRun run;
   EXPECT_EQ(init(model, data), Status::ok);
-  request_start(data);
+  if (sc.footsteps != nullptr) {
+    EXPECT_EQ(set_footstep_plan(data, *sc.footsteps), Status::ok);
+    request_start(data, sc.first_swing);
+  } else {
+    request_start(data);
+  }
   const WpgConfig& c = model.config;
   const double hg = c.com_height / c.gravity;
   WpgOutput prev{};
@@ -457,6 +464,115 @@ TEST(Wpg, infeasible_state_falls_back_to_the_last_plan_without_nan) {
     }
   }
   EXPECT_TRUE(exhausted);
+}
+
+// ---- fixed footsteps (docs/wpg.md "Fixed footsteps") ----------------------------------
+
+// The landing points of a run: the feet after each touch-down, in order.
+std::vector<FootPose> landings(const ScenarioRun& run) {
+  std::vector<FootPose> out;
+  int step = 0;
+  for (size_t k = 0; k < run.samples.size(); ++k) {
+    const WpgOutput& o = run.samples[k].out;
+    if (o.step_index == step) continue;
+    step = o.step_index;
+    // the foot that landed is the one whose pose changed over the swing: the new support
+    // foot at the next single support; at a landing in double support both are on the
+    // ground, so take the one that moved since the previous landing
+    const FootPose& l = o.left;
+    const FootPose& r = o.right;
+    const bool left = out.empty() ? (step % 2 == 0) : std::hypot(l.x - out.back().x, l.y - out.back().y) > 1e-9 &&
+                                                          std::hypot(r.x - out.back().x, r.y - out.back().y) < 1e-9;
+    out.push_back(left ? l : r);
+  }
+  return out;
+}
+
+FootstepPlan irregular_plan() {
+  // support of steps 1..8: the right foot first, irregular lengths, a lateral drift; the
+  // last one beside the one before it (closing: at feet_distance)
+  const double xs[] = {0.20, 0.42, 0.62, 0.85, 1.05, 1.25, 1.40, 1.40};
+  const double ys[] = {-0.095, 0.095, -0.090, 0.100, -0.085, 0.105, -0.085, 0.105};
+  FootstepPlan p;
+  p.count = 8;
+  for (int i = 0; i < p.count; ++i) p.steps[i] = {i + 1, i % 2 == 0 ? Foot::right : Foot::left, xs[i], ys[i]};
+  p.close_on_last = true;
+  return p;
+}
+
+WpgInput quarter_metre_per_second(double) { return {0.25, 0.0, 0.0}; }
+
+TEST(WpgFixedFootsteps, the_feet_land_on_the_given_footsteps_and_the_walk_closes_on_the_last) {
+  static const FootstepPlan plan = irregular_plan();
+  Scenario sc{quarter_metre_per_second, 9.0};
+  sc.footsteps = &plan;
+  sc.check_kkt = true;
+  const ScenarioRun run = simulate(default_model(), sc);
+  EXPECT_EQ(run.failures, 0);
+  const std::vector<FootPose> land = landings(run);
+  ASSERT_EQ(static_cast<int>(land.size()), plan.count);
+  for (int i = 0; i < plan.count; ++i) {
+    EXPECT_NEAR(land[i].x, plan.steps[i].x, 1e-9) << "landing " << i;
+    EXPECT_NEAR(land[i].y, plan.steps[i].y, 1e-9) << "landing " << i;
+  }
+  const WpgOutput& end = run.samples.back().out;
+  EXPECT_EQ(end.gait, GaitState::standing);
+  EXPECT_EQ(end.step_index, plan.steps[plan.count - 1].step);
+  EXPECT_GT(run.min_zmp_margin, 0.0);  // the ZMP inside the true support polygon at every tick
+  EXPECT_LT(run.worst_kkt.stationarity, 1e-6);
+  EXPECT_LT(run.worst_kkt.primal, 1e-6);
+  double clamp = 0.0;
+  int fixed_ticks = 0;
+  for (const Sample& s : run.samples) {
+    clamp = std::max(clamp, s.out.fixed_clamp);
+    fixed_ticks += s.out.fixed_footsteps > 0;
+  }
+  EXPECT_EQ(clamp, 0.0);
+  EXPECT_GT(fixed_ticks, 1000);
+}
+
+TEST(WpgFixedFootsteps, a_footstep_beyond_the_reachable_region_lands_on_its_boundary) {
+  // a narrow reachable region (lateral 0.16-0.22 m) and a third landing (right foot)
+  // 0.25 m right of the left foot before it: 0.03 m beyond the region
+  WpgConfig c;
+  c.step_y_max = 0.22;
+  static WpgModel model;
+  ASSERT_EQ(init_model(c, model), Status::ok);
+  static FootstepPlan plan = irregular_plan();
+  plan.steps[2].y = plan.steps[1].y - 0.25;
+  Scenario sc{quarter_metre_per_second, 9.0};
+  sc.footsteps = &plan;
+  const ScenarioRun run = simulate(model, sc);
+  const std::vector<FootPose> land = landings(run);
+  ASSERT_GE(land.size(), 3u);
+  EXPECT_NEAR(land[1].y - land[2].y, c.step_y_max, 1e-9);  // straight feet: the region's lateral bound
+  EXPECT_NEAR(land[2].x, plan.steps[2].x, 1e-9);
+  double clamp = 0.0;
+  for (const Sample& s : run.samples) clamp = std::max(clamp, s.out.fixed_clamp);
+  EXPECT_NEAR(clamp, 0.03, 1e-9);
+  EXPECT_EQ(run.failures, 0);
+  EXPECT_GT(run.min_zmp_margin, 0.0);
+}
+
+TEST(WpgFixedFootsteps, invalid_plans_are_refused_and_the_plan_kept) {
+  static WpgData data;
+  ASSERT_EQ(init(default_model(), data), Status::ok);
+  const FootstepPlan good = irregular_plan();
+  ASSERT_EQ(set_footstep_plan(data, good), Status::ok);
+  FootstepPlan bad = good;
+  bad.steps[3].x = std::nan("");
+  EXPECT_EQ(set_footstep_plan(data, bad), Status::invalid_argument);
+  bad = good;
+  bad.steps[3].foot = bad.steps[2].foot;  // feet must alternate
+  EXPECT_EQ(set_footstep_plan(data, bad), Status::invalid_argument);
+  bad = good;
+  bad.steps[4].step = bad.steps[3].step;  // steps must follow each other
+  EXPECT_EQ(set_footstep_plan(data, bad), Status::invalid_argument);
+  bad = good;
+  bad.count = kMaxFixedFootsteps + 1;
+  EXPECT_EQ(set_footstep_plan(data, bad), Status::invalid_argument);
+  EXPECT_EQ(data.fixed.count, good.count);
+  EXPECT_EQ(data.fixed.steps[3].x, good.steps[3].x);
 }
 
 TEST(Wpg, nan_reference_is_rejected_and_treated_as_zero) {
