@@ -119,7 +119,7 @@ struct WalkingConfig {
   double lift_time = 0.8;          // before it: the right hand back out over the drawer front
   double gripper_closed = -0.3;    // [rad] gripper target when closed (sim grasp below 0)
   HandMode hands = HandMode::ik;
-  FootstepSource footsteps = FootstepSource::planner;
+  FootstepSource footsteps = FootstepSource::wpg;  // docs/control.md "Footsteps": why not yet planner
   filter::FilterConfig filter;
   // com_height is replaced by the model's (half-sitting CoM). Two departures from the WPG's
   // defaults, measured in the ODE simulation with the servos open loop (docs/control.md

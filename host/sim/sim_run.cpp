@@ -514,8 +514,15 @@ RunResult run_simulation(const RunConfig& config) {
     if (mb_count > 0)
       for (int a = 0; a < 2; ++a) result.zmp_multibody_error_rms_mm[a] = 1e3 * std::sqrt(mb_err_sq[a] / static_cast<double>(mb_count));
     result.zmp_support_margin_min_mm = 1e3 * margin_min;
-    for (int i = 0; i < w.plan.footstep_count; ++i)
-      result.planned_landings_x.push_back(plan_origin.x() + w.plan_origin_x + w.plan.footsteps[i].x);
+    // the footsteps the controller gave the WPG (docs/control.md "Footsteps": the planner's,
+    // the reach stance moved ahead); with --footsteps wpg the planner's
+    if (w.footstep_plan.count > 0) {
+      for (int i = 0; i < w.footstep_plan.count; ++i)
+        result.planned_landings_x.push_back(plan_origin.x() + w.footstep_plan.steps[i].x);
+    } else {
+      for (int i = 0; i < w.plan.footstep_count; ++i)
+        result.planned_landings_x.push_back(plan_origin.x() + w.plan_origin_x + w.plan.footsteps[i].x);
+    }
     for (std::size_t i = 1; i < result.landings_x.size(); ++i) result.steps_m.push_back(result.landings_x[i] - result.landings_x[i - 1]);
     for (std::size_t i = 1; i < result.planned_landings_x.size(); ++i)
       result.planned_steps_m.push_back(result.planned_landings_x[i] - result.planned_landings_x[i - 1]);

@@ -5,7 +5,10 @@
 #     returning -> standing, back in half-sitting (every joint within 0.02 rad);
 #   - the left hand grasped the handle (the simulator's grasp: the gripper closed within
 #     4 cm of the handle centre) and the drawer opened by at least 10 cm;
-#   - a goal jump re-plans once.
+#   - a goal jump re-plans once;
+#   - the controller's odometry within 10 mm of the simulator's pelvis while walking;
+#   - with the planner's footsteps (--footsteps planner, docs/control.md "Footsteps"):
+#     every landing within 10 mm of the footstep the controller gave the WPG.
 # What docs/control.md also sets as goals and these walks do not yet meet (hand errors <= 2 cm, the object
 # reached, ZMP inside the support polygon at every tick, torque and GRF limits, executed
 # steps within 10 mm of the planned ones) is measured in metrics.json and reported in
@@ -31,6 +34,7 @@ goals=(
   "d3.0_beyond|--distance 3.0 --depth 0.20|full"
   "right0.1|--distance 2.6 --depth 0.20 --lateral -0.1|full"
   "jump|--distance 2.6 --depth 0.20 --jump-at 2.0 --jump-to 3.1|jump"
+  "d2.6_planned|--distance 2.6 --depth 0.20 --footsteps planner|planned"
 )
 run_goal() {
   local name=$1 opts=$2
@@ -49,10 +53,13 @@ done
 for g in "${goals[@]}"; do
   IFS='|' read -r name opts judge <<<"$g"
   [ "$(cat "$dir/$name.rc")" = "0" ] || { fail "$name: exit $(cat "$dir/$name.rc"): $(tail -3 "$dir/$name.out")"; continue; }
-  python3 - "$dir/$name/metrics.json" "$name" "$judge" <<'PY' || fails=$((fails + 1))
-import json, sys
+  python3 - "$dir/$name/metrics.json" "$name" "$judge" "$dir/$name/log.csv" <<'PY' || fails=$((fails + 1))
+import csv, json, sys
 m = json.load(open(sys.argv[1]))
 name, judge = sys.argv[2], sys.argv[3]
+walking = [r for r in csv.DictReader(open(sys.argv[4])) if r["state"] == "1"]
+odometry_error = max(((float(r["odometry_base.x"]) - float(r["base.x"])) ** 2 +
+                      (float(r["odometry_base.y"]) - float(r["base.y"])) ** 2) ** 0.5 for r in walking)
 bad = []
 def need(ok, what):
     if not ok:
@@ -61,13 +68,19 @@ need(m["fell"] is False, "fell at %s s" % m["fall_time_s"])
 need(m["state_sequence"] == ["standing", "walking", "reaching", "holding", "returning", "standing"],
      "states %s" % m["state_sequence"])
 need(m["back_in_half_sitting"] is True, "not back in half-sitting (largest joint error %s rad)" % m["final_joint_error_rad"])
-if judge == "full":
+need(odometry_error <= 0.010, "odometry %.1f mm from the pelvis while walking" % (1e3 * odometry_error))
+if judge == "planned":
+    landing = [a - b for a, b in zip(m["landings_x_m"], m["planned_landings_x_m"])]
+    need(len(m["landings_x_m"]) == len(m["planned_landings_x_m"]), "landings %d for %d planned footsteps" % (
+        len(m["landings_x_m"]), len(m["planned_landings_x_m"])))
+    need(max(abs(e) for e in landing) <= 0.010, "landings off the plan by %s mm" % " ".join("%.0f" % (1e3 * e) for e in landing))
+if judge in ("full", "planned"):
     need(m["handle_grasped"] is True, "handle not grasped (left hand %s m from it)" % m["hand_error_m"]["handle"])
     need(m["drawer_opening_m"] is not None and m["drawer_opening_m"] >= 0.10, "drawer opened %s m" % m["drawer_opening_m"])
 if judge == "jump":
     need(m["replans"] == 1, "replans %s" % m["replans"])
-print("%-12s %s | steps %s | hand errors %s | drawer %.3f m | ankle pitch peak %.0f N m, GRF peak %.0f N" % (
-    name, "ok" if not bad else "FAIL: " + "; ".join(bad), " ".join("%.3f" % s for s in m["steps_m"]),
+print("%-12s %s | odometry %.1f mm | steps %s | hand errors %s | drawer %.3f m | ankle pitch peak %.0f N m, GRF peak %.0f N" % (
+    name, "ok" if not bad else "FAIL: " + "; ".join(bad), 1e3 * odometry_error, " ".join("%.3f" % s for s in m["steps_m"]),
     m["hand_error_m"], m["drawer_opening_m"] or 0.0, m["ankle_pitch_torque_peak_Nm"], m["grf_peak_N"]))
 sys.exit(1 if bad else 0)
 PY
