@@ -214,28 +214,15 @@ void reach_targets(const WalkingModel& m, WalkingData& d) {
   d.hand_target[L][0] += ax * pull;
   d.hand_target[L][1] += ay * pull;
   d.gripper_target[L] = t >= t1 ? c.gripper_closed : d.gripper_open[L];
-  if (t < t3) {
-    hand_position(m, d, R, d.reach_start_hand[R]);  // where the right hand is when its reach begins
-    d.hand_active[R] = false;
-  } else {
-    // Over the drawer front and down to the object: to the via point above the front, then
-    // to the object where the pull put it, each half of reach_time minimum jerk.
-    const double v = (t - t3) / c.reach_time;
-    d.hand_active[R] = c.hands == HandMode::ik;
-    double goal[3];
-    for (int i = 0; i < 3; ++i) goal[i] = d.object[i];
-    goal[0] += ax * c.pull_distance;
-    goal[1] += ay * c.pull_distance;
-    // the via point: 5 cm behind the pulled drawer's front, above its top
-    const double back = d.goal_depth - 0.05;
-    d.via[0] = goal[0] + ax * back, d.via[1] = goal[1] + ay * back;
-    d.via[2] = c.drawer_top_height + c.reach_clearance;
-    for (int i = 0; i < 3; ++i) {
-      d.reach_end[i] = goal[i];
-      d.hand_target[R][i] = v < 0.5 ? d.reach_start_hand[R][i] + min_jerk(2.0 * v) * (d.via[i] - d.reach_start_hand[R][i])
-                                    : d.via[i] + min_jerk(2.0 * v - 1.0) * (goal[i] - d.via[i]);
-    }
-  }
+  // The right hand: from where it is when the reach begins to the via point above the
+  // pulled drawer's front while the left hand opens the drawer (the front comes toward the
+  // robot by the pull: the arm is kept above it), then down to the object where the pull
+  // put it (both minimum jerk; via point and end fixed at the reach's start, walk_done).
+  d.hand_active[R] = c.hands == HandMode::ik;
+  const double v = t < t3 ? min_jerk(t / t3) : min_jerk((t - t3) / c.reach_time);
+  for (int i = 0; i < 3; ++i)
+    d.hand_target[R][i] = t < t3 ? d.reach_start_hand[R][i] + v * (d.via[i] - d.reach_start_hand[R][i])
+                                 : d.via[i] + v * (d.reach_end[i] - d.via[i]);
   if (t >= t4) raise(d, WalkEvent::reach_done);
 }
 
@@ -509,6 +496,16 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
       wpg::request_stop(d.wpg, 0);
       d.stop_requested = true;
     }
+    // With the hand tasks, the right arm stays where the walking actions left it once the
+    // synthesis begins the standing reach: the primitives' reach (learned without the
+    // drawer) would put the hand against the still closed drawer's front, where the pull
+    // traps it; the priority-2 task takes the hand over the front instead (docs/control.md
+    // "Reach").
+    if (last_action && m.config.hands == HandMode::ik)
+      for (int k = 0; k < ik::kArmTaskJoints; ++k) {
+        const int j = m.ik.arm[ik::kRight].joint[k];
+        up.posture[j] = d.upper_last[j];
+      }
     for (int j = 0; j < nj; ++j) d.upper_last[j] = up.posture[j];
   } else if (d.state == WalkState::returning) {
     // the right hand back out over the drawer front first (its task still on), then the
@@ -558,6 +555,15 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
       const double oy = d.goal_drawer_y + s * d.goal_depth + c * k.object_lateral;
       const Eigen::Vector3d object = odometry_to_plan(d, Eigen::Vector3d(ox, oy, k.object_height));
       for (int i = 0; i < 3; ++i) d.handle[i] = handle[i], d.object[i] = object[i];
+      // the right hand's way (docs/control.md "Reach"): the object where the pull puts it,
+      // and the via point above the pulled drawer's front, 5 cm behind it
+      const double ax = -c, ay = -s;  // along the drawer axis, toward the robot
+      for (int i = 0; i < 3; ++i) d.reach_end[i] = d.object[i];
+      d.reach_end[0] += ax * k.pull_distance;
+      d.reach_end[1] += ay * k.pull_distance;
+      const double back = d.goal_depth - 0.05;
+      d.via[0] = d.reach_end[0] + ax * back, d.via[1] = d.reach_end[1] + ay * back;
+      d.via[2] = k.drawer_top_height + k.reach_clearance;
       hand_position(m, d, ik::kLeft, d.reach_start_hand[ik::kLeft]);
       hand_position(m, d, ik::kRight, d.reach_start_hand[ik::kRight]);
       d.grasp_anchored = false;
