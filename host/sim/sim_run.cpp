@@ -74,7 +74,11 @@ class Observer final : public hal::SimHal::StepObserver {
       zmp_sq += (s.zmp_measured - zmp_multibody).squaredNorm();
       ++zmp_n;
     }
-    for (int f = 0; f < 2; ++f) grf_peak = std::max(grf_peak, s.contact[static_cast<std::size_t>(f)].force.z());
+    for (int f = 0; f < 2; ++f) {
+      const double fz = s.contact[static_cast<std::size_t>(f)].force.z();
+      grf_peak = std::max(grf_peak, fz);
+      if (state >= 0 && state < kStates) grf_by_state[state] = std::max(grf_by_state[state], fz);
+    }
     bool saturated = false;
     for (std::size_t i = 0; i < limits_.size(); ++i) {
       const double r = std::fabs(s.tau[i]) / limits_[i];
@@ -88,6 +92,10 @@ class Observer final : public hal::SimHal::StepObserver {
   std::uint64_t zmp_n = 0;
   double grf_peak = 0.0, ratio_max = 0.0;
   std::uint64_t saturated_steps = 0;
+  // the controller state the physics steps run in (set by the loop; -1: no walk)
+  static constexpr int kStates = 8;
+  int state = -1;
+  double grf_by_state[kStates] = {};
 
  private:
   sim::MultibodyZmp mbz_;
@@ -288,6 +296,9 @@ RunResult run_simulation(const RunConfig& config) {
   const std::uint64_t ticks = total > 0 ? total - 1 : 0;
   const double mg = simulation.robot_mass() * sc.gravity;
   double zmp_err_sq[2] = {0.0, 0.0}, lat_sum = 0.0, lat_sq = 0.0;
+  double ankle_by_state[Observer::kStates] = {};
+  std::uint64_t ticks_by_state[Observer::kStates] = {};
+  std::vector<int> state_order;
   std::uint64_t zmp_count = 0;
   HeapCounter::reset();
   std::uint64_t heap_tick = 0, heap_sim = 0;
@@ -432,10 +443,18 @@ RunResult run_simulation(const RunConfig& config) {
     }
     if (config.motion == Motion::stand && t > 2.0 && (config.push.time_s < 0.0 || t < config.push.time_s))
       result.force_sum_error_max_pct = std::max(result.force_sum_error_max_pct, 100.0 * std::fabs(s.vertical_force - mg) / mg);
+    const int state = walk.enabled ? static_cast<int>(g_walk.state) : -1;
     for (int leg = 0; leg < 2; ++leg) {
       const std::size_t ankle = static_cast<std::size_t>(6 * leg + 4);
-      if (ankle < s.tau.size()) result.ankle_pitch_torque_peak_Nm = std::max(result.ankle_pitch_torque_peak_Nm, std::fabs(s.tau[ankle]));
+      if (ankle >= s.tau.size()) continue;
+      result.ankle_pitch_torque_peak_Nm = std::max(result.ankle_pitch_torque_peak_Nm, std::fabs(s.tau[ankle]));
+      if (state >= 0 && state < Observer::kStates) ankle_by_state[state] = std::max(ankle_by_state[state], std::fabs(s.tau[ankle]));
     }
+    if (state >= 0 && state < Observer::kStates) {
+      ++ticks_by_state[state];
+      if (ticks_by_state[state] == 1) state_order.push_back(state);
+    }
+    observer.state = state;  // the physics steps after this tick
 
     if (log) {
       CsvWriter& f = *log;
@@ -502,6 +521,14 @@ RunResult run_simulation(const RunConfig& config) {
   }
   if (observer.zmp_n > 0) result.zmp_multibody_rms_mm = 1e3 * std::sqrt(observer.zmp_sq / static_cast<double>(observer.zmp_n));
   result.grf_peak_N = observer.grf_peak;
+  for (int st : state_order) {
+    RunResult::StatePeaks p;
+    p.state = control::name(static_cast<control::WalkState>(st));
+    p.grf_N = observer.grf_by_state[st];
+    p.ankle_pitch_Nm = ankle_by_state[st];
+    p.ticks = ticks_by_state[st];
+    result.peaks_by_state.push_back(p);
+  }
   result.torque_limit_ratio_max = observer.ratio_max;
   result.torque_saturated_steps = observer.saturated_steps;
   result.tick_us = Statistics{g_tick_us.percentile(0.5), g_tick_us.percentile(0.99), g_tick_us.max()};
@@ -584,6 +611,10 @@ void write_metrics(const RunConfig& config, const RunResult& r, const std::strin
   m["force_sum_error_max_pct"] = r.force_sum_error_max_pct;
   m["ankle_pitch_torque_peak_Nm"] = r.ankle_pitch_torque_peak_Nm;
   m["grf_peak_N"] = r.grf_peak_N;
+  Json by_state = Json::object();
+  for (const RunResult::StatePeaks& p : r.peaks_by_state)
+    by_state[p.state] = {{"grf_peak_N", p.grf_N}, {"ankle_pitch_torque_peak_Nm", p.ankle_pitch_Nm}, {"ticks", p.ticks}};
+  m["peaks_by_state"] = by_state;
   m["torque_limit_ratio_max"] = r.torque_limit_ratio_max;
   m["torque_saturated_steps"] = r.torque_saturated_steps;
   m["tick_us"] = {{"median", r.tick_us.median}, {"p99", r.tick_us.p99}, {"max", r.tick_us.max}};

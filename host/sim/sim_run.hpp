@@ -85,6 +85,15 @@ struct RunResult {
   double force_sum_error_max_pct = 0.0;  // |sum Fz - m g| / m g while static (stand), after 2 s
   double grf_peak_N = 0.0;               // peak normal force on one foot
   double ankle_pitch_torque_peak_Nm = 0.0;
+  // The two peaks per controller state (the walk: standing, walking, reaching, ...), in the
+  // order first visited: the paper's limits (30 N m, 800 N) are about the walking (Fig. 15,
+  // 16); the impacts of the other states are reported apart.
+  struct StatePeaks {
+    std::string state;
+    double grf_N = 0.0, ankle_pitch_Nm = 0.0;
+    std::uint64_t ticks = 0;
+  };
+  std::vector<StatePeaks> peaks_by_state;
   double torque_limit_ratio_max = 0.0;   // max over joints and physics steps of |tau| / limit
   std::uint64_t torque_saturated_steps = 0;  // physics steps with some joint at its limit
   Statistics tick_us;                    // controller tick (read + tick + write) [us]

@@ -79,9 +79,12 @@ if judge in ("full", "planned"):
     need(m["drawer_opening_m"] is not None and m["drawer_opening_m"] >= 0.10, "drawer opened %s m" % m["drawer_opening_m"])
 if judge == "jump":
     need(m["replans"] == 1, "replans %s" % m["replans"])
-print("%-12s %s | odometry %.1f mm | steps %s | hand errors %s | drawer %.3f m | ankle pitch peak %.0f N m, GRF peak %.0f N" % (
+walk_peaks = m["peaks_by_state"].get("walking", {})
+print("%-12s %s | odometry %.1f mm | steps %s | hand errors %s | drawer %.3f m | ankle pitch peak %.0f N m, GRF peak %.0f N"
+      " (walking: %.0f N m, %.0f N)" % (
     name, "ok" if not bad else "FAIL: " + "; ".join(bad), 1e3 * odometry_error, " ".join("%.3f" % s for s in m["steps_m"]),
-    m["hand_error_m"], m["drawer_opening_m"] or 0.0, m["ankle_pitch_torque_peak_Nm"], m["grf_peak_N"]))
+    m["hand_error_m"], m["drawer_opening_m"] or 0.0, m["ankle_pitch_torque_peak_Nm"], m["grf_peak_N"],
+    walk_peaks.get("ankle_pitch_torque_peak_Nm", 0.0), walk_peaks.get("grf_peak_N", 0.0)))
 sys.exit(1 if bad else 0)
 PY
 done
