@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -103,6 +104,16 @@ class Observer final : public hal::SimHal::StepObserver {
 };
 
 LatencyHistogram g_tick_us;  // 160 KiB: static
+
+// Median of the values (0 if none); sorts its copy.
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const std::size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
+  if (v.size() % 2 == 1) return v[mid];
+  const double upper = v[mid];
+  return 0.5 * (upper + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid)));
+}
 
 // The walking controller's model and data: large, fixed-size, static (firmware style).
 control::WalkingModel g_walk_model;
@@ -283,6 +294,9 @@ RunResult run_simulation(const RunConfig& config) {
   const Eigen::Vector2d plan_origin = simulation.sensors().root_pose.translation().head<2>();
   double mb_err_sq[2] = {0.0, 0.0};
   std::uint64_t mb_count = 0;
+  // |error| per tick and axis, for the medians: the RMS of the multibody ZMP is dominated by
+  // the impacts (finite-difference accelerations over a heel strike)
+  std::vector<double> mb_abs[2], zmp_abs[2];
   double margin_min = 1e9;
   int last_step_index = 0;
   wpg::SupportPhase last_phase = wpg::SupportPhase::double_support;
@@ -387,6 +401,7 @@ RunResult run_simulation(const RunConfig& config) {
         const Eigen::Vector2d em = observer.zmp_multibody - zmp_ref;
         mb_err_sq[0] += em.x() * em.x(), mb_err_sq[1] += em.y() * em.y();
         ++mb_count;
+        mb_abs[0].push_back(std::fabs(em.x())), mb_abs[1].push_back(std::fabs(em.y()));
       }
       // measured ZMP inside the support polygon of the soles in contact
       std::vector<Eigen::Vector2d> corners;
@@ -432,6 +447,7 @@ RunResult run_simulation(const RunConfig& config) {
     }
     const Eigen::Vector2d e = s.zmp_measured - zmp_ref;
     if (t > 0.5) {
+      zmp_abs[0].push_back(std::fabs(e.x())), zmp_abs[1].push_back(std::fabs(e.y()));
       zmp_err_sq[0] += e.x() * e.x();
       zmp_err_sq[1] += e.y() * e.y();
       lat_sum += e.y();
@@ -540,6 +556,10 @@ RunResult run_simulation(const RunConfig& config) {
     result.replans = static_cast<int>(w.replans);
     if (mb_count > 0)
       for (int a = 0; a < 2; ++a) result.zmp_multibody_error_rms_mm[a] = 1e3 * std::sqrt(mb_err_sq[a] / static_cast<double>(mb_count));
+    for (int a = 0; a < 2; ++a) {
+      result.zmp_multibody_error_median_mm[a] = 1e3 * median(mb_abs[a]);
+      result.zmp_error_median_mm[a] = 1e3 * median(zmp_abs[a]);
+    }
     result.zmp_support_margin_min_mm = 1e3 * margin_min;
     // the footsteps the controller gave the WPG (docs/control.md "Footsteps": the planner's,
     // the reach stance moved ahead); with --footsteps wpg the planner's
@@ -601,6 +621,10 @@ void write_metrics(const RunConfig& config, const RunResult& r, const std::strin
   m["state_sequence"] = r.state_sequence;
   m["zmp_error_rms_mm"] = {{"x", r.zmp_error_rms_mm[0]}, {"y", r.zmp_error_rms_mm[1]}};
   m["zmp_reference"] = r.walk ? "wpg" : "com_ground_projection";
+  m["zmp_multibody_error_median_mm"] =
+      r.walk ? Json{{"x", r.zmp_multibody_error_median_mm[0]}, {"y", r.zmp_multibody_error_median_mm[1]}} : Json(nullptr);
+  m["zmp_error_median_mm"] =
+      r.walk ? Json{{"x", r.zmp_error_median_mm[0]}, {"y", r.zmp_error_median_mm[1]}} : Json(nullptr);
   m["zmp_multibody_error_rms_mm"] =
       r.walk ? Json{{"x", r.zmp_multibody_error_rms_mm[0]}, {"y", r.zmp_multibody_error_rms_mm[1]}} : Json(nullptr);
   m["zmp_support_margin_min_mm"] = walk_number(r.zmp_support_margin_min_mm);

@@ -116,6 +116,8 @@ struct RunResult {
   std::vector<double> steps_m, planned_steps_m;        // [m] between successive heel strikes
   double reach_distance_m = -1.0, planned_reach_m = -1.0;  // pelvis to object, walking direction
   double zmp_multibody_error_rms_mm[2] = {0.0, 0.0};   // sim multibody ZMP vs the WPG reference
+  double zmp_multibody_error_median_mm[2] = {0.0, 0.0};  // median |error|, the same ticks (robust to impacts)
+  double zmp_error_median_mm[2] = {0.0, 0.0};            // measured ZMP vs the reference, median |error|
   double zmp_support_margin_min_mm = 0.0; // measured ZMP to the support polygon edge (negative: outside)
   bool back_in_half_sitting = false;      // joints within 0.02 rad of half-sitting at the end
   double final_joint_error_rad = 0.0;
