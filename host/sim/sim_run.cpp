@@ -311,6 +311,8 @@ RunResult run_simulation(const RunConfig& config) {
   const double mg = simulation.robot_mass() * sc.gravity;
   double zmp_err_sq[2] = {0.0, 0.0}, lat_sum = 0.0, lat_sq = 0.0;
   double ankle_by_state[Observer::kStates] = {};
+  double margin_by_state[Observer::kStates];
+  for (double& v : margin_by_state) v = 1e9;
   std::uint64_t ticks_by_state[Observer::kStates] = {};
   std::vector<int> state_order;
   std::uint64_t zmp_count = 0;
@@ -414,7 +416,12 @@ RunResult run_simulation(const RunConfig& config) {
             corners.push_back(c.head<2>());
           }
       }
-      if (!corners.empty()) margin_min = std::min(margin_min, polygon_margin(corners, s.zmp_measured));
+      if (!corners.empty()) {
+        const double margin = polygon_margin(corners, s.zmp_measured);
+        margin_min = std::min(margin_min, margin);
+        const int st = static_cast<int>(w.state);
+        if (st >= 0 && st < Observer::kStates) margin_by_state[st] = std::min(margin_by_state[st], margin);
+      }
       result.drawer_opening_m = std::max(result.drawer_opening_m, simulation.scene().drawer_opening);
       if (s.grasping[1]) result.handle_grasped = true;
       const double t_grasp = walk.controller.approach_time;
@@ -543,6 +550,7 @@ RunResult run_simulation(const RunConfig& config) {
     p.grf_N = observer.grf_by_state[st];
     p.ankle_pitch_Nm = ankle_by_state[st];
     p.ticks = ticks_by_state[st];
+    p.zmp_margin_min_mm = margin_by_state[st] < 1e8 ? 1e3 * margin_by_state[st] : std::nan("");
     result.peaks_by_state.push_back(p);
   }
   result.torque_limit_ratio_max = observer.ratio_max;
@@ -637,7 +645,10 @@ void write_metrics(const RunConfig& config, const RunResult& r, const std::strin
   m["grf_peak_N"] = r.grf_peak_N;
   Json by_state = Json::object();
   for (const RunResult::StatePeaks& p : r.peaks_by_state)
-    by_state[p.state] = {{"grf_peak_N", p.grf_N}, {"ankle_pitch_torque_peak_Nm", p.ankle_pitch_Nm}, {"ticks", p.ticks}};
+    by_state[p.state] = {{"grf_peak_N", p.grf_N},
+                         {"ankle_pitch_torque_peak_Nm", p.ankle_pitch_Nm},
+                         {"zmp_support_margin_min_mm", number_or_null(p.zmp_margin_min_mm, std::isfinite(p.zmp_margin_min_mm))},
+                         {"ticks", p.ticks}};
   m["peaks_by_state"] = by_state;
   m["torque_limit_ratio_max"] = r.torque_limit_ratio_max;
   m["torque_saturated_steps"] = r.torque_saturated_steps;

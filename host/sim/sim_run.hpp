@@ -91,6 +91,7 @@ struct RunResult {
   struct StatePeaks {
     std::string state;
     double grf_N = 0.0, ankle_pitch_Nm = 0.0;
+    double zmp_margin_min_mm = 0.0;  // measured ZMP to the support polygon's edge, smallest (NaN: none)
     std::uint64_t ticks = 0;
   };
   std::vector<StatePeaks> peaks_by_state;
