@@ -314,6 +314,8 @@ Status init_model(const WalkingConfig& config, const model::Model& robot,
   out.primitives = &primitives;
   if (primitives.nj <= 0) return Status::not_ready;
   if (primitives::load_planner_model(primitives, out.planner) != planner::PlannerStatus::ok) return Status::not_ready;
+  // planned footsteps: the plan must fit the WPG's reachable region (docs/planner.md "Longest step")
+  if (config.footsteps == FootstepSource::planner) out.planner.max_step = config.wpg.step_x_max;
   if (ik::init_model(robot, config.ik, out.ik) != ik::IkStatus::ok) return Status::invalid_argument;
   // half-sitting with the soles on z = 0 (the model table's configuration, base lowered)
   static model::Data data;  // init only
@@ -508,19 +510,27 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
       }
     for (int j = 0; j < nj; ++j) d.upper_last[j] = up.posture[j];
   } else if (d.state == WalkState::returning) {
-    // the right hand back out over the drawer front first (its task still on), then the
-    // joint-space return to half-sitting from wherever the IK left the joints
+    // With the hand tasks, the right hand leaves the drawer first (its task still on): up
+    // to the via point above the front, then out to the way-out point in front of it, each
+    // half of lift_time (the joint-space return from inside the drawer swept the forearm
+    // through the front panel and dragged the drawer out); then the joint-space return to
+    // half-sitting from wherever the IK left the joints (docs/control.md "Reach").
     const double t = d.state_tick * kDt;
-    const double lift = d.hand_active[ik::kRight] || !d.return_started ? m.config.lift_time : 0.0;
+    const double half_lift = 0.5 * m.config.lift_time;
     double u = 0.0;
-    if (t < lift && m.config.hands == HandMode::ik) {
-      const double w = min_jerk(t / lift);
+    if (m.config.hands == HandMode::ik && t < m.config.lift_time) {
       for (int j = 0; j < nj; ++j) up.posture[j] = d.upper_last[j];
-      for (int i = 0; i < 3; ++i) d.hand_target[ik::kRight][i] = d.reach_end[i] + w * (d.via[i] - d.reach_end[i]);
+      const double w = min_jerk(t < half_lift ? t / half_lift : (t - half_lift) / half_lift);
+      const double* from = t < half_lift ? d.reach_end : d.via;
+      const double* to = t < half_lift ? d.via : d.way_out;
+      for (int i = 0; i < 3; ++i) d.hand_target[ik::kRight][i] = from[i] + w * (to[i] - from[i]);
+      const double wl = min_jerk(t / m.config.lift_time);
+      for (int i = 0; i < 3; ++i) d.hand_target[ik::kLeft][i] = d.left_release[i] + wl * (d.left_exit[i] - d.left_release[i]);
     } else {
       if (!d.return_started) {
         for (int j = 0; j < nj; ++j) d.return_from[j] = d.q[7 + j];
         d.hand_active[ik::kRight] = false;
+        d.hand_active[ik::kLeft] = false;
         d.return_started = true;
         d.return_start_tick = d.state_tick;
       }
@@ -564,6 +574,9 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
       const double back = d.goal_depth - 0.05;
       d.via[0] = d.reach_end[0] + ax * back, d.via[1] = d.reach_end[1] + ay * back;
       d.via[2] = k.drawer_top_height + k.reach_clearance;
+      // the way out: at the via point's height, in front of the pulled drawer's front
+      for (int i = 0; i < 3; ++i) d.way_out[i] = d.via[i];
+      d.way_out[0] += ax * (0.05 + k.exit_clearance), d.way_out[1] += ay * (0.05 + k.exit_clearance);
       hand_position(m, d, ik::kLeft, d.reach_start_hand[ik::kLeft]);
       hand_position(m, d, ik::kRight, d.reach_start_hand[ik::kRight]);
       d.grasp_anchored = false;
@@ -574,7 +587,13 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
     raise(d, WalkEvent::hold_done);
     if (d.state == WalkState::returning) {
       for (int j = 0; j < nj; ++j) d.return_from[j] = d.q[7 + j];
-      d.hand_active[ik::kLeft] = false;  // the right hand's task stays on for the lift
+      // with the hand tasks both stay on for the lift: the right hand leaves the drawer, the
+      // left one backs off the released handle along the drawer axis (a joint-space return
+      // from the handle hooked the bar with the wrist and dragged the drawer out)
+      d.hand_active[ik::kLeft] = m.config.hands == HandMode::ik;
+      const double ax = -std::cos(d.goal_yaw), ay = -std::sin(d.goal_yaw);  // toward the robot
+      for (int i = 0; i < 3; ++i) d.left_release[i] = d.left_exit[i] = d.hand_target[ik::kLeft][i];
+      d.left_exit[0] += ax * m.config.exit_clearance, d.left_exit[1] += ay * m.config.exit_clearance;
       d.return_started = false;
       for (int side = 0; side < 2; ++side) d.gripper_target[side] = d.gripper_open[side];
     }

@@ -109,6 +109,7 @@ struct WalkingConfig {
   double pull_distance = task::kDrawerPull;            // how far the left hand pulls the drawer
   double drawer_top_height = task::kDrawerTopHeight;   // the right hand goes in over the drawer front
   double reach_clearance = 0.06;                       // [m] above the drawer front's top, on the way in and out
+  double exit_clearance = 0.10;                        // [m] in front of the drawer front, where the right hand leaves to
   // Reach schedule after the walk, [s] (docs/control.md "Reach").
   double approach_time = 1.0;      // left hand to the handle
   double grasp_time = 0.4;         // gripper closing
@@ -119,7 +120,7 @@ struct WalkingConfig {
   double lift_time = 0.8;          // before it: the right hand back out over the drawer front
   double gripper_closed = -0.3;    // [rad] gripper target when closed (sim grasp below 0)
   HandMode hands = HandMode::ik;
-  FootstepSource footsteps = FootstepSource::wpg;  // docs/control.md "Footsteps": why not yet planner
+  FootstepSource footsteps = FootstepSource::planner;  // docs/control.md "Footsteps"
   filter::FilterConfig filter;
   // com_height is replaced by the model's (half-sitting CoM). Two departures from the WPG's
   // defaults, measured in the ODE simulation with the servos open loop (docs/control.md
@@ -219,6 +220,8 @@ struct WalkingData {
   bool hand_active[2] = {false, false};
   bool grasp_anchored = false;         // the left hand task anchored at the grasp
   double via[3] = {};                  // [m] plan frame: above the drawer front, the right hand's way in and out
+  double way_out[3] = {};              // [m] plan frame: in front of the drawer front, where the right hand leaves to
+  double left_release[3] = {}, left_exit[3] = {};  // [m] plan frame: the left hand at the release, and where it backs off to
   double reach_end[3] = {};            // [m] plan frame: the right hand's target at the end of the reach
   bool return_started = false;         // returning: the joint-space return began (after the lift)
   std::uint32_t return_start_tick = 0; // state tick at which it began

@@ -22,6 +22,9 @@ constexpr double kDt = capacity::kControlPeriodUs * 1e-6;  // [s] 5 ms
 // [m] lateral sole-centre offset from the pelvis line of the planned footsteps
 // (docs/planner.md "Footsteps").
 constexpr double kFootHalfWidth = 0.095;
+// The first action's steps from standstill: the right foot at kFirstRightStep L, the left
+// at 1.25 L (compute_footsteps), two equal steps of kFirstRightStep L.
+constexpr double kFirstRightStep = 0.625;
 
 bool ready(const PlannerModel& m) { return m.ticks_per_action > 0; }
 
@@ -42,7 +45,7 @@ void compute_footsteps(const PlannerModel& m, Plan& p) {
     if (a.action == Action::standing_reach) break;
     const bool normal = a.action == Action::normal_step;
     const double t0 = a.start_tick * kDt, L = a.step_length;
-    const double right_x = !normal ? L : (c == 0 ? 0.625 * L : 0.75 * L);
+    const double right_x = !normal ? L : (c == 0 ? kFirstRightStep * L : 0.75 * L);
     const double left_x = normal ? 1.25 * L : L;
     const Footstep r{Foot::right, t0 + 0.5 * tpa * kDt, a.start_x + right_x, -kFootHalfWidth};
     const Footstep l{Foot::left, t0 + tpa * kDt, a.start_x + left_x, kFootHalfWidth};
@@ -160,12 +163,32 @@ PlannerStatus solve_steps(const PlannerModel& m, double distance, double depth, 
 
 PlannerStatus plan_goal(const PlannerModel& m, const PlanGoal& goal, Plan& p) {
   if (!ready(m)) return PlannerStatus::not_ready;
-  StepSolution s;
-  const PlannerStatus st = solve_steps(m, goal.distance, goal.depth, 1, kMaxActions - 2, s);
-  if (st != PlannerStatus::ok) return st;
-  double lengths[kMaxActions];
-  for (int k = 0; k < s.normal; ++k) lengths[k] = s.l1;
-  return build(m, p, 0, lengths, s.normal, s.l2, goal.depth);
+  // With a longest step (docs/planner.md "Longest step"): the first action no longer than
+  // its two steps from standstill allow, the difference spread over the other normal
+  // actions, each of which stays in [l1_min, l1_max] and within the longest step from the
+  // action before it; if none fits, one more normal action.
+  const double first_cap = m.max_step > 0 ? m.max_step / kFirstRightStep : 1e300;
+  for (int min_normal = 1; min_normal <= kMaxActions - 2; ++min_normal) {
+    StepSolution s;
+    const PlannerStatus st = solve_steps(m, goal.distance, goal.depth, min_normal, kMaxActions - 2, s);
+    if (st != PlannerStatus::ok) return st;
+    double lengths[kMaxActions];
+    for (int k = 0; k < s.normal; ++k) lengths[k] = s.l1;
+    bool fits = true;
+    if (lengths[0] > first_cap) {
+      fits = s.normal >= 2;
+      const double excess = lengths[0] - first_cap;
+      lengths[0] = first_cap;
+      for (int k = 1; fits && k < s.normal; ++k) {
+        lengths[k] += excess / (s.normal - 1);
+        // the right foot's step into action k: 0.75 L_k - 0.25 L_(k-1) (compute_footsteps)
+        fits = lengths[k] <= m.l1_max + 1e-12 && 0.75 * lengths[k] - 0.25 * lengths[k - 1] <= m.max_step + 1e-12;
+      }
+    }
+    if (fits) return build(m, p, 0, lengths, s.normal, s.l2, goal.depth);
+    min_normal = s.normal;  // next: at least one more normal action
+  }
+  return PlannerStatus::goal_unreachable;
 }
 
 PlannerStatus plan_steps(const PlannerModel& m, const double* normal_lengths, int normal, double l2, double depth,

@@ -39,6 +39,12 @@ struct PlannerModel {
   double l2_nominal = 0, l2_min = 0, l2_max = 0, l2_sigma = 0;
   double period = 0;                   // [s] duration T of every action
   std::uint32_t ticks_per_action = 0;  // T / 5 ms; 0 while no model is bound
+  // [m] the robot's longest step between consecutive footsteps, 0: no limit. Set by the
+  // user of the plan (the controller, from its WPG's reachable region), not by the table:
+  // plan_goal() then shortens the first action, whose steps from standstill are the
+  // longest of the gait (docs/planner.md "Footsteps"), and spreads the difference over the
+  // other normal steps (docs/planner.md "Longest step").
+  double max_step = 0;
 };
 
 // Binds a planner section (PlannerField layout, validated by the table's loader) and the

@@ -26,7 +26,7 @@ struct SimOptions {
   // the walk to the drawer
   double distance_m = 0.0, depth_m = 0.2, lateral_m = 0.0;
   double jump_at_s = 0.0, jump_to_m = 0.0;
-  std::string filter = "legs", hands = "ik", footsteps = "wpg", model, table;
+  std::string filter = "legs", hands = "ik", footsteps = "planner", model, table;
   double max_duration_s = 40.0;
   bool no_plots = false;
   // which options were given (CLI11 counts)

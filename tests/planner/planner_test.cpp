@@ -4,6 +4,8 @@
 // comfort problem, the plan's geometry and timing, footsteps, re-planning, statuses.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "firmware/planner/planner.hpp"
@@ -298,6 +300,40 @@ TEST(Planner, footsteps_start_with_two_equal_steps_and_end_side_by_side) {
   EXPECT_EQ(s[last].x, s[last - 1].x);
   EXPECT_NEAR(s[last].x, travel(p), 1e-12);
   EXPECT_NEAR(s[last].y - s[last - 1].y, 2 * kHalfWidth, 1e-12);
+}
+
+// docs/planner.md "Longest step": checked from the plan's own footsteps (every step from
+// one footstep to the next, from the feet side by side at x = 0) and its pelvis travel.
+TEST(Planner, longest_step_shortens_the_first_action) {
+  const Fixture& f = fx();
+  ASSERT_TRUE(f.bound);
+  const double D = 3.0, depth = 0.2;
+  static Plan free_plan, limited;
+  ASSERT_EQ(plan_goal(f.model, {D, depth}, free_plan), PlannerStatus::ok);
+  double longest_free = 0, last = 0;
+  for (int i = 0; i < free_plan.footstep_count; ++i) {
+    longest_free = std::max(longest_free, free_plan.footsteps[i].x - last);
+    last = free_plan.footsteps[i].x;
+  }
+  PlannerModel m = f.model;
+  m.max_step = longest_free - 0.02;  // the free plan's first steps no longer fit
+  ASSERT_EQ(plan_goal(m, {D, depth}, limited), PlannerStatus::ok);
+  last = 0;
+  for (int i = 0; i < limited.footstep_count; ++i) {
+    EXPECT_LE(limited.footsteps[i].x - last, m.max_step + 1e-12) << "footstep " << i;
+    last = limited.footsteps[i].x;
+  }
+  EXPECT_LT(limited.actions[0].step_length, free_plan.actions[0].step_length);
+  for (int c = 0; c < limited.count; ++c)
+    if (limited.actions[c].action == Action::normal_step) EXPECT_LE(limited.actions[c].step_length, m.l1_max + 1e-12);
+  EXPECT_NEAR(travel(limited) + limited.standoff, D, 1e-9);  // the goal is still where the walk ends
+  // no limit: the plan as before; a limit no gait can meet: refused
+  m.max_step = 0;
+  static Plan again;
+  ASSERT_EQ(plan_goal(m, {D, depth}, again), PlannerStatus::ok);
+  EXPECT_TRUE(same_plan(again, free_plan));
+  m.max_step = 0.05;
+  EXPECT_EQ(plan_goal(m, {D, depth}, again), PlannerStatus::goal_unreachable);
 }
 
 TEST(Planner, replan_keeps_started_actions_and_covers_the_new_distance) {

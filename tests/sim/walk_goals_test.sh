@@ -7,8 +7,9 @@
 #     4 cm of the handle centre) and the drawer opened by at least 10 cm;
 #   - a goal jump re-plans once;
 #   - the controller's odometry within 10 mm of the simulator's pelvis while walking;
-#   - with the planner's footsteps (--footsteps planner, docs/control.md "Footsteps"):
-#     every landing within 10 mm of the footstep the controller gave the WPG.
+#   - with the planner's footsteps (the default, docs/control.md "Footsteps"): every landing
+#     within 10 mm of the footstep the controller gave the WPG; the WPG's own footstep
+#     placement (--footsteps wpg) is run on one goal and judged without that check.
 # What docs/control.md also sets as goals and these walks do not yet meet (hand errors <= 2 cm, the object
 # reached, ZMP inside the support polygon at every tick, torque and GRF limits, executed
 # steps within 10 mm of the planned ones) is measured in metrics.json and reported in
@@ -27,14 +28,14 @@ tables=(--model "$dir/hrp2.model" --table "$dir/prim.table")
 
 # name | goal options | what to judge (full: the whole task; jump: no fall, a re-plan, back standing)
 goals=(
-  "d2.3|--distance 2.3 --depth 0.12|full"
-  "d2.4|--distance 2.4 --depth 0.15|full"
-  "d2.6|--distance 2.6 --depth 0.20|full"
-  "d2.8|--distance 2.8 --depth 0.25|full"
-  "d3.0_beyond|--distance 3.0 --depth 0.20|full"
-  "right0.1|--distance 2.6 --depth 0.20 --lateral -0.1|full"
+  "d2.3|--distance 2.3 --depth 0.12|planned"
+  "d2.4|--distance 2.4 --depth 0.15|planned"
+  "d2.6|--distance 2.6 --depth 0.20|planned"
+  "d2.8|--distance 2.8 --depth 0.25|planned"
+  "d3.0_beyond|--distance 3.0 --depth 0.20|planned"
+  "right0.1|--distance 2.6 --depth 0.20 --lateral -0.1|planned"
   "jump|--distance 2.6 --depth 0.20 --jump-at 2.0 --jump-to 3.1|jump"
-  "d2.6_planned|--distance 2.6 --depth 0.20 --footsteps planner|planned"
+  "d2.6_wpg|--distance 2.6 --depth 0.20 --footsteps wpg|full"
 )
 run_goal() {
   local name=$1 opts=$2
@@ -69,7 +70,7 @@ need(m["state_sequence"] == ["standing", "walking", "reaching", "holding", "retu
      "states %s" % m["state_sequence"])
 need(m["back_in_half_sitting"] is True, "not back in half-sitting (largest joint error %s rad)" % m["final_joint_error_rad"])
 need(odometry_error <= 0.010, "odometry %.1f mm from the pelvis while walking" % (1e3 * odometry_error))
-if judge == "planned":
+if judge in ("planned", "jump"):  # the planner's footsteps (the default)
     landing = [a - b for a, b in zip(m["landings_x_m"], m["planned_landings_x_m"])]
     need(len(m["landings_x_m"]) == len(m["planned_landings_x_m"]), "landings %d for %d planned footsteps" % (
         len(m["landings_x_m"]), len(m["planned_landings_x_m"])))
