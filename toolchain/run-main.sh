@@ -46,8 +46,16 @@ m = json.load(open(sys.argv[1] + "/metrics.json"))
 print("  states:", " -> ".join(m["state_sequence"]), "| fell:", m["fell"], "at", m["fall_time_s"], "s")
 print("  steps executed [m]:", " ".join("%.3f" % v for v in m["steps_m"]))
 print("  steps planned  [m]:", " ".join("%.3f" % v for v in m["planned_steps_m"]))
-print("  hand errors [m]:", m["hand_error_m"], "| drawer opened [m]:", m["drawer_opening_m"], "| replans:", m["replans"])
-print("  ZMP multibody vs WPG reference RMS [mm]:", m["zmp_multibody_error_rms_mm"], "| tick [us]:", m["tick_us"])
+off = [1e3 * (a - b) for a, b in zip(m["landings_x_m"], m["planned_landings_x_m"])]
+print("  landings minus planned footsteps [mm]:", " ".join("%+.1f" % v for v in off))
+h = m["hand_error_m"]
+print("  hand errors [mm]: handle %s, object %s | drawer opened [m]: %s | replans: %d" % (
+    "%.1f" % (1e3 * h["handle"]) if h["handle"] is not None else "none",
+    "%.1f" % (1e3 * h["object"]) if h["object"] is not None else "none", m["drawer_opening_m"], m["replans"]))
+w = m["peaks_by_state"].get("walking", {})
+print("  while walking: ankle pitch peak %.0f N m (paper's limit 30), GRF peak %.0f N (limit 800)" % (
+    w.get("ankle_pitch_torque_peak_Nm", 0.0), w.get("grf_peak_N", 0.0)))
+print("  ZMP multibody vs WPG reference, median [mm]:", m["zmp_multibody_error_median_mm"], "| tick [us]:", m["tick_us"])
 PY
 }
 $W sim --distance 2.6 --depth 0.2 --model "$out/hrp2.model" --table "$out/primitives.table" --out "$out/walk" --no-plots
