@@ -105,6 +105,7 @@ void update_odometry(const WalkingModel& m, WalkingData& d, const hal::SensorFra
   model::forward_kinematics(r, md, q);
   model::update_frame_placements(r, md);
   Odometry& o = d.odometry;
+  if (reset) o.base_tilt[0] = o.base_tilt[1] = 0.0;  // nothing of an earlier start carried over
   // IMU yaw, relative to the start; the chest joints between base and IMU taken out by the
   // IMU frame's yaw in the base frame.
   const Eigen::Quaterniond qi(s.imu.orientation_wxyz[0], s.imu.orientation_wxyz[1], s.imu.orientation_wxyz[2],
@@ -124,8 +125,9 @@ void update_odometry(const WalkingModel& m, WalkingData& d, const hal::SensorFra
   }
   if (reset) o.imu_yaw_offset = imu_yaw;
   o.base_yaw = imu_yaw - o.imu_yaw_offset;
-  // the base orientation: the IMU's yaw (relative to the start) and its tilt
-  const Eigen::Vector3d tilt_vector(o.base_tilt[0], o.base_tilt[1], 0.0);
+  // the base orientation in the odometry frame: the IMU's yaw relative to the start, and its
+  // tilt (measured about the IMU's world axes) turned into the odometry frame's axes
+  const Eigen::Vector3d tilt_vector = yaw_rotation(-o.imu_yaw_offset) * Eigen::Vector3d(o.base_tilt[0], o.base_tilt[1], 0.0);
   const double tilt_angle = tilt_vector.norm();
   const Eigen::Matrix3d tilt = tilt_angle > 1e-12 ? Eigen::AngleAxisd(tilt_angle, tilt_vector / tilt_angle).toRotationMatrix()
                                                   : Eigen::Matrix3d::Identity();
@@ -226,10 +228,12 @@ void reach_targets(const WalkingModel& m, WalkingData& d) {
   if (t >= t4) raise(d, WalkEvent::reach_done);
 }
 
-// The planner's footsteps in the odometry frame (the WPG's world), fixed in the WPG
-// (docs/control.md "Footsteps"): the plan's x along the plan's axis from the pelvis at the
-// plan's start, its y beside the pelvis line, plus the goal's lateral offset spread over
-// the footsteps (the last two, side by side, carry all of it).
+// The planner's footsteps fixed in the WPG (docs/control.md "Footsteps"): the plan's x
+// along the plan's axis from the pelvis at the plan's start, its y beside the pelvis line,
+// plus the goal's lateral offset spread over the footsteps (the last two, side by side,
+// carry all of it); placed in the odometry frame, then mapped into the WPG's frame (the plan
+// frame) by odometry_to_plan, which takes out the drift since the controller started.
+// False (nothing set) for a plan without footsteps or one the WPG refuses.
 bool set_planned_footsteps(WalkingData& d) {
   wpg::FootstepPlan& fp = d.footstep_plan;
   const planner::Plan& p = d.plan;
@@ -237,6 +241,7 @@ bool set_planned_footsteps(WalkingData& d) {
   const double ox = d.plan_origin_x, oy = d.plan_origin_y;
   const double lateral = -s * (d.goal_drawer_x - ox) + c * (d.goal_drawer_y - oy);
   const int n = p.footstep_count < wpg::kMaxFixedFootsteps ? p.footstep_count : wpg::kMaxFixedFootsteps;
+  if (n <= 0) return false;
   fp.count = n;
   fp.close_on_last = true;
   for (int i = 0; i < n; ++i) {
@@ -246,8 +251,9 @@ bool set_planned_footsteps(WalkingData& d) {
     wpg::FixedFootstep& w = fp.steps[i];
     w.step = d.walk_start_step + 1 + i;
     w.foot = f.side;
-    w.x = ox + c * f.x - s * y;
-    w.y = oy + s * f.x + c * y;
+    const Eigen::Vector3d in_plan = odometry_to_plan(d, Eigen::Vector3d(ox + c * f.x - s * y, oy + s * f.x + c * y, 0.0));
+    w.x = in_plan.x();
+    w.y = in_plan.y();
   }
   return wpg::set_footstep_plan(d.wpg, fp) == Status::ok;
 }
@@ -370,6 +376,7 @@ Status start(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& sens
   const wpg::FootPose left{pl.x(), pl.y(), 0.0, 0.0}, right{pr.x(), pr.y(), 0.0, 0.0};
   if (wpg::init(m.wpg, d.wpg, left, right) != Status::ok) return Status::numerical_failure;
   d.wpg_out = wpg::WpgOutput{};
+  d.wpg_out.left = left, d.wpg_out.right = right;  // odometry_to_plan before the first tick
   if (filter::init(m.filter, d.filter) != filter::FilterStatus::ok && m.filter.config.mode != filter::FilterMode::off)
     return Status::numerical_failure;
   for (int j = 0; j < m.robot->n_joints; ++j) d.upper_now.posture[j] = sensors.q[j];
@@ -403,6 +410,9 @@ GoalRefusal submit_goal(const WalkingModel& m, WalkingData& d, const hal::Goal& 
     const double dy = o.base_position[1] + s * goal.drawer_distance_m + c * goal.lateral_offset_m;
     planner::PlanGoal pg;
     pg.depth = goal.object_depth_m;
+    int before_footsteps = 0;
+    double before_last = 0.0;
+    bool plan_changed = true;
     planner::PlannerStatus ps;
     primitives::PrimitiveStatus ss = primitives::PrimitiveStatus::ok;
     if (d.state == WalkState::standing) {
@@ -410,8 +420,13 @@ GoalRefusal submit_goal(const WalkingModel& m, WalkingData& d, const hal::Goal& 
       ps = planner::plan_goal(m.planner, pg, d.plan);
       if (ps == planner::PlannerStatus::ok) ss = primitives::start_plan(*m.primitives, d.plan, d.synthesis);
     } else {
-      pg.distance = dx - d.plan_origin_x;  // the plan's frame: x from the pelvis at its start
+      // the plan's frame: along the plan's axis from the pelvis at its start
+      before_footsteps = d.plan.footstep_count;
+      before_last = before_footsteps > 0 ? d.plan.footsteps[before_footsteps - 1].x : 0.0;
+      pg.distance = std::cos(d.plan_yaw) * (dx - d.plan_origin_x) + std::sin(d.plan_yaw) * (dy - d.plan_origin_y);
       ps = planner::replan(m.planner, pg, d.synthesis.tick, d.plan);
+      plan_changed = d.plan.footstep_count != before_footsteps ||
+                     (before_footsteps > 0 && d.plan.footsteps[before_footsteps - 1].x != before_last);
       if (ps == planner::PlannerStatus::ok) ss = primitives::update_plan(*m.primitives, d.plan, d.synthesis);
     }
     if (ps == planner::PlannerStatus::goal_behind) refusal = GoalRefusal::behind;
@@ -438,9 +453,18 @@ GoalRefusal submit_goal(const WalkingModel& m, WalkingData& d, const hal::Goal& 
         ++d.replans;
         raise(d, WalkEvent::goal_changed);
       }
-      if (planned_footsteps && !set_planned_footsteps(d)) {
-        wpg::clear_footstep_plan(d.wpg);  // the WPG places them, and the stop is requested as for FootstepSource::wpg
-        d.stop_requested = false;
+      // A re-plan that kept the plan (the approach already ending) leaves the footsteps as
+      // they are. Otherwise the new footsteps, and the stop is the plan's last footstep; if
+      // they cannot be set, the WPG places them and the stop is requested from the
+      // synthesis, as for FootstepSource::wpg.
+      if (planned_footsteps && (d.state == WalkState::walking ? plan_changed : true)) {
+        if (set_planned_footsteps(d)) {
+          d.stop_requested = true;
+        } else {
+          wpg::clear_footstep_plan(d.wpg);
+          d.footstep_plan.count = 0;
+          d.stop_requested = false;
+        }
       }
       // side steps: the lateral offset spread over the planned walk (docs/control.md "Lateral")
       const std::uint32_t walk_ticks = d.synthesis.plan.count > 1
@@ -571,12 +595,12 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
       for (int i = 0; i < 3; ++i) d.reach_end[i] = d.object[i];
       d.reach_end[0] += ax * k.pull_distance;
       d.reach_end[1] += ay * k.pull_distance;
-      const double back = d.goal_depth - 0.05;
+      const double back = d.goal_depth - k.via_inset;
       d.via[0] = d.reach_end[0] + ax * back, d.via[1] = d.reach_end[1] + ay * back;
       d.via[2] = k.drawer_top_height + k.reach_clearance;
       // the way out: at the via point's height, in front of the pulled drawer's front
       for (int i = 0; i < 3; ++i) d.way_out[i] = d.via[i];
-      d.way_out[0] += ax * (0.05 + k.exit_clearance), d.way_out[1] += ay * (0.05 + k.exit_clearance);
+      d.way_out[0] += ax * (k.via_inset + k.exit_clearance), d.way_out[1] += ay * (k.via_inset + k.exit_clearance);
       hand_position(m, d, ik::kLeft, d.reach_start_hand[ik::kLeft]);
       hand_position(m, d, ik::kRight, d.reach_start_hand[ik::kRight]);
       d.grasp_anchored = false;

@@ -109,6 +109,7 @@ struct WalkingConfig {
   double pull_distance = task::kDrawerPull;            // how far the left hand pulls the drawer
   double drawer_top_height = task::kDrawerTopHeight;   // the right hand goes in over the drawer front
   double reach_clearance = 0.06;                       // [m] above the drawer front's top, on the way in and out
+  double via_inset = 0.05;                             // [m] the via point behind the pulled drawer's front
   double exit_clearance = 0.10;                        // [m] in front of the drawer front, where the right hand leaves to
   // Reach schedule after the walk, [s] (docs/control.md "Reach").
   double approach_time = 1.0;      // left hand to the handle

@@ -98,6 +98,51 @@ PlannerStatus build(const PlannerModel& m, Plan& p, int first, const double* nor
   return PlannerStatus::ok;
 }
 
+// Whether the footsteps of `n` normal actions of `lengths` and the shortened step `l2`
+// keep every step within the longest step (docs/planner.md "Longest step"); `prev` is the
+// pelvis advance of the action before them, or negative from standstill. The steps are those
+// of compute_footsteps: from standstill two of 0.625 L; the right foot into a normal action
+// 0.75 L_k - 0.25 L_(k-1), the left 0.5 L_k; into the shortened step L2 - 0.25 L_last.
+bool steps_fit(const PlannerModel& m, double prev, const double* lengths, int n, double l2) {
+  if (!(m.max_step > 0)) return true;
+  const double tol = 1e-12;
+  for (int k = 0; k < n; ++k) {
+    const double L = lengths[k], before = k > 0 ? lengths[k - 1] : prev;
+    const double right = before < 0 ? kFirstRightStep * L : 0.75 * L - 0.25 * before;
+    const double left = before < 0 ? (1.25 - kFirstRightStep) * L : 0.5 * L;
+    if (right > m.max_step + tol || left > m.max_step + tol) return false;
+  }
+  const double last = n > 0 ? lengths[n - 1] : prev;
+  return (last < 0 ? l2 : l2 - 0.25 * last) <= m.max_step + tol;
+}
+
+// The closed-form steps (solve_steps) fitted to the longest step: from standstill (prev < 0)
+// the first action no longer than its two equal steps allow, the difference spread over the
+// other normal actions, each kept within [l1_min, l1_max]; if the steps still do not fit,
+// one more normal action, up to max_normal.
+PlannerStatus fitted_steps(const PlannerModel& m, double distance, double depth, double prev, int max_normal,
+                           double (&lengths)[kMaxActions], StepSolution& s) {
+  const double first_cap = m.max_step > 0 && prev < 0 ? m.max_step / kFirstRightStep : 1e300;
+  for (int min_normal = prev < 0 ? 1 : 0; min_normal <= max_normal; ++min_normal) {
+    const PlannerStatus st = solve_steps(m, distance, depth, min_normal, max_normal, s);
+    if (st != PlannerStatus::ok) return st;
+    for (int k = 0; k < s.normal; ++k) lengths[k] = s.l1;
+    bool fits = true;
+    if (s.normal > 0 && lengths[0] > first_cap) {
+      fits = s.normal >= 2 && first_cap >= m.l1_min - 1e-12;
+      const double excess = lengths[0] - first_cap;
+      lengths[0] = first_cap;
+      for (int k = 1; fits && k < s.normal; ++k) {
+        lengths[k] += excess / (s.normal - 1);
+        fits = lengths[k] <= m.l1_max + 1e-12;
+      }
+    }
+    if (fits && steps_fit(m, prev, lengths, s.normal, s.l2)) return PlannerStatus::ok;
+    min_normal = s.normal;  // next: at least one more normal action
+  }
+  return PlannerStatus::goal_unreachable;
+}
+
 }  // namespace
 
 PlannerStatus load_planner_model(const double (&pl)[kPlnFieldCount], double action_period_s, PlannerModel& m) {
@@ -163,32 +208,11 @@ PlannerStatus solve_steps(const PlannerModel& m, double distance, double depth, 
 
 PlannerStatus plan_goal(const PlannerModel& m, const PlanGoal& goal, Plan& p) {
   if (!ready(m)) return PlannerStatus::not_ready;
-  // With a longest step (docs/planner.md "Longest step"): the first action no longer than
-  // its two steps from standstill allow, the difference spread over the other normal
-  // actions, each of which stays in [l1_min, l1_max] and within the longest step from the
-  // action before it; if none fits, one more normal action.
-  const double first_cap = m.max_step > 0 ? m.max_step / kFirstRightStep : 1e300;
-  for (int min_normal = 1; min_normal <= kMaxActions - 2; ++min_normal) {
-    StepSolution s;
-    const PlannerStatus st = solve_steps(m, goal.distance, goal.depth, min_normal, kMaxActions - 2, s);
-    if (st != PlannerStatus::ok) return st;
-    double lengths[kMaxActions];
-    for (int k = 0; k < s.normal; ++k) lengths[k] = s.l1;
-    bool fits = true;
-    if (lengths[0] > first_cap) {
-      fits = s.normal >= 2;
-      const double excess = lengths[0] - first_cap;
-      lengths[0] = first_cap;
-      for (int k = 1; fits && k < s.normal; ++k) {
-        lengths[k] += excess / (s.normal - 1);
-        // the right foot's step into action k: 0.75 L_k - 0.25 L_(k-1) (compute_footsteps)
-        fits = lengths[k] <= m.l1_max + 1e-12 && 0.75 * lengths[k] - 0.25 * lengths[k - 1] <= m.max_step + 1e-12;
-      }
-    }
-    if (fits) return build(m, p, 0, lengths, s.normal, s.l2, goal.depth);
-    min_normal = s.normal;  // next: at least one more normal action
-  }
-  return PlannerStatus::goal_unreachable;
+  double lengths[kMaxActions];
+  StepSolution s;
+  const PlannerStatus st = fitted_steps(m, goal.distance, goal.depth, -1.0, kMaxActions - 2, lengths, s);
+  if (st != PlannerStatus::ok) return st;
+  return build(m, p, 0, lengths, s.normal, s.l2, goal.depth);
 }
 
 PlannerStatus plan_steps(const PlannerModel& m, const double* normal_lengths, int normal, double l2, double depth,
@@ -211,10 +235,9 @@ PlannerStatus replan(const PlannerModel& m, const PlanGoal& goal, std::uint32_t 
   const double remaining = goal.distance - (cur.start_x + cur.step_length);
   if (!(remaining > 0)) return PlannerStatus::goal_behind;
   StepSolution s;
-  const PlannerStatus st = solve_steps(m, remaining, goal.depth, 0, kMaxActions - 2 - (c + 1), s);
-  if (st != PlannerStatus::ok) return st;  // the old plan stays active
   double lengths[kMaxActions];
-  for (int k = 0; k < s.normal; ++k) lengths[k] = s.l1;
+  const PlannerStatus st = fitted_steps(m, remaining, goal.depth, cur.step_length, kMaxActions - 2 - (c + 1), lengths, s);
+  if (st != PlannerStatus::ok) return st;  // the old plan stays active
   return build(m, p, c + 1, lengths, s.normal, s.l2, goal.depth);
 }
 

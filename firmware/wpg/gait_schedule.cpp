@@ -169,7 +169,10 @@ void apply_gait_requests(const WpgModel& m, WpgData& d, double vy, double omega)
   d.start_request = false;
   if (d.stop_request >= 0) {
     // A landing point already frozen stays: the closing step is then the one after.
-    if (d.gait == GaitState::walking) d.closing_step = d.step + 1 + d.stop_request + (d.target_frozen ? 1 : 0);
+    if (d.gait == GaitState::walking) {
+      d.closing_step = d.step + 1 + d.stop_request + (d.target_frozen ? 1 : 0);
+      d.closing_from_plan = false;
+    }
     d.stop_request = -1;
   }
   if (d.fixed_close_pending && d.gait == GaitState::walking) {
@@ -177,6 +180,7 @@ void apply_gait_requests(const WpgModel& m, WpgData& d, double vy, double omega)
     const int last = d.fixed.steps[d.fixed.count - 1].step;
     const int earliest = d.step + 1 + (d.target_frozen ? 1 : 0);
     d.closing_step = last >= earliest ? last : earliest;
+    d.closing_from_plan = true;
     d.fixed_close_pending = false;
   }
 }

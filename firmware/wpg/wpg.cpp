@@ -290,6 +290,7 @@ Status init(const WpgModel& model, WpgData& data, const FootPose& left, const Fo
   data.stop_request = -1;
   data.start_request = false;
   data.start_swing_given = false;
+  data.closing_from_plan = false;
   clear_footstep_plan(data);
   data.fixed_mask = 0;
   data.fixed_clamp = 0.0;
@@ -333,6 +334,16 @@ Status init(const WpgModel& model, WpgData& data) {
   return init(model, data, l, r);
 }
 
+namespace {
+// A closing step that an earlier plan's close_on_last set is withdrawn with that plan,
+// unless its landing is already frozen (then the walk stops there).
+void cancel_plan_closing(WpgData& data) {
+  if (!data.closing_from_plan) return;
+  data.closing_from_plan = false;
+  if (data.closing_step >= data.step + 1 + (data.target_frozen ? 1 : 0)) data.closing_step = -1;
+}
+}  // namespace
+
 void request_start(WpgData& data) {
   data.start_request = true;
   data.start_swing_given = false;
@@ -357,6 +368,7 @@ Status set_footstep_plan(WpgData& data, const FootstepPlan& plan) {
   for (int i = 0; i < plan.count; ++i) data.fixed.steps[i] = plan.steps[i];
   data.fixed.close_on_last = plan.close_on_last;
   data.fixed_close_pending = plan.close_on_last && plan.count > 0;
+  if (!data.fixed_close_pending) cancel_plan_closing(data);
   return Status::ok;
 }
 
@@ -364,6 +376,7 @@ void clear_footstep_plan(WpgData& data) {
   data.fixed.count = 0;
   data.fixed.close_on_last = false;
   data.fixed_close_pending = false;
+  cancel_plan_closing(data);
 }
 
 void request_stop(WpgData& data, int more_steps) { data.stop_request = more_steps < 0 ? 0 : more_steps; }

@@ -296,6 +296,7 @@ struct WpgData {
   double velocity_scale = 1.0;
   FootstepPlan fixed;          // fixed footsteps (set_footstep_plan), empty: the QP places them
   bool fixed_close_pending = false;  // close_on_last to be applied once walking
+  bool closing_from_plan = false;    // closing_step was set by a plan's close_on_last
   bool start_swing_given = false;    // request_start(data, foot)
   Foot start_swing = Foot::right;
   std::uint8_t fixed_mask = 0;       // this tick: bit i - 1, footstep F_i fixed
@@ -349,7 +350,11 @@ void request_start(WpgData& data, Foot first_swing);
 // if a position is not finite, the count is beyond the capacity, the steps do not
 // increase or the feet do not alternate. With close_on_last the walk's closing step becomes
 // the last one, unless that landing is already frozen or past (then the stop comes at
-// the next possible step, as request_stop(data, 0)).
+// the next possible step, as request_stop(data, 0)). A closing step set by an earlier
+// plan's close_on_last is withdrawn by a plan without it and by clear_footstep_plan(),
+// unless its landing is already frozen. A fixed footstep for the other foot than the one
+// the schedule lands at that step is not used (WpgOutput::fixed_footsteps stays 0): start
+// with request_start(data, plan's first foot).
 Status set_footstep_plan(WpgData& data, const FootstepPlan& plan);
 void clear_footstep_plan(WpgData& data);
 // Requests a stop: `more_steps` normal steps after the current one, then a closing step

@@ -94,7 +94,7 @@ class Observer final : public hal::SimHal::StepObserver {
   double grf_peak = 0.0, ratio_max = 0.0;
   std::uint64_t saturated_steps = 0;
   // the controller state the physics steps run in (set by the loop; -1: no walk)
-  static constexpr int kStates = 8;
+  static constexpr int kStates = static_cast<int>(control::WalkState::stopped) + 1;
   int state = -1;
   double grf_by_state[kStates] = {};
 
@@ -569,8 +569,8 @@ RunResult run_simulation(const RunConfig& config) {
       result.zmp_error_median_mm[a] = 1e3 * median(zmp_abs[a]);
     }
     result.zmp_support_margin_min_mm = 1e3 * margin_min;
-    // the footsteps the controller gave the WPG (docs/control.md "Footsteps": the planner's,
-    // the reach stance moved ahead); with --footsteps wpg the planner's
+    // the footsteps the controller gave the WPG (docs/control.md "Footsteps": the planner's
+    // with the lateral offset spread, in the WPG's frame); with --footsteps wpg the planner's
     if (w.footstep_plan.count > 0) {
       for (int i = 0; i < w.footstep_plan.count; ++i)
         result.planned_landings_x.push_back(plan_origin.x() + w.footstep_plan.steps[i].x);

@@ -327,6 +327,16 @@ TEST(Planner, longest_step_shortens_the_first_action) {
   for (int c = 0; c < limited.count; ++c)
     if (limited.actions[c].action == Action::normal_step) EXPECT_LE(limited.actions[c].step_length, m.l1_max + 1e-12);
   EXPECT_NEAR(travel(limited) + limited.standoff, D, 1e-9);  // the goal is still where the walk ends
+  // a re-plan farther away during the first action keeps every step within the limit too
+  static Plan moved;
+  moved = limited;
+  ASSERT_EQ(replan(m, {D + 0.6, depth}, 10, moved), PlannerStatus::ok);
+  last = 0;
+  for (int i = 0; i < moved.footstep_count; ++i) {
+    EXPECT_LE(moved.footsteps[i].x - last, m.max_step + 1e-12) << "re-planned footstep " << i;
+    last = moved.footsteps[i].x;
+  }
+  EXPECT_NEAR(travel(moved) + moved.standoff, D + 0.6, 1e-9);
   // no limit: the plan as before; a limit no gait can meet: refused
   m.max_step = 0;
   static Plan again;

@@ -10,10 +10,10 @@
 #   - with the planner's footsteps (the default, docs/control.md "Footsteps"): every landing
 #     within 10 mm of the footstep the controller gave the WPG; the WPG's own footstep
 #     placement (--footsteps wpg) is run on one goal and judged without that check.
-# What docs/control.md also sets as goals and these walks do not yet meet (hand errors <= 2 cm, the object
-# reached, ZMP inside the support polygon at every tick, torque and GRF limits, executed
-# steps within 10 mm of the planned ones) is measured in metrics.json and reported in
-# docs/control.md, not asserted here.
+# What docs/control.md also sets as goals and these walks do not yet meet (the object
+# reached with the hand within 2 cm, the ZMP inside the support polygon at every tick, the
+# torque limit, the GRF limit outside the walking) is measured in metrics.json and reported
+# in docs/control.md, not asserted here.
 set -u
 walkreach=$1 urdf=$2 dir=$3
 rm -rf "$dir" && mkdir -p "$dir"
@@ -26,7 +26,8 @@ fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
   || { echo "FAIL: train"; exit 1; }
 tables=(--model "$dir/hrp2.model" --table "$dir/prim.table")
 
-# name | goal options | what to judge (full: the whole task; jump: no fall, a re-plan, back standing)
+# name | goal options | what to judge (planned: the whole task and the landings on the planned footsteps;
+# full: the whole task; jump: no fall, a re-plan, the landings, back standing)
 goals=(
   "d2.3|--distance 2.3 --depth 0.12|planned"
   "d2.4|--distance 2.4 --depth 0.15|planned"

@@ -490,9 +490,10 @@ std::vector<FootPose> landings(const ScenarioRun& run) {
 
 FootstepPlan irregular_plan() {
   // support of steps 1..8: the right foot first, irregular lengths, a lateral drift; the
-  // last one beside the one before it (closing: at feet_distance)
-  const double xs[] = {0.20, 0.42, 0.62, 0.85, 1.05, 1.25, 1.40, 1.40};
-  const double ys[] = {-0.095, 0.095, -0.090, 0.100, -0.085, 0.105, -0.085, 0.105};
+  // last one is the closing step, given 3 cm ahead and 2 cm wide of where the closing rule
+  // puts it (beside the one before it at feet_distance)
+  const double xs[] = {0.20, 0.42, 0.62, 0.85, 1.05, 1.25, 1.40, 1.43};
+  const double ys[] = {-0.095, 0.095, -0.090, 0.100, -0.085, 0.105, -0.085, 0.125};
   FootstepPlan p;
   p.count = 8;
   for (int i = 0; i < p.count; ++i) p.steps[i] = {i + 1, i % 2 == 0 ? Foot::right : Foot::left, xs[i], ys[i]};
@@ -511,10 +512,14 @@ TEST(WpgFixedFootsteps, the_feet_land_on_the_given_footsteps_and_the_walk_closes
   EXPECT_EQ(run.failures, 0);
   const std::vector<FootPose> land = landings(run);
   ASSERT_EQ(static_cast<int>(land.size()), plan.count);
-  for (int i = 0; i < plan.count; ++i) {
+  for (int i = 0; i + 1 < plan.count; ++i) {
     EXPECT_NEAR(land[i].x, plan.steps[i].x, 1e-9) << "landing " << i;
     EXPECT_NEAR(land[i].y, plan.steps[i].y, 1e-9) << "landing " << i;
   }
+  // the closing step: beside the footstep before it, whatever the plan gave (straight feet)
+  const int last = plan.count - 1;
+  EXPECT_NEAR(land[last].x, plan.steps[last - 1].x, 1e-9);
+  EXPECT_NEAR(land[last].y, plan.steps[last - 1].y + default_model().config.feet_distance, 1e-9);
   const WpgOutput& end = run.samples.back().out;
   EXPECT_EQ(end.gait, GaitState::standing);
   EXPECT_EQ(end.step_index, plan.steps[plan.count - 1].step);
@@ -552,6 +557,24 @@ TEST(WpgFixedFootsteps, a_footstep_beyond_the_reachable_region_lands_on_its_boun
   EXPECT_NEAR(clamp, 0.03, 1e-9);
   EXPECT_EQ(run.failures, 0);
   EXPECT_GT(run.min_zmp_margin, 0.0);
+}
+
+TEST(WpgFixedFootsteps, clearing_the_plan_withdraws_its_closing_step) {
+  static WpgData data;
+  const WpgModel& model = default_model();
+  ASSERT_EQ(init(model, data), Status::ok);
+  const FootstepPlan plan = irregular_plan();
+  ASSERT_EQ(set_footstep_plan(data, plan), Status::ok);
+  request_start(data, Foot::right);
+  WpgOutput o;
+  for (int k = 0; k < 300; ++k) ASSERT_EQ(tick(model, data, {0.25, 0.0, 0.0}, o), WpgStatus::ok);
+  EXPECT_EQ(data.closing_step, plan.steps[plan.count - 1].step);  // the plan's last footstep closes the walk
+  clear_footstep_plan(data);
+  EXPECT_EQ(data.closing_step, -1);  // walking on, footsteps placed by the QP again
+  for (int k = 0; k < 2000; ++k) ASSERT_EQ(tick(model, data, {0.25, 0.0, 0.0}, o), WpgStatus::ok);
+  EXPECT_EQ(o.gait, GaitState::walking);
+  EXPECT_GT(o.step_index, plan.steps[plan.count - 1].step);
+  EXPECT_EQ(o.fixed_footsteps, 0);
 }
 
 TEST(WpgFixedFootsteps, invalid_plans_are_refused_and_the_plan_kept) {
