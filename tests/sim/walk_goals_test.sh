@@ -4,14 +4,15 @@
 #   - no fall, and the controller went standing -> walking -> reaching -> holding ->
 #     returning -> standing, back in half-sitting (every joint within 0.02 rad);
 #   - the left hand grasped the handle (the simulator's grasp: the gripper closed within
-#     4 cm of the handle centre) and the drawer opened by at least 10 cm;
+#     4 cm of the handle centre), within 2 cm of it at the grasp, and the drawer opened by
+#     at least 10 cm;
 #   - a goal jump re-plans once;
 #   - the controller's odometry within 10 mm of the simulator's pelvis while walking;
 #   - with the planner's footsteps (the default, docs/control.md "Footsteps"): every landing
 #     within 10 mm of the footstep the controller gave the WPG; the WPG's own footstep
 #     placement (--footsteps wpg) is run on one goal and judged without that check.
 # What docs/control.md also sets as goals and these walks do not yet meet (the object
-# reached with the hand within 2 cm, the ZMP inside the support polygon at every tick, the
+# reached with the hand within 2 cm, the jump's grasp, the ZMP inside the support polygon at every tick, the
 # torque limit, the GRF limit outside the walking) is measured in metrics.json and reported
 # in docs/control.md, not asserted here.
 set -u
@@ -78,6 +79,8 @@ if judge in ("planned", "jump"):  # the planner's footsteps (the default)
     need(max(abs(e) for e in landing) <= 0.010, "landings off the plan by %s mm" % " ".join("%.0f" % (1e3 * e) for e in landing))
 if judge in ("full", "planned"):
     need(m["handle_grasped"] is True, "handle not grasped (left hand %s m from it)" % m["hand_error_m"]["handle"])
+    need(m["hand_error_m"]["handle"] is not None and m["hand_error_m"]["handle"] <= 0.02,
+         "left hand %s m from the handle at the grasp (<= 0.02)" % m["hand_error_m"]["handle"])
     need(m["drawer_opening_m"] is not None and m["drawer_opening_m"] >= 0.10, "drawer opened %s m" % m["drawer_opening_m"])
 if judge == "jump":
     need(m["replans"] == 1, "replans %s" % m["replans"])
