@@ -192,12 +192,29 @@ void hand_position(const WalkingModel& m, const WalkingData& d, int side, double
 }
 
 // ---- reach schedule (docs/control.md "Reach") -----------------------------------------------
+// The reach posture (priority 3; docs/control.md "Reach"), with the hand tasks: the chest
+// yaw that turns the right shoulder toward the drawer and the right arm's posture (in the
+// null space of its hand task) of the over-the-front reach, blended from the walk's last
+// posture (w = 0) to them (w = 1).
+void reach_posture(const WalkingModel& m, WalkingData& d, double w) {
+  const WalkingConfig& c = m.config;
+  filter::UpperBodyTargets& up = d.upper_now;
+  const int yaw = m.ik.chest[0];
+  if (yaw >= 0) up.posture[yaw] = d.upper_last[yaw] + w * (c.reach_chest_yaw - d.upper_last[yaw]);
+  for (int k = 0; k < ik::kArmTaskJoints; ++k) {
+    const int j = m.ik.arm[ik::kRight].joint[k];
+    up.posture[j] = d.upper_last[j] + w * (c.reach_arm_posture[k] - d.upper_last[j]);
+  }
+}
+
 void reach_targets(const WalkingModel& m, WalkingData& d) {
   const WalkingConfig& c = m.config;
   const double t = d.state_tick * kDt;
   const double t1 = c.approach_time, t2 = t1 + c.grasp_time, t3 = t2 + c.pull_time, t4 = t3 + c.reach_time;
   const int L = ik::kLeft, R = ik::kRight;
   const double pull = c.pull_distance * min_jerk((t - t2) / c.pull_time);
+  // while the left hand approaches, grasps and pulls, the upper body goes to the reach posture
+  if (c.hands == HandMode::ik) reach_posture(m, d, min_jerk(t / t3));
   // along the drawer axis, toward the robot: the goal's walking direction reversed
   const double ax = -std::cos(d.goal_yaw), ay = -std::sin(d.goal_yaw);
   const double u = min_jerk(t / t1);
@@ -221,6 +238,7 @@ void reach_targets(const WalkingModel& m, WalkingData& d) {
   // robot by the pull: the arm is kept above it), then down to the object where the pull
   // put it (both minimum jerk; via point and end fixed at the reach's start, walk_done).
   d.hand_active[R] = c.hands == HandMode::ik;
+  d.hand_pointing[R] = d.hand_active[R] && c.reach_pointing;
   const double v = t < t3 ? min_jerk(t / t3) : min_jerk((t - t3) / c.reach_time);
   for (int i = 0; i < 3; ++i)
     d.hand_target[R][i] = t < t3 ? d.reach_start_hand[R][i] + v * (d.via[i] - d.reach_start_hand[R][i])
@@ -383,6 +401,7 @@ Status start(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& sens
   d.upper_now.waist_z = m.waist_height;
   for (int side = 0; side < 2; ++side) {
     d.hand_active[side] = false;
+    d.hand_pointing[side] = false;
     d.gripper_open[side] = m.gripper[side] >= 0 ? sensors.q[m.gripper[side]] : 0.0;
     d.gripper_target[side] = d.gripper_open[side];
   }
@@ -542,19 +561,29 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
     const double t = d.state_tick * kDt;
     const double half_lift = 0.5 * m.config.lift_time;
     double u = 0.0;
-    if (m.config.hands == HandMode::ik && t < m.config.lift_time) {
-      for (int j = 0; j < nj; ++j) up.posture[j] = d.upper_last[j];
-      const double w = min_jerk(t < half_lift ? t / half_lift : (t - half_lift) / half_lift);
-      const double* from = t < half_lift ? d.reach_end : d.via;
-      const double* to = t < half_lift ? d.via : d.way_out;
+    const WalkingConfig& c = m.config;
+    if (c.hands == HandMode::ik && t < c.lift_time + c.stow_time) {
+      // the posture stays the reach's (reach_targets) during the lift; then the right hand
+      // goes back to where the walk left it (reach_start_hand, beside the body) while the
+      // chest and the right arm's posture go back to the walk's, so that the joint-space
+      // return starts near the walk's posture (from the reach posture, its joint path swept
+      // the hand forward and down through the drawer front)
+      const double* from = t < half_lift ? d.reach_end : t < c.lift_time ? d.via : d.way_out;
+      const double* to = t < half_lift ? d.via : t < c.lift_time ? d.way_out : d.reach_start_hand[ik::kRight];
+      const double w = min_jerk(t < half_lift    ? t / half_lift
+                                : t < c.lift_time ? (t - half_lift) / half_lift
+                                                  : (t - c.lift_time) / c.stow_time);
       for (int i = 0; i < 3; ++i) d.hand_target[ik::kRight][i] = from[i] + w * (to[i] - from[i]);
-      const double wl = min_jerk(t / m.config.lift_time);
+      if (t >= c.lift_time) d.hand_pointing[ik::kRight] = false;
+      reach_posture(m, d, t < c.lift_time ? 1.0 : 1.0 - w);
+      const double wl = min_jerk(t / c.lift_time);
       for (int i = 0; i < 3; ++i) d.hand_target[ik::kLeft][i] = d.left_release[i] + wl * (d.left_exit[i] - d.left_release[i]);
     } else {
       if (!d.return_started) {
         for (int j = 0; j < nj; ++j) d.return_from[j] = d.q[7 + j];
         d.hand_active[ik::kRight] = false;
         d.hand_active[ik::kLeft] = false;
+        d.hand_pointing[ik::kRight] = d.hand_pointing[ik::kLeft] = false;
         d.return_started = true;
         d.return_start_tick = d.state_tick;
       }
@@ -568,6 +597,7 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
     }
   } else {
     for (int j = 0; j < nj; ++j) up.posture[j] = d.upper_last[j];
+    if (d.state == WalkState::holding && m.config.hands == HandMode::ik) reach_posture(m, d, 1.0);
   }
 
   // 2. WPG
@@ -601,6 +631,10 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
       // the way out: at the via point's height, in front of the pulled drawer's front
       for (int i = 0; i < 3; ++i) d.way_out[i] = d.via[i];
       d.way_out[0] += ax * (k.via_inset + k.exit_clearance), d.way_out[1] += ay * (k.via_inset + k.exit_clearance);
+      // the right hand's pointing: along its way in, from the via point to the reach end
+      const Eigen::Vector3d way_in(d.reach_end[0] - d.via[0], d.reach_end[1] - d.via[1], d.reach_end[2] - d.via[2]);
+      const double n = way_in.norm();
+      for (int i = 0; i < 3; ++i) d.reach_axis[i] = n > 1e-6 ? way_in[i] / n : (i == 2 ? -1.0 : 0.0);
       hand_position(m, d, ik::kLeft, d.reach_start_hand[ik::kLeft]);
       hand_position(m, d, ik::kRight, d.reach_start_hand[ik::kRight]);
       d.grasp_anchored = false;
@@ -629,6 +663,9 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
   up.right_hand_active = d.hand_active[ik::kRight];
   up.left_hand = Eigen::Vector3d(d.hand_target[ik::kLeft][0], d.hand_target[ik::kLeft][1], d.hand_target[ik::kLeft][2]);
   up.right_hand = Eigen::Vector3d(d.hand_target[ik::kRight][0], d.hand_target[ik::kRight][1], d.hand_target[ik::kRight][2]);
+  up.left_hand_pointing = d.hand_pointing[ik::kLeft] && d.hand_active[ik::kLeft];
+  up.right_hand_pointing = d.hand_pointing[ik::kRight] && d.hand_active[ik::kRight];
+  up.right_hand_axis = Eigen::Vector3d(d.reach_axis[0], d.reach_axis[1], d.reach_axis[2]);
 
   // 3. dynamic filter
   UpperContext context{&m, &d};

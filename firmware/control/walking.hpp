@@ -111,6 +111,18 @@ struct WalkingConfig {
   double reach_clearance = 0.06;                       // [m] above the drawer front's top, on the way in and out
   double via_inset = 0.05;                             // [m] the via point behind the pulled drawer's front
   double exit_clearance = 0.10;                        // [m] in front of the drawer front, where the right hand leaves to
+  // With the hand tasks, the right hand points along its way down into the drawer (via
+  // point to object) from the reach's start to the end of the lift, so that the wrist
+  // trails the hand above the front (docs/control.md "Reach"; ik::IkTargets pointing).
+  bool reach_pointing = true;
+  // With the hand tasks, the reach posture (priority 3), reached while the left hand opens
+  // the drawer: the chest yaw [rad] that turns the right shoulder toward the drawer (13 cm
+  // closer at 0.4 rad), and the right arm's joints shoulder to wrist [rad] (RARM_JOINT0-5),
+  // the upper arm forward and out, so that the forearm passes above the drawer front: the
+  // null space of the hand task (pointing on: one dimension, the elbow's swivel) follows it
+  // (docs/control.md "Reach").
+  double reach_chest_yaw = 0.4;
+  double reach_arm_posture[ik::kArmTaskJoints] = {-1.20, -0.85, 1.57, -0.71, 1.00, -1.00};
   // Reach schedule after the walk, [s] (docs/control.md "Reach").
   double approach_time = 1.0;      // left hand to the handle
   double grasp_time = 0.4;         // gripper closing
@@ -118,7 +130,8 @@ struct WalkingConfig {
   double reach_time = 1.2;         // right hand to the object
   double hold_time = 1.0;
   double return_time = 2.5;        // back to half-sitting
-  double lift_time = 0.8;          // before it: the right hand back out over the drawer front
+  double lift_time = 2.0;          // before it: the right hand back out over the drawer front
+  double stow_time = 1.2;          // then the right hand back beside the body, the posture back to the walk's
   double gripper_closed = -0.3;    // [rad] gripper target when closed (sim grasp below 0)
   HandMode hands = HandMode::ik;
   FootstepSource footsteps = FootstepSource::planner;  // docs/control.md "Footsteps"
@@ -219,6 +232,8 @@ struct WalkingData {
   double reach_start_hand[2][3] = {};  // [m] hand positions when the reach began
   double handle[3] = {}, object[3] = {};  // [m] targets, odometry frame (at reach start)
   bool hand_active[2] = {false, false};
+  bool hand_pointing[2] = {false, false};  // the hand's pointing task (ik::IkTargets) on
+  double reach_axis[3] = {0.0, 0.0, -1.0}; // plan frame, unit: via point to reach end (the right hand's pointing)
   bool grasp_anchored = false;         // the left hand task anchored at the grasp
   double via[3] = {};                  // [m] plan frame: above the drawer front, the right hand's way in and out
   double way_out[3] = {};              // [m] plan frame: in front of the drawer front, where the right hand leaves to

@@ -65,6 +65,8 @@ bool finite_upper(const UpperBodyTargets& u, int n_joints) {
   if (!finite(u.waist_z) || !u.waist_tilt.allFinite()) return false;
   if (u.left_hand_active && !u.left_hand.allFinite()) return false;
   if (u.right_hand_active && !u.right_hand.allFinite()) return false;
+  if (u.left_hand_pointing && !u.left_hand_axis.allFinite()) return false;
+  if (u.right_hand_pointing && !u.right_hand_axis.allFinite()) return false;
   return true;
 }
 
@@ -107,6 +109,7 @@ SampleResult evaluate(const FilterModel& m, FilterData& d, const FilterInput& in
       // Upper body frozen at the current tick: its joints, no hand task.
       for (int j = 0; j < model.n_joints; ++j) d.upper.posture[j] = d.current_upper.posture[j];
       d.upper.left_hand_active = d.upper.right_hand_active = false;
+      d.upper.left_hand_pointing = d.upper.right_hand_pointing = false;
     }
     const double dx = correction ? correction[0][tick_ahead] : 0.0;
     const double dy = correction ? correction[1][tick_ahead] : 0.0;
@@ -239,6 +242,10 @@ void make_targets(const wpg::WpgSample& w, const UpperBodyTargets& u, double dx,
   out.right_hand_active = u.right_hand_active;
   out.left_hand = u.left_hand;
   out.right_hand = u.right_hand;
+  out.left_hand_pointing = u.left_hand_pointing;
+  out.right_hand_pointing = u.right_hand_pointing;
+  out.left_hand_axis = u.left_hand_axis;
+  out.right_hand_axis = u.right_hand_axis;
   out.posture = u.posture;
 }
 

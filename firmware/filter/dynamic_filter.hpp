@@ -139,6 +139,10 @@ struct UpperBodyTargets {
   bool left_hand_active = false, right_hand_active = false;
   Eigen::Vector3d left_hand = Eigen::Vector3d::Zero();   // [m] world
   Eigen::Vector3d right_hand = Eigen::Vector3d::Zero();  // [m] world
+  // the hands' pointing tasks (ik::IkTargets::right_hand_pointing): unit axes, world
+  bool left_hand_pointing = false, right_hand_pointing = false;
+  Eigen::Vector3d left_hand_axis = -Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d right_hand_axis = -Eigen::Vector3d::UnitZ();
 };
 // Where the upper body over the window comes from (a plain function pointer: no heap).
 // `sample` fills the targets at t_ahead >= 0 seconds after the current tick and returns

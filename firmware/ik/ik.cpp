@@ -29,9 +29,14 @@ using model::Matrix3;
 using model::Vector3;
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
 using Vector6 = Eigen::Matrix<double, 6, 1>;
-constexpr int kHandRows = 6;                       // 3 per hand, both hands
+// Rows of the hand tasks, per arm: the hand point (3), then the wrist point (3, only with
+// a pointing task: docs/ik.md Sec. 4 "Pointing").
+constexpr int kArmRows = 6;
+constexpr int kHandRows = 2 * kArmRows;            // both arms
 constexpr int kArmColumns = 2 * kArmTaskJoints;    // 6 per arm, both arms
 using HandJacobian = Eigen::Matrix<double, kHandRows, kArmColumns>;
+using HandMatrix = Eigen::Matrix<double, kHandRows, kHandRows>;
+using HandResidual = Eigen::Matrix<double, kHandRows, 1>;
 using ArmVector = Eigen::Matrix<double, kArmColumns, 1>;
 
 constexpr double kPi = 3.14159265358979323846;
@@ -46,6 +51,7 @@ constexpr double kRejectRatio = 1.01;   // LM: a hand error squared growing by m
 constexpr double kProgressRatio = 0.8;  // a step that leaves more of the squared error made no progress
 constexpr int kStallSteps = 3;          // steps without progress after which a hand task has stalled
 constexpr double kIntersectTolerance = 1e-12;  // [m] offset below which two joint axes intersect
+constexpr double kMinWristToHand = 0.01;       // [m] shortest lever of a pointing task (init_model)
 
 constexpr const char* kLegJointNames[2][kLegJoints] = {
     {"RLEG_JOINT0", "RLEG_JOINT1", "RLEG_JOINT2", "RLEG_JOINT3", "RLEG_JOINT4", "RLEG_JOINT5"},
@@ -162,7 +168,9 @@ bool init_arm(const model::Model& model, int side, const bool* is_leg, ArmChain&
       A.gripper = j;
     }
   }
-  return task == kArmTaskJoints && A.gripper >= 0;
+  // The pointing task's lever: the hand frame away from the wrist point (its body's origin).
+  A.wrist_to_hand = model.frame_translation[A.hand_frame].norm();
+  return task == kArmTaskJoints && A.gripper >= 0 && A.wrist_to_hand >= kMinWristToHand;
 }
 
 // Clamps joint j into this tick's box; records which limit held it.
@@ -179,6 +187,19 @@ double clamp_joint(const model::Model& model, IkData& d, int j, double value) {
   return v;
 }
 
+const Pose& sole_target(const IkTargets& t, int side) { return side == kRight ? t.right_sole : t.left_sole; }
+const Eigen::Vector3d& hand_target(const IkTargets& t, int side) {
+  return side == kRight ? t.right_hand : t.left_hand;
+}
+bool hand_active(const IkTargets& t, int side) { return side == kRight ? t.right_hand_active : t.left_hand_active; }
+// A pointing task counts only with its hand task.
+bool pointing_active(const IkTargets& t, int side) {
+  return hand_active(t, side) && (side == kRight ? t.right_hand_pointing : t.left_hand_pointing);
+}
+const Eigen::Vector3d& pointing_target(const IkTargets& t, int side) {
+  return side == kRight ? t.right_hand_axis : t.left_hand_axis;
+}
+
 bool inputs_ok(const model::Model& model, const IkTargets& t, const model::ConfigVector& q_prev, double dt) {
   if (!(std::isfinite(dt) && dt >= 0.0)) return false;
   if (model::check_configuration(model, q_prev) != model::ModelStatus::ok) return false;
@@ -188,6 +209,11 @@ bool inputs_ok(const model::Model& model, const IkTargets& t, const model::Confi
   if (!std::isfinite(t.com_x) || !std::isfinite(t.com_y) || !std::isfinite(t.waist_z)) return false;
   if (t.left_hand_active && !finite(t.left_hand)) return false;
   if (t.right_hand_active && !finite(t.right_hand)) return false;
+  for (int side = 0; side < 2; ++side) {
+    if (!pointing_active(t, side)) continue;
+    const Eigen::Vector3d& axis = pointing_target(t, side);
+    if (!finite(axis) || !(std::fabs(axis.norm() - 1.0) <= kRotationTolerance)) return false;
+  }
   if (t.posture != nullptr) {
     for (int j = 0; j < model.n_joints; ++j)
       if (!std::isfinite(t.posture[j])) return false;
@@ -195,21 +221,27 @@ bool inputs_ok(const model::Model& model, const IkTargets& t, const model::Confi
   return true;
 }
 
-const Pose& sole_target(const IkTargets& t, int side) { return side == kRight ? t.right_sole : t.left_sole; }
-const Eigen::Vector3d& hand_target(const IkTargets& t, int side) {
-  return side == kRight ? t.right_hand : t.left_hand;
-}
-bool hand_active(const IkTargets& t, int side) { return side == kRight ? t.right_hand_active : t.left_hand_active; }
-
 Vector3 frame_position(const model::Model& model, const model::Data& md, int frame) {
   const int b = model.frame_body[frame];
   return md.op[b] + md.oR[b] * model.frame_translation[frame];
 }
 
-// Squared error of a hand task [m^2] (0 if inactive).
+// The wrist point of an arm (the origin of the body that carries the hand frame) and
+// where a pointing task wants it: wrist_to_hand behind the hand target along the axis.
+Vector3 wrist_position(const IkModel& m, const model::Data& md, int side) {
+  return md.op[m.model->frame_body[m.arm[side].hand_frame]];
+}
+Vector3 wrist_target(const IkModel& m, const IkTargets& t, int side) {
+  return hand_target(t, side) - m.arm[side].wrist_to_hand * pointing_target(t, side);
+}
+
+// Squared error of a hand task [m^2] (0 if inactive): the hand point, plus the wrist point
+// with a pointing task.
 double hand_merit(const IkModel& m, const IkData& d, const IkTargets& t, int side) {
   if (!hand_active(t, side)) return 0.0;
-  return (frame_position(*m.model, d.model_data, m.arm[side].hand_frame) - hand_target(t, side)).squaredNorm();
+  double e2 = (frame_position(*m.model, d.model_data, m.arm[side].hand_frame) - hand_target(t, side)).squaredNorm();
+  if (pointing_active(t, side)) e2 += (wrist_position(m, d.model_data, side) - wrist_target(m, t, side)).squaredNorm();
+  return e2;
 }
 
 // Priority 1 at the current waist: both legs in closed form, clamped into the box; then
@@ -291,9 +323,11 @@ HandStep hand_step(const IkModel& m, IkData& d, const IkTargets& t, const Eigen:
   const Eigen::Vector2d Ge = G * e_com;
 
   // Reduced Jacobian and residual: the waist step dw = -G (e_com + Ca da) translates each
-  // hand by dw (the upper body moves rigidly with the waist).
+  // point by dw (the upper body moves rigidly with the waist). Per arm the hand point's
+  // rows, then the wrist point's with a pointing task: v_wrist = v_hand + w x (wrist - hand).
   HandJacobian J = HandJacobian::Zero();
-  Vector6 r = Vector6::Zero();
+  HandResidual r = HandResidual::Zero();
+  bool row_on[kHandRows] = {};      // rows that carry a task (the others are zero in J and r)
   ArmVector z = ArmVector::Zero();  // posture objective of the arm joints
   bool excluded[kArmColumns];       // columns out of this step (inactive arm, joint held at a limit)
   for (int side = 0; side < 2; ++side) {
@@ -301,21 +335,35 @@ HandStep hand_step(const IkModel& m, IkData& d, const IkTargets& t, const Eigen:
     for (int k = 0; k < kArmTaskJoints; ++k) excluded[kArmTaskJoints * side + k] = !active;
     if (!active) continue;
     const ArmChain& A = m.arm[side];
+    const bool pointing = pointing_active(t, side);
+    const int row = kArmRows * side;
+    for (int i = 0; i < (pointing ? 6 : 3); ++i) row_on[row + i] = true;
     model::frame_jacobian(model, md, A.hand_frame, d.J);
+    const Vector3 hand = frame_position(model, md, A.hand_frame);
+    const Vector3 wrist = wrist_position(m, md, side);
+    const Vector3 lever = wrist - hand;
     for (int k = 0; k < kArmTaskJoints; ++k) {
-      J.block<3, 1>(3 * side, kArmTaskJoints * side + k) = d.J.block<3, 1>(0, 6 + A.joint[k]);
-      z[kArmTaskJoints * side + k] = d.posture[A.joint[k]] - d.q[7 + A.joint[k]];
+      const int c = kArmTaskJoints * side + k;
+      const int v = 6 + A.joint[k];
+      J.block<3, 1>(row, c) = d.J.block<3, 1>(0, v);
+      if (pointing) J.block<3, 1>(row + 3, c) = d.J.block<3, 1>(0, v) + d.J.block<3, 1>(3, v).cross(lever);
+      z[c] = d.posture[A.joint[k]] - d.q[7 + A.joint[k]];
     }
-    J.block<2, kArmColumns>(3 * side, 0) -= GCa;
-    r.segment<3>(3 * side) = -(frame_position(model, md, A.hand_frame) - hand_target(t, side));
-    r.segment<2>(3 * side) += Ge;
+    J.block<2, kArmColumns>(row, 0) -= GCa;
+    r.segment<3>(row) = -(hand - hand_target(t, side));
+    r.segment<2>(row) += Ge;
+    if (pointing) {
+      J.block<2, kArmColumns>(row + 3, 0) -= GCa;
+      r.segment<3>(row + 3) = -(wrist - wrist_target(m, t, side));
+      r.segment<2>(row + 3) += Ge;
+    }
   }
-  // Levenberg-Marquardt with Sugihara's damping, per hand: lambda^2 = |e|^2 / 2 + bias^2,
-  // scaled by lm >= 1 after a rejected step (solve()).
-  Matrix6 damping = Matrix6::Zero();
+  // Levenberg-Marquardt with Sugihara's damping, per hand: lambda^2 = |e|^2 / 2 + bias^2
+  // (e: the arm's whole residual), scaled by lm >= 1 after a rejected step (solve()).
+  HandMatrix damping = HandMatrix::Zero();
   for (int side = 0; side < 2; ++side)
-    damping.block<3, 3>(3 * side, 3 * side).diagonal().setConstant(
-        lm[side] * (0.5 * r.segment<3>(3 * side).squaredNorm() + cfg.damping * cfg.damping) + 1e-24);
+    damping.block<kArmRows, kArmRows>(kArmRows * side, kArmRows * side).diagonal().setConstant(
+        lm[side] * (0.5 * r.segment<kArmRows>(kArmRows * side).squaredNorm() + cfg.damping * cfg.damping) + 1e-24);
 
   // Clamping loop (Baerlocher & Boulic 2004): a joint whose step would leave this tick's box
   // is held at the bound, and the other joints are re-solved for the rest of the residual,
@@ -323,7 +371,7 @@ HandStep hand_step(const IkModel& m, IkData& d, const IkTargets& t, const Eigen:
   ArmVector fixed = ArmVector::Zero();  // steps of the joints held at a bound
   ArmVector step = ArmVector::Zero(), null_step = ArmVector::Zero();
   HandJacobian Jp;
-  Matrix6 AA;
+  HandMatrix AA;
   // Each arm steps for its own hand: through the CoM an arm also moves the other hand, and
   // one least-squares step over both arms would let an arm trade its own hand's accuracy
   // for the other hand's when that one cannot converge (velocity limits, an unreachable
@@ -332,8 +380,8 @@ HandStep hand_step(const IkModel& m, IkData& d, const IkTargets& t, const Eigen:
   // coupled by a few Jacobi sweeps, which converge by the square of that ratio each: the
   // Newton step of the pair when both hands can converge. The posture uses the full J.
   HandJacobian Jd = J;
-  Jd.block<3, kArmTaskJoints>(0, kArmTaskJoints).setZero();
-  Jd.block<3, kArmTaskJoints>(3, 0).setZero();
+  Jd.block<kArmRows, kArmTaskJoints>(0, kArmTaskJoints).setZero();
+  Jd.block<kArmRows, kArmTaskJoints>(kArmRows, 0).setZero();
   for (int pass = 0; pass < kClampPasses; ++pass) {
     Jp = Jd;
     HandJacobian coupling = J - Jd;
@@ -343,10 +391,10 @@ HandStep hand_step(const IkModel& m, IkData& d, const IkTargets& t, const Eigen:
       coupling.col(c).setZero();
     }
     AA.noalias() = Jp.lazyProduct(Jp.transpose());  // coefficient-based: no blocked GEMM path
-    for (int side = 0; side < 2; ++side)
-      if (!hand_active(t, side)) AA.block<3, 3>(3 * side, 3 * side).setIdentity();  // rows of J are zero
-    const Vector6 rp = r - J * fixed;
-    const Eigen::LLT<Matrix6> task(AA + damping);
+    for (int i = 0; i < kHandRows; ++i)
+      if (!row_on[i]) AA(i, i) = 1.0;  // rows of J are zero
+    const HandResidual rp = r - J * fixed;
+    const Eigen::LLT<HandMatrix> task(AA + damping);
     // The coupling acts through the other arm's step as the box will let it be (a step
     // beyond a bound would make this arm compensate a motion that does not happen).
     step.setZero();
@@ -394,16 +442,16 @@ HandStep hand_step(const IkModel& m, IkData& d, const IkTargets& t, const Eigen:
       }
     }
     AA.noalias() = Jp.lazyProduct(Jp.transpose());  // coefficient-based: no blocked GEMM path
-    for (int side = 0; side < 2; ++side) {
-      if (hand_active(t, side)) {
-        active_rows += 3;
-        trace += AA.block<3, 3>(3 * side, 3 * side).trace();
+    for (int i = 0; i < kHandRows; ++i) {
+      if (row_on[i]) {
+        ++active_rows;
+        trace += AA(i, i);
       } else {
-        AA.block<3, 3>(3 * side, 3 * side).setIdentity();
+        AA(i, i) = 1.0;
       }
     }
     const double mu = kProjectorRegularization * (active_rows > 0 ? trace / active_rows : 1.0) + 1e-300;
-    const Eigen::LLT<Matrix6> projector(AA + mu * Matrix6::Identity());
+    const Eigen::LLT<HandMatrix> projector(AA + mu * HandMatrix::Identity());
     null_step = zp - Jp.transpose() * projector.solve(Jp * zp);
     const double largest = null_step.cwiseAbs().maxCoeff();
     double scale = largest > cfg.max_posture_step ? cfg.max_posture_step / largest : 1.0;
@@ -551,6 +599,7 @@ IkStatus solve(const IkModel& m, IkData& d, const IkTargets& t, const model::Con
     d.foot_position_error[side] = 0.0;
     d.foot_rotation_error[side] = 0.0;
     d.hand_error[side] = 0.0;
+    d.hand_axis_error[side] = 0.0;
     d.leg_reached[side] = true;
   }
   d.position_clamped = 0;
@@ -758,6 +807,11 @@ IkStatus solve(const IkModel& m, IkData& d, const IkTargets& t, const model::Con
     if (!hand_active(t, side)) continue;
     d.hand_error[side] = (frame_position(model, md, m.arm[side].hand_frame) - hand_target(t, side)).norm();
     if (d.hand_error[side] > cfg.hand_tolerance) raise(IkStatus::hand_not_converged);
+    if (!pointing_active(t, side)) continue;
+    const Vector3 axis = frame_position(model, md, m.arm[side].hand_frame) - wrist_position(m, md, side);
+    d.hand_axis_error[side] = std::atan2(axis.cross(pointing_target(t, side)).norm(), axis.dot(pointing_target(t, side)));
+    if ((wrist_position(m, md, side) - wrist_target(m, t, side)).norm() > cfg.hand_tolerance)
+      raise(IkStatus::hand_not_converged);
   }
   // The arms of the hand tasks: held at a bound of the box at the end (the clamping loop
   // puts them there exactly, so clamp_joint() does not see every one).

@@ -10,7 +10,8 @@
 //     outer Newton loop moves the waist x, y until the whole-body CoM x, y meets its target
 //     (jrl-walkgen's approach), the legs re-solved at every iterate.
 //   Priority 2: hand positions (3D, frames RARM_HAND / LARM_HAND) while a hand task is
-//     active, by the arm joints (shoulder to wrist; not the gripper, not the chest):
+//     active, optionally with the direction the hand points (2D more: the wrist point on
+//     the axis behind the hand), by the arm joints (shoulder to wrist; not the gripper, not the chest):
 //     Levenberg-Marquardt steps (Sugihara 2011) on the Jacobian REDUCED by priority 1:
 //     moving an arm moves the CoM, which the CoM loop cancels by moving the waist, which
 //     moves both hands; the reduced Jacobian contains that coupling, and the waist step
@@ -62,7 +63,7 @@ enum class [[nodiscard]] IkStatus : std::uint8_t {
   velocity_limited = 3,     // a leg joint limited by vmax dt: foot error > 0
   hand_not_converged = 4,   // an active hand task above hand_tolerance (unreachable, limits, iterations)
   com_not_converged = 5,    // CoM x, y above com_tolerance after max_com_iterations
-  invalid_input = 6,        // NaN / infinity, a non-rotation, a bad q_prev or dt: q_out = q_prev
+  invalid_input = 6,        // NaN / infinity, a non-rotation, a pointing axis not unit, a bad q_prev or dt: q_out = q_prev
   invalid_model = 7,        // init_model refused the model or config (or solve on such a model)
 };
 const char* name(IkStatus status);
@@ -101,6 +102,7 @@ struct ArmChain {
   int joint[kArmTaskJoints] = {};  // the joints that move the hand frame, shoulder to wrist
   int gripper = -1;                // posture only
   int hand_frame = -1;
+  double wrist_to_hand = 0.0;      // [m] hand frame to the origin of its body (the wrist point)
 };
 
 struct IkModel {
@@ -136,6 +138,12 @@ struct IkTargets {
   bool left_hand_active = false, right_hand_active = false;  // priority 2 on / off
   Eigen::Vector3d left_hand = Eigen::Vector3d::Zero();   // [m] LARM_HAND origin, world
   Eigen::Vector3d right_hand = Eigen::Vector3d::Zero();  // [m] RARM_HAND origin, world
+  // Priority 2, with the hand task only: the hand points along the axis (unit, world), i.e.
+  // the wrist point (the origin of the hand frame's body, RARM_LINK5 / LARM_LINK5) lies
+  // ArmChain::wrist_to_hand behind the hand target along it (docs/ik.md Sec. 4 "Pointing").
+  bool left_hand_pointing = false, right_hand_pointing = false;
+  Eigen::Vector3d left_hand_axis = -Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d right_hand_axis = -Eigen::Vector3d::UnitZ();
   const double* posture = nullptr;  // priority 3: n_joints angles [rad], model order (nullptr: q_prev)
 };
 
@@ -157,6 +165,7 @@ struct IkData {
   double foot_position_error[2] = {};  // [m] sole origin, kRight / kLeft
   double foot_rotation_error[2] = {};  // [rad] angle of R_target^T R_sole
   double hand_error[2] = {};           // [m] |hand - target| (0 for an inactive hand)
+  double hand_axis_error[2] = {};      // [rad] wrist-to-hand direction to the pointing axis (0 without)
   bool leg_reached[2] = {true, true};  // false: that sole target was beyond reach
   std::uint32_t position_clamped = 0;  // bit j: joint j held at a position limit
   std::uint32_t velocity_clamped = 0;  // bit j: joint j held at q_prev +- vmax dt

@@ -26,7 +26,7 @@ struct SimOptions {
   // the walk to the drawer
   double distance_m = 0.0, depth_m = 0.2, lateral_m = 0.0;
   double jump_at_s = 0.0, jump_to_m = 0.0;
-  std::string filter = "legs", hands = "ik", footsteps = "planner", model, table;
+  std::string filter = "legs", hands = "ik", footsteps = "planner", pointing = "on", model, table;
   double max_duration_s = 40.0;
   bool no_plots = false;
   // which options were given (CLI11 counts)
@@ -76,6 +76,7 @@ int simulate(const SimOptions& o) {
     w.controller.hands = o.hands == "primitives" ? control::HandMode::primitives : control::HandMode::ik;
     // docs/control.md "Footsteps"
     w.controller.footsteps = o.footsteps == "wpg" ? control::FootstepSource::wpg : control::FootstepSource::planner;
+    w.controller.reach_pointing = o.pointing == "on";  // docs/control.md "Reach"
     w.max_duration_s = o.max_duration_s;
   }
   const host::RunResult r = host::run_simulation(rc);
@@ -148,6 +149,9 @@ WALKREACH_COMMAND(sim, "sim", "simulate HRP-2 in ODE: stand, a motion, or the wa
       ->needs(distance);
   app.add_option("--footsteps", o->footsteps, "walk: the planner's footsteps fixed in the WPG, or the WPG's own (docs/control.md)")
       ->check(CLI::IsMember({"planner", "wpg"}))
+      ->needs(distance);
+  app.add_option("--pointing", o->pointing, "walk: with --hands ik, the right hand points along its way into the drawer (docs/control.md)")
+      ->check(CLI::IsMember({"on", "off"}))
       ->needs(distance);
   cli::add_number(app, "--max-duration", o->max_duration_s, "walk: stop the run after this long [s]")
       ->check(CLI::Range(1.0, 3600.0))
