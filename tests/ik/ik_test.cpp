@@ -162,6 +162,76 @@ TEST(IkSolve, feasible_hand_targets_are_met_with_priority_one) {
   EXPECT_LE(worst2, kMet);
 }
 
+// The pointing task (docs/ik.md Sec. 4 "Pointing"): the hand at its target and its
+// wrist-to-hand direction along the axis, both of a generating configuration, recomputed
+// by forward kinematics; priority 1 unchanged by it (the same bound as without hands).
+// Then an axis no arm configuration meets (pointing up and back through the shoulder):
+// priority 1 still exact, and the hand task reports hand_not_converged, never ok.
+TEST(IkSolve, feasible_pointing_targets_are_met_and_never_change_priority_one) {
+  const Model& m = hrp2();
+  const IkModel& ik = hrp2_ik();
+  auto d = std::make_unique<IkData>();
+  auto g = std::make_unique<Generated>();
+  auto fk = std::make_unique<model::Data>();
+  std::mt19937_64 rng(21);
+  double worst1 = 0.0, worst_hand = 0.0, worst_axis = 0.0, worst_reported = 0.0;
+  int solved = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    fill_targets(m, ik, random_near_half_sitting(m, rng), true, *g);
+    model::forward_kinematics(m, *fk, g->q);
+    model::update_frame_placements(m, *fk);
+    Eigen::Vector3d axis[2];
+    for (int s = 0; s < 2; ++s) {
+      const int f = ik.arm[s].hand_frame;
+      axis[s] = (fk->opf[f] - fk->op[m.frame_body[f]]).normalized();
+    }
+    g->targets.right_hand_pointing = trial % 3 != 2;
+    g->targets.left_hand_pointing = trial % 3 != 1;
+    g->targets.right_hand_axis = axis[kRight];
+    g->targets.left_hand_axis = axis[kLeft];
+    // Posture: half-sitting's arms (so the arms must move); seeded at half-sitting.
+    for (int s = 0; s < 2; ++s)
+      for (int k = 0; k < kArmTaskJoints; ++k) g->posture[ik.arm[s].joint[k]] = m.half_sitting[7 + ik.arm[s].joint[k]];
+    ConfigVector q;
+    const IkStatus st = solve(ik, *d, g->targets, seed_at(g->q[0] + 0.05, g->q[1] - 0.05), 0.0, q);
+    // The seed is half-sitting's arm, up to 0.25 rad per joint from the generator.
+    const Errors e = errors_of(m, ik, g->targets, q);
+    worst1 = std::max(worst1, e.priority1());
+    EXPECT_EQ(st, IkStatus::ok) << "trial " << trial;
+    if (st != IkStatus::ok) continue;
+    ++solved;
+    model::forward_kinematics(m, *fk, q);
+    model::update_frame_placements(m, *fk);
+    for (int s = 0; s < 2; ++s) {
+      const int f = ik.arm[s].hand_frame;
+      worst_hand = std::max(worst_hand, e.hand[s]);
+      const bool on = s == kRight ? g->targets.right_hand_pointing : g->targets.left_hand_pointing;
+      if (!on) continue;
+      const Eigen::Vector3d a = (fk->opf[f] - fk->op[m.frame_body[f]]).normalized();
+      const double angle = std::atan2(a.cross(axis[s]).norm(), a.dot(axis[s]));
+      worst_axis = std::max(worst_axis, angle);
+      worst_reported = std::max(worst_reported, std::fabs(angle - d->hand_axis_error[s]));
+    }
+  }
+  std::printf("pointing: %d of 300 solved ok; hands %.3g m, axes %.3g rad (reported to %.3g), priority 1 %.3g\n",
+              solved, worst_hand, worst_axis, worst_reported, worst1);
+  EXPECT_EQ(solved, 300);
+  EXPECT_LE(worst_hand, kMet);
+  EXPECT_LE(worst_axis, kMet / ik.arm[kRight].wrist_to_hand);  // the wrist point within kMet
+  EXPECT_LE(worst_reported, 1e-9);
+  EXPECT_LE(worst1, 1e-9);
+
+  // An axis no configuration meets: the hand pointing back up through its own shoulder.
+  fill_targets(m, ik, m.half_sitting, true, *g);
+  g->targets.left_hand_active = false;
+  g->targets.right_hand_pointing = true;
+  g->targets.right_hand_axis = Eigen::Vector3d(-0.6, 0.0, 0.8);
+  ConfigVector q;
+  EXPECT_EQ(solve(ik, *d, g->targets, m.half_sitting, 0.0, q), IkStatus::hand_not_converged);
+  EXPECT_GT(d->hand_axis_error[kRight], 0.1);
+  EXPECT_LE(errors_of(m, ik, g->targets, q).priority1(), 1e-9);
+}
+
 // Lower priorities never change a higher priority's error: priority 1 with no hand task,
 // with feasible hand tasks, with unreachable hand tasks and with other postures.
 TEST(IkSolve, hand_tasks_and_posture_never_change_priority_one) {
@@ -483,7 +553,7 @@ TEST(IkSolve, nan_and_malformed_inputs_are_invalid_input_and_return_q_prev) {
   double bad_posture[model::kMaxJoints];
   std::copy(g->posture, g->posture + m.n_joints, bad_posture);
   bad_posture[20] = nan;
-  for (int c = 0; c < 14; ++c) {
+  for (int c = 0; c < 16; ++c) {
     IkTargets t = g->targets;
     ConfigVector q_prev = seed_at(0.2, -0.1);
     double dt = 0.005;
@@ -502,6 +572,8 @@ TEST(IkSolve, nan_and_malformed_inputs_are_invalid_input_and_return_q_prev) {
       case 11: dt = -0.005; break;
       case 12: dt = nan; break;
       case 13: q_prev[20] = nan; break;
+      case 14: t.right_hand_pointing = true, t.right_hand_axis.x() = nan; break;
+      case 15: t.left_hand_pointing = true, t.left_hand_axis = Eigen::Vector3d(0.0, 0.0, -1.01); break;  // not unit
     }
     ConfigVector q = ConfigVector::Constant(3.0);
     EXPECT_EQ(solve(ik, *d, t, q_prev, dt, q), IkStatus::invalid_input) << "case " << c;
@@ -516,10 +588,12 @@ TEST(IkSolve, nan_and_malformed_inputs_are_invalid_input_and_return_q_prev) {
     ConfigVector same = q_prev;
     EXPECT_EQ(solve(ik, *d, t, same, dt, same), IkStatus::invalid_input);
   }
-  // An inactive hand's target is not read.
+  // An inactive hand's target is not read, nor the pointing axis of an inactive hand.
   IkTargets t = g->targets;
   t.left_hand_active = false;
   t.left_hand.x() = nan;
+  t.left_hand_pointing = true;
+  t.left_hand_axis.y() = nan;
   ConfigVector q;
   EXPECT_EQ(solve(ik, *d, t, m.half_sitting, 0.0, q), IkStatus::ok);
 }
