@@ -452,7 +452,9 @@ GoalRefusal submit_goal(const WalkingModel& m, WalkingData& d, const hal::Goal& 
     else if (ps != planner::PlannerStatus::ok || ss != primitives::PrimitiveStatus::ok) refusal = GoalRefusal::unreachable;
     if (refusal == GoalRefusal::none) {
       d.goal_drawer_x = dx, d.goal_drawer_y = dy, d.goal_depth = goal.object_depth_m;
-      d.goal_yaw = o.base_yaw;
+      // The drawer faces the pelvis' heading at arrival when standing; a goal changed while
+      // walking keeps the plan's axis (the heading wobbles by a few 0.01 rad in the gait)
+      d.goal_yaw = d.state == WalkState::standing ? o.base_yaw : d.plan_yaw;
       d.goal = goal;
       d.has_goal = true;
       const bool planned_footsteps = m.config.footsteps == FootstepSource::planner;

@@ -382,9 +382,14 @@ RunResult run_simulation(const RunConfig& config) {
         goal_sent = true;
       }
       if (!jump_sent && walk.jump_at_s >= 0.0 && t >= walk.jump_at_s) {
+        // in the pelvis frame (its heading wobbles by a few 0.01 rad while walking: a
+        // world-aligned offset read in that frame put the drawer 5 cm aside)
         hal::Goal g = walk.goal;
-        g.drawer_distance_m = walk.jump_to_m - pelvis.x();
-        g.lateral_offset_m = walk.goal.lateral_offset_m - pelvis.y();
+        const Eigen::Vector3d heading = s.root_pose.linear().col(0);
+        const double yaw = std::atan2(heading.y(), heading.x());
+        const Eigen::Vector2d to_drawer(walk.jump_to_m - pelvis.x(), walk.goal.lateral_offset_m - pelvis.y());
+        g.drawer_distance_m = std::cos(yaw) * to_drawer.x() + std::sin(yaw) * to_drawer.y();
+        g.lateral_offset_m = -std::sin(yaw) * to_drawer.x() + std::cos(yaw) * to_drawer.y();
         g.sequence = static_cast<std::uint16_t>(walk.goal.sequence + 1);
         if (!hal.push_goal(g)) throw std::runtime_error("goal queue full: the scripted goal jump was not sent");
         jump_sent = true;
