@@ -239,6 +239,19 @@ void reach_targets(const WalkingModel& m, WalkingData& d) {
   // put it (both minimum jerk; via point and end fixed at the reach's start, walk_done).
   d.hand_active[R] = c.hands == HandMode::ik;
   d.hand_pointing[R] = d.hand_active[R] && c.reach_pointing;
+  // The object is where the pull put the drawer: when the pull ends, the left hand's
+  // measured displacement since the grasp (its arm's measured joints) is the pull that
+  // happened (the drawer lags the commanded pull by the grasp's and the arm's compliance:
+  // 1-2 cm measured), and the reach end moves by the difference.
+  if (t >= t3 && !d.pull_measured && d.grasp_anchored) {
+    double p[3];
+    measured_hand_position(m, d, L, p);
+    d.measured_pull = ax * (p[0] - d.grasp_anchor[0]) + ay * (p[1] - d.grasp_anchor[1]);
+    const double lag = c.pull_distance - d.measured_pull;
+    d.reach_end[0] -= ax * lag;
+    d.reach_end[1] -= ay * lag;
+    d.pull_measured = true;
+  }
   const double v = t < t3 ? min_jerk(t / t3) : min_jerk((t - t3) / c.reach_time);
   for (int i = 0; i < 3; ++i)
     d.hand_target[R][i] = t < t3 ? d.reach_start_hand[R][i] + v * (d.via[i] - d.reach_start_hand[R][i])
@@ -627,7 +640,7 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
       for (int i = 0; i < 3; ++i) d.reach_end[i] = d.object[i];
       d.reach_end[0] += ax * k.pull_distance;
       d.reach_end[1] += ay * k.pull_distance;
-      const double back = d.goal_depth - k.via_inset;
+      const double back = std::fmin(d.goal_depth - k.via_inset, k.via_max_back);
       d.via[0] = d.reach_end[0] + ax * back, d.via[1] = d.reach_end[1] + ay * back;
       d.via[2] = k.drawer_top_height + k.reach_clearance;
       // the way out: at the via point's height, in front of the pulled drawer's front
@@ -640,6 +653,7 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
       hand_position(m, d, ik::kLeft, d.reach_start_hand[ik::kLeft]);
       hand_position(m, d, ik::kRight, d.reach_start_hand[ik::kRight]);
       d.grasp_anchored = false;
+      d.pull_measured = false;
     }
   }
   if (d.state == WalkState::reaching) reach_targets(m, d);

@@ -110,6 +110,7 @@ struct WalkingConfig {
   double drawer_top_height = task::kDrawerTopHeight;   // the right hand goes in over the drawer front
   double reach_clearance = 0.06;                       // [m] above the drawer front's top, on the way in and out
   double via_inset = 0.05;                             // [m] the via point behind the pulled drawer's front
+  double via_max_back = 0.15;                          // [m] ... and at most this far back from the reach end (deep objects)
   double exit_clearance = 0.10;                        // [m] in front of the drawer front, where the right hand leaves to
   // With the hand tasks, the right hand points along its way down into the drawer (via
   // point to object) from the reach's start to the end of the lift, so that the wrist
@@ -235,6 +236,8 @@ struct WalkingData {
   bool hand_pointing[2] = {false, false};  // the hand's pointing task (ik::IkTargets) on
   double reach_axis[3] = {0.0, 0.0, -1.0}; // plan frame, unit: via point to reach end (the right hand's pointing)
   bool grasp_anchored = false;         // the left hand task anchored at the grasp
+  bool pull_measured = false;          // the reach end corrected by the measured pull
+  double measured_pull = 0.0;          // [m] the left hand's displacement along the drawer axis, grasp to pull end
   double via[3] = {};                  // [m] plan frame: above the drawer front, the right hand's way in and out
   double way_out[3] = {};              // [m] plan frame: in front of the drawer front, where the right hand leaves to
   double left_release[3] = {}, left_exit[3] = {};  // [m] plan frame: the left hand at the release, and where it backs off to
