@@ -6,15 +6,19 @@
 #   - the left hand grasped the handle (the simulator's grasp: the gripper closed within
 #     4 cm of the handle centre), within 2 cm of it at the grasp, and the drawer opened by
 #     at least 10 cm;
+#   - the right hand within 2 cm of the object at the end of the reach (the simulator's
+#     hand frame to the object's centre);
 #   - a goal jump re-plans once;
 #   - the controller's odometry within 10 mm of the simulator's pelvis while walking;
 #   - with the planner's footsteps (the default, docs/control.md "Footsteps"): every landing
 #     within 10 mm of the footstep the controller gave the WPG; the WPG's own footstep
 #     placement (--footsteps wpg) is run on one goal and judged without that check.
-# What docs/control.md also sets as goals and these walks do not yet meet (the object
-# reached with the hand within 2 cm, the jump's grasp, the ZMP inside the support polygon at every tick, the
-# torque limit, the GRF limit outside the walking) is measured in metrics.json and reported
-# in docs/control.md, not asserted here.
+# The set (docs/control.md "Goal sets"): five goals inside the demonstrations' range
+# (2.31-2.90 m), two beyond it that need extra steps, one short of it, a goal jump, a
+# lateral offset each way, and the WPG's own footstep placement on one goal.
+# What docs/control.md also sets as goals and these walks do not yet meet (the ZMP inside
+# the support polygon at every tick, the ankle torque limit, the GRF limit outside the
+# walking) is measured in metrics.json and reported in docs/control.md, not asserted here.
 set -u
 walkreach=$1 urdf=$2 dir=$3
 rm -rf "$dir" && mkdir -p "$dir"
@@ -28,14 +32,18 @@ fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 tables=(--model "$dir/hrp2.model" --table "$dir/prim.table")
 
 # name | goal options | what to judge (planned: the whole task and the landings on the planned footsteps;
-# full: the whole task; jump: no fall, a re-plan, the landings, back standing)
+# full: the whole task; jump: the whole task, the landings and one re-plan)
 goals=(
-  "d2.3|--distance 2.3 --depth 0.12|planned"
   "d2.4|--distance 2.4 --depth 0.15|planned"
+  "d2.5|--distance 2.5 --depth 0.18|planned"
   "d2.6|--distance 2.6 --depth 0.20|planned"
   "d2.8|--distance 2.8 --depth 0.25|planned"
+  "d2.9|--distance 2.9 --depth 0.27|planned"
   "d3.0_beyond|--distance 3.0 --depth 0.20|planned"
+  "d3.4_beyond|--distance 3.4 --depth 0.15|planned"
+  "d2.3_short|--distance 2.3 --depth 0.12|planned"
   "right0.1|--distance 2.6 --depth 0.20 --lateral -0.1|planned"
+  "left0.1|--distance 2.6 --depth 0.20 --lateral 0.1|planned"
   "jump|--distance 2.6 --depth 0.20 --jump-at 2.0 --jump-to 3.1|jump"
   "d2.6_wpg|--distance 2.6 --depth 0.20 --footsteps wpg|full"
 )
@@ -77,11 +85,12 @@ if judge in ("planned", "jump"):  # the planner's footsteps (the default)
     need(len(m["landings_x_m"]) == len(m["planned_landings_x_m"]), "landings %d for %d planned footsteps" % (
         len(m["landings_x_m"]), len(m["planned_landings_x_m"])))
     need(max(abs(e) for e in landing) <= 0.010, "landings off the plan by %s mm" % " ".join("%.0f" % (1e3 * e) for e in landing))
-if judge in ("full", "planned"):
-    need(m["handle_grasped"] is True, "handle not grasped (left hand %s m from it)" % m["hand_error_m"]["handle"])
-    need(m["hand_error_m"]["handle"] is not None and m["hand_error_m"]["handle"] <= 0.02,
-         "left hand %s m from the handle at the grasp (<= 0.02)" % m["hand_error_m"]["handle"])
-    need(m["drawer_opening_m"] is not None and m["drawer_opening_m"] >= 0.10, "drawer opened %s m" % m["drawer_opening_m"])
+need(m["handle_grasped"] is True, "handle not grasped (left hand %s m from it)" % m["hand_error_m"]["handle"])
+need(m["hand_error_m"]["handle"] is not None and m["hand_error_m"]["handle"] <= 0.02,
+     "left hand %s m from the handle at the grasp (<= 0.02)" % m["hand_error_m"]["handle"])
+need(m["drawer_opening_m"] is not None and m["drawer_opening_m"] >= 0.10, "drawer opened %s m" % m["drawer_opening_m"])
+need(m["hand_error_m"]["object"] is not None and m["hand_error_m"]["object"] <= 0.02,
+     "right hand %s m from the object at the end of the reach (<= 0.02)" % m["hand_error_m"]["object"])
 if judge == "jump":
     need(m["replans"] == 1, "replans %s" % m["replans"])
 walk_peaks = m["peaks_by_state"].get("walking", {})
