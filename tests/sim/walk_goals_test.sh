@@ -68,7 +68,8 @@ for g in "${goals[@]}"; do
 import csv, json, sys
 m = json.load(open(sys.argv[1]))
 name, judge = sys.argv[2], sys.argv[3]
-walking = [r for r in csv.DictReader(open(sys.argv[4])) if r["state"] == "1"]
+log = list(csv.DictReader(open(sys.argv[4])))
+walking = [r for r in log if r["state"] == "1"]
 odometry_error = max(((float(r["odometry_base.x"]) - float(r["base.x"])) ** 2 +
                       (float(r["odometry_base.y"]) - float(r["base.y"])) ** 2) ** 0.5 for r in walking)
 bad = []
@@ -93,6 +94,18 @@ need(m["hand_error_m"]["object"] is not None and m["hand_error_m"]["object"] <= 
      "right hand %s m from the object at the end of the reach (<= 0.02)" % m["hand_error_m"]["object"])
 if judge == "jump":
     need(m["replans"] == 1, "replans %s" % m["replans"])
+# peaks_by_state, recomputed from the control-rate log: its ticks and ankle pitch peaks per
+# state, and its largest peaks equal to the whole run's (the GRF peaks are physics-rate)
+names = ["standing", "walking", "reaching", "holding", "returning", "stopped"]
+for state, peaks in m["peaks_by_state"].items():
+    rows = [r for r in log if names[int(r["state"])] == state]
+    ankle = max(max(abs(float(r["tau.RLEG_JOINT4"])), abs(float(r["tau.LLEG_JOINT4"]))) for r in rows) if rows else 0.0
+    need(peaks["ticks"] == len(rows), "peaks_by_state %s: %s ticks, the log %d" % (state, peaks["ticks"], len(rows)))
+    need(abs(peaks["ankle_pitch_torque_peak_Nm"] - ankle) <= 1e-9,
+         "peaks_by_state %s: ankle %s N m, the log %s" % (state, peaks["ankle_pitch_torque_peak_Nm"], ankle))
+need(max(p["grf_peak_N"] for p in m["peaks_by_state"].values()) == m["grf_peak_N"], "GRF peak not the largest per state")
+need(max(p["ankle_pitch_torque_peak_Nm"] for p in m["peaks_by_state"].values()) == m["ankle_pitch_torque_peak_Nm"],
+     "ankle peak not the largest per state")
 walk_peaks = m["peaks_by_state"].get("walking", {})
 print("%-12s %s | odometry %.1f mm | steps %s | hand errors %s | drawer %.3f m | ankle pitch peak %.0f N m, GRF peak %.0f N"
       " (walking: %.0f N m, %.0f N)" % (
