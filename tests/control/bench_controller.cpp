@@ -14,69 +14,12 @@
 
 #include <time.h>
 
-#include "firmware/control/walking.hpp"
-#include "firmware/model/model.hpp"
-#include "host/demos/generator.hpp"
-#include "host/model/urdf_model.hpp"
-#include "host/primitives/model_check.hpp"
-#include "host/primitives/training.hpp"
+#include "tests/control/walking_fixture.hpp"
 
 namespace {
 
 using namespace walkreach;
-
-struct Fixture {
-  std::unique_ptr<model::Model> robot;
-  std::vector<std::uint8_t> model_image, primitive_image;
-  tables::TableView view;
-  primitives::PrimitiveModel primitives;
-  control::WalkingModel walking;
-  control::WalkingData data;
-  hal::SensorFrame sensors;
-  hal::JointCommand command;
-};
-
-Fixture& fixture() {
-  static std::unique_ptr<Fixture> f = [] {
-    auto p = std::make_unique<Fixture>();
-    demos::GeneratorOptions g;
-    g.urdf = WALKREACH_SOURCE_DIR "/sim/robot/hrp2.urdf";  // ctest runs it from its build folder
-    const auto trials = demos::generate_demonstrations(g);
-    p->model_image = host::build_model_table(host::parse_urdf_file(g.urdf));
-    p->robot = host::load_model_image(p->model_image, "hrp2");
-    const primitives::ModelInfo info = primitives::read_model_table(p->model_image, "hrp2");
-    const primitives::TrainResult r = primitives::train(trials, info.limits, info.hash, primitives::TrainOptions{});
-    p->primitive_image = r.table;
-    if (primitives::load_primitive_table(p->primitive_image.data(), p->primitive_image.size(), info.hash, p->view,
-                                         p->primitives) != primitives::PrimitiveStatus::ok)
-      std::abort();
-    if (control::init_model(control::WalkingConfig{}, *p->robot, p->primitives, p->walking) != Status::ok) std::abort();
-    return p;
-  }();
-  return *f;
-}
-
-void start(Fixture& f) {
-  f.sensors = hal::SensorFrame{};
-  f.sensors.joint_count = f.robot->n_joints;
-  for (int j = 0; j < f.robot->n_joints; ++j) f.sensors.q[j] = f.walking.half_sitting[7 + j];
-  f.sensors.imu.orientation_wxyz[0] = 1.0;
-  f.sensors.foot_wrench[0].force[2] = f.sensors.foot_wrench[1].force[2] = 280.0;
-  f.data = control::WalkingData{};
-  if (control::start(f.walking, f.data, f.sensors) != Status::ok) std::abort();
-  hal::Goal goal;
-  goal.drawer_distance_m = 2.6, goal.object_depth_m = 0.2, goal.sequence = 1;
-  if (control::submit_goal(f.walking, f.data, goal) != control::GoalRefusal::none) std::abort();
-}
-
-void step(Fixture& f) {
-  benchmark::DoNotOptimize(control::tick(f.walking, f.data, f.sensors, f.command));
-  for (int j = 0; j < f.robot->n_joints; ++j) f.sensors.q[j] = f.command.q_ref[j];
-  const bool left = f.data.wpg_out.phase != wpg::SupportPhase::right_support;
-  const bool right = f.data.wpg_out.phase != wpg::SupportPhase::left_support;
-  f.sensors.foot_wrench[0].force[2] = right ? (left ? 280.0 : 560.0) : 0.0;
-  f.sensors.foot_wrench[1].force[2] = left ? (right ? 280.0 : 560.0) : 0.0;
-}
+using namespace walkreach::control::test;
 
 void ControllerTick(benchmark::State& state) {
   Fixture& f = fixture();
@@ -93,7 +36,7 @@ void ControllerTick(benchmark::State& state) {
     if (f.data.state == control::WalkState::standing && f.data.tick > 10) start(f);  // the next approach
     const auto t0 = std::chrono::steady_clock::now();
     const double c0 = thread_cpu_us();
-    step(f);
+    benchmark::DoNotOptimize(step(f));
     cpu.push_back(thread_cpu_us() - c0);
     us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
 

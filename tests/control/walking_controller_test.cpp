@@ -1,0 +1,134 @@
+// The walking controller's planned footsteps (docs/control.md "Footsteps", "Lateral"), on
+// a kinematic robot (tests/control/walking_fixture.hpp), so that every landing is the
+// WPG's own: truth is the step planner's plan (its footsteps, in the plan frame from the
+// pelvis at the start) and the goal's lateral offset, which the feet must end beside.
+// Every footstep but the closing one lands exactly where it was fixed; the closing step
+// and the plan-to-WPG mapping after a re-plan are held to the 10 mm between
+// executed and planned steps (paper Fig. 9), because the WPG yaws the feet by the
+// synthesis' yaw rate against the footsteps' straight line (docs/control.md "Footsteps":
+// 0.016 rad at the end of the 2.6 m walk, the closing step, placed beside the one before
+// it across the yawed foot, 0.7-3 mm off; measured here).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "tests/control/walking_fixture.hpp"
+
+namespace walkreach::control::test {
+namespace {
+
+const wpg::FootPose& foot_pose(const WalkingData& d, Foot foot) {
+  return foot == Foot::left ? d.wpg_out.left : d.wpg_out.right;
+}
+
+// The walk until the reach begins: for every step number, the closest the WPG's foot of
+// that step (in the footstep plan in force) came to its fixed footstep while on the ground
+// (z = 0: a swinging foot reaches its landing point only when it lands). Optionally a
+// second goal at `jump_tick`, relative to the pelvis then (the odometry's, exact here).
+struct Walk {
+  double closest[256];     // [m] by WPG step number; 1e9: never on the ground near it
+  int jump_step = -1;      // the WPG's step counter at the jump
+  double end_x[2] = {};    // [m] feet x at the reach's start, kRight / kLeft order of Foot
+};
+
+Walk walk_to_reach(Fixture& f, int jump_tick = -1, double jump_to = 0.0) {
+  Walk w;
+  for (double& c : w.closest) c = 1e9;
+  for (int k = 0; k < 6000 && f.data.state != WalkState::reaching; ++k) {
+    if (k == jump_tick) {
+      hal::Goal g = f.data.goal;
+      g.drawer_distance_m = jump_to - f.data.odometry.base_position[0];
+      g.lateral_offset_m = -f.data.odometry.base_position[1];
+      g.sequence = static_cast<std::uint16_t>(g.sequence + 1);
+      EXPECT_EQ(submit_goal(f.walking, f.data, g), GoalRefusal::none);
+      w.jump_step = f.data.wpg_out.step_index;
+    }
+    EXPECT_EQ(step(f), Status::ok) << "tick " << k;
+    const wpg::FootstepPlan& fp = f.data.footstep_plan;
+    for (int i = 0; i < fp.count; ++i) {
+      const wpg::FootPose& p = foot_pose(f.data, fp.steps[i].foot);
+      if (p.z > 1e-9 || fp.steps[i].step < 0 || fp.steps[i].step >= 256) continue;
+      double& c = w.closest[fp.steps[i].step];
+      c = std::fmin(c, std::hypot(p.x - fp.steps[i].x, p.y - fp.steps[i].y));
+    }
+  }
+  w.end_x[index(Foot::right)] = f.data.wpg_out.right.x;
+  w.end_x[index(Foot::left)] = f.data.wpg_out.left.x;
+  return w;
+}
+
+// Every footstep of the plan is where the WPG lands that foot (to 1e-6 m: the kinematic
+// robot follows exactly, and no footstep needed the WPG's reachable-region clamp), the
+// footsteps are the plan's along its axis, and the walk ends with both feet side by side
+// beside the goal's lateral offset.
+TEST(WalkingController, feet_land_on_the_planned_footsteps_and_end_beside_the_lateral_offset) {
+  Fixture& f = fixture();
+  for (const double lateral : {0.0, -0.1, 0.1}) {
+    start(f, 2.6, 0.2, lateral);
+    const planner::Plan plan = f.data.plan;  // the plan as accepted
+    const wpg::FootstepPlan fp = f.data.footstep_plan;
+    ASSERT_GT(plan.footstep_count, 4);
+    ASSERT_EQ(fp.count, plan.footstep_count);
+    double worst_plan = 0.0;
+    for (int i = 0; i < fp.count; ++i) {
+      EXPECT_EQ(fp.steps[i].step, f.data.walk_start_step + 1 + i);
+      EXPECT_EQ(fp.steps[i].foot, plan.footsteps[i].side);
+      // x along the plan's axis (yaw 0 here) from the pelvis at the plan's start; the
+      // lateral offset spread over the walk: each footstep at most |lateral| off its
+      // planned y, on the offset's side
+      worst_plan = std::fmax(worst_plan, std::fabs(fp.steps[i].x - (f.data.plan_origin_x + plan.footsteps[i].x)));
+      const double dy = fp.steps[i].y - (f.data.plan_origin_y + plan.footsteps[i].y);
+      EXPECT_LE(std::fabs(dy), std::fabs(lateral) + 1e-9) << "footstep " << i;
+      EXPECT_GE(dy * lateral, -1e-12) << "footstep " << i;
+    }
+    EXPECT_LE(worst_plan, 1e-9) << "lateral " << lateral;
+    const Walk w = walk_to_reach(f);
+    ASSERT_EQ(f.data.state, WalkState::reaching) << "lateral " << lateral;
+    double worst_landing = 0.0;
+    for (int i = 0; i + 1 < fp.count; ++i) worst_landing = std::fmax(worst_landing, w.closest[fp.steps[i].step]);
+    const double closing = w.closest[fp.steps[fp.count - 1].step];
+    EXPECT_LE(worst_landing, 1e-6) << "lateral " << lateral;
+    EXPECT_LE(closing, 0.010) << "lateral " << lateral;
+    // the last two footsteps side by side, centred on the lateral offset
+    const wpg::FootPose& l = f.data.wpg_out.left;
+    const wpg::FootPose& r = f.data.wpg_out.right;
+    EXPECT_NEAR(0.5 * (l.y + r.y), f.data.plan_origin_y + lateral, 0.010) << "lateral " << lateral;
+    EXPECT_NEAR(l.x, r.x, 0.010);
+    std::printf("lateral %+.2f: %d footsteps, landed within %.2g m of them, the closing step %.2g m; feet centred at"
+                " y %+.4f, %.4f m apart in x; foot yaw %.4f rad\n", lateral, fp.count, worst_landing, closing,
+                0.5 * (l.y + r.y), l.x - r.x, l.yaw);
+  }
+}
+
+// A goal that moves away mid-walk: one re-plan, more footsteps, and the steps after the
+// re-plan land on the new plan's footsteps, the walk ending 0.5 m further.
+TEST(WalkingController, a_replan_lands_on_the_new_footsteps) {
+  Fixture& f = fixture();
+  start(f, 2.6, 0.2, 0.0);
+  const int before_count = f.data.footstep_plan.count;
+  const Walk before = walk_to_reach(f);
+  start(f, 2.6, 0.2, 0.0);
+  const Walk after = walk_to_reach(f, 400, 3.1);  // 2 s, mid-walk
+  ASSERT_EQ(f.data.state, WalkState::reaching);
+  EXPECT_EQ(f.data.replans, 1);
+  const wpg::FootstepPlan& fp = f.data.footstep_plan;
+  EXPECT_GT(fp.count, before_count);
+  double worst = 0.0;
+  int checked = 0;
+  for (int i = 0; i < fp.count; ++i) {
+    if (fp.steps[i].step <= after.jump_step + 1) continue;  // landed, or frozen, before the re-plan
+    EXPECT_NEAR(fp.steps[i].x, f.data.plan_origin_x + f.data.plan.footsteps[i].x, 0.010);
+    if (i + 1 < fp.count) worst = std::fmax(worst, after.closest[fp.steps[i].step]);
+    ++checked;
+  }
+  EXPECT_GE(checked, fp.count - 4);
+  EXPECT_LE(worst, 1e-6);
+  const double further = after.end_x[0] - before.end_x[0];
+  EXPECT_NEAR(further, 0.5, 0.05);  // the planner's stance may differ by its step rounding
+  std::printf("re-plan: %d footsteps (was %d), %d after it landed within %.2g m, the walk ends %.3f m further\n",
+              fp.count, before_count, checked, worst, further);
+}
+
+}  // namespace
+}  // namespace walkreach::control::test
