@@ -247,7 +247,8 @@ void reach_targets(const WalkingModel& m, WalkingData& d) {
     double p[3];
     measured_hand_position(m, d, L, p);
     d.measured_pull = ax * (p[0] - d.grasp_anchor[0]) + ay * (p[1] - d.grasp_anchor[1]);
-    const double lag = c.pull_distance - d.measured_pull;
+    // bounded: a wrong measurement must not send the hand elsewhere
+    const double lag = std::fmin(std::fmax(c.pull_distance - d.measured_pull, -c.max_pull_correction), c.max_pull_correction);
     d.reach_end[0] -= ax * lag;
     d.reach_end[1] -= ay * lag;
     d.pull_measured = true;
@@ -256,6 +257,15 @@ void reach_targets(const WalkingModel& m, WalkingData& d) {
   for (int i = 0; i < 3; ++i)
     d.hand_target[R][i] = t < t3 ? d.reach_start_hand[R][i] + v * (d.via[i] - d.reach_start_hand[R][i])
                                  : d.via[i] + v * (d.reach_end[i] - d.via[i]);
+  // the pointing axis: the way in's from the reach's start. Known: switched on at once, it
+  // moves the wrist target by 4-7 cm in one tick (the IK then moves the arm at its velocity
+  // limits for a few ticks); blending it in from reach_axis_start with the hand's progress
+  // (blend_pointing) is implemented and measured, not the default (docs/control.md "Reach")
+  const double wa = c.blend_pointing && t < t3 ? v : 1.0;
+  Eigen::Vector3d axis;
+  for (int i = 0; i < 3; ++i) axis[i] = d.reach_axis_start[i] + wa * (d.reach_axis[i] - d.reach_axis_start[i]);
+  const double na = axis.norm();
+  for (int i = 0; i < 3; ++i) d.hand_axis[R][i] = na > 1e-9 ? axis[i] / na : d.reach_axis[i];
   if (t >= t4) raise(d, WalkEvent::reach_done);
 }
 
@@ -635,7 +645,8 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
       const Eigen::Vector3d object = odometry_to_plan(d, Eigen::Vector3d(ox, oy, k.object_height));
       for (int i = 0; i < 3; ++i) d.handle[i] = handle[i], d.object[i] = object[i];
       // the right hand's way (docs/control.md "Reach"): the object where the pull puts it,
-      // and the via point above the pulled drawer's front, 5 cm behind it
+      // and the via point above the pulled drawer's front, via_inset behind it (at most
+      // via_max_back back from the reach end)
       const double ax = -c, ay = -s;  // along the drawer axis, toward the robot
       for (int i = 0; i < 3; ++i) d.reach_end[i] = d.object[i];
       d.reach_end[0] += ax * k.pull_distance;
@@ -643,15 +654,25 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
       const double back = std::fmin(d.goal_depth - k.via_inset, k.via_max_back);
       d.via[0] = d.reach_end[0] + ax * back, d.via[1] = d.reach_end[1] + ay * back;
       d.via[2] = k.drawer_top_height + k.reach_clearance;
-      // the way out: at the via point's height, in front of the pulled drawer's front
+      // the way out: at the via point's height, exit_clearance in front of the pulled front
       for (int i = 0; i < 3; ++i) d.way_out[i] = d.via[i];
-      d.way_out[0] += ax * (k.via_inset + k.exit_clearance), d.way_out[1] += ay * (k.via_inset + k.exit_clearance);
+      d.way_out[0] = d.reach_end[0] + ax * (d.goal_depth + k.exit_clearance);
+      d.way_out[1] = d.reach_end[1] + ay * (d.goal_depth + k.exit_clearance);
       // the right hand's pointing: along its way in, from the via point to the reach end
       const Eigen::Vector3d way_in(d.reach_end[0] - d.via[0], d.reach_end[1] - d.via[1], d.reach_end[2] - d.via[2]);
       const double n = way_in.norm();
       for (int i = 0; i < 3; ++i) d.reach_axis[i] = n > 1e-6 ? way_in[i] / n : (i == 2 ? -1.0 : 0.0);
       hand_position(m, d, ik::kLeft, d.reach_start_hand[ik::kLeft]);
       hand_position(m, d, ik::kRight, d.reach_start_hand[ik::kRight]);
+      // where the right hand points now (wrist to hand, the IK's forward kinematics): the
+      // pointing task blends from it to reach_axis on the way to the via point
+      {
+        const model::Model& r = *m.robot;
+        const int f = m.hand_frame[ik::kRight], b = r.frame_body[f];
+        const Eigen::Vector3d lever = d.ik.model_data.oR[b] * r.frame_translation[f];
+        const double n0 = lever.norm();
+        for (int i = 0; i < 3; ++i) d.reach_axis_start[i] = n0 > 1e-9 ? lever[i] / n0 : d.reach_axis[i];
+      }
       d.grasp_anchored = false;
       d.pull_measured = false;
     }
@@ -681,7 +702,7 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
   up.right_hand = Eigen::Vector3d(d.hand_target[ik::kRight][0], d.hand_target[ik::kRight][1], d.hand_target[ik::kRight][2]);
   up.left_hand_pointing = d.hand_pointing[ik::kLeft] && d.hand_active[ik::kLeft];
   up.right_hand_pointing = d.hand_pointing[ik::kRight] && d.hand_active[ik::kRight];
-  up.right_hand_axis = Eigen::Vector3d(d.reach_axis[0], d.reach_axis[1], d.reach_axis[2]);
+  up.right_hand_axis = Eigen::Vector3d(d.hand_axis[ik::kRight][0], d.hand_axis[ik::kRight][1], d.hand_axis[ik::kRight][2]);
 
   // 3. dynamic filter
   UpperContext context{&m, &d};

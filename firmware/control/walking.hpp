@@ -111,11 +111,13 @@ struct WalkingConfig {
   double reach_clearance = 0.06;                       // [m] above the drawer front's top, on the way in and out
   double via_inset = 0.05;                             // [m] the via point behind the pulled drawer's front
   double via_max_back = 0.15;                          // [m] ... and at most this far back from the reach end (deep objects)
+  double max_pull_correction = 0.05;                   // [m] largest move of the reach end by the measured pull
   double exit_clearance = 0.10;                        // [m] in front of the drawer front, where the right hand leaves to
   // With the hand tasks, the right hand points along its way down into the drawer (via
   // point to object) from the reach's start to the end of the lift, so that the wrist
   // trails the hand above the front (docs/control.md "Reach"; ik::IkTargets pointing).
   bool reach_pointing = true;
+  bool blend_pointing = false;  // blend the pointing axis in from the hand's at the reach's start (docs/control.md "Reach")
   // With the hand tasks, the reach posture (priority 3), reached while the left hand opens
   // the drawer: the chest yaw [rad] that turns the right shoulder toward the drawer (13 cm
   // closer at 0.4 rad), and the right arm's joints shoulder to wrist [rad] (RARM_JOINT0-5),
@@ -235,6 +237,8 @@ struct WalkingData {
   bool hand_active[2] = {false, false};
   bool hand_pointing[2] = {false, false};  // the hand's pointing task (ik::IkTargets) on
   double reach_axis[3] = {0.0, 0.0, -1.0}; // plan frame, unit: via point to reach end (the right hand's pointing)
+  double reach_axis_start[3] = {0.0, 0.0, -1.0};  // plan frame, unit: the right hand's wrist-to-hand at the reach's start
+  double hand_axis[2][3] = {{0.0, 0.0, -1.0}, {0.0, 0.0, -1.0}};  // this tick's pointing axes (plan frame, unit)
   bool grasp_anchored = false;         // the left hand task anchored at the grasp
   bool pull_measured = false;          // the reach end corrected by the measured pull
   double measured_pull = 0.0;          // [m] the left hand's displacement along the drawer axis, grasp to pull end

@@ -65,8 +65,8 @@ bool finite_upper(const UpperBodyTargets& u, int n_joints) {
   if (!finite(u.waist_z) || !u.waist_tilt.allFinite()) return false;
   if (u.left_hand_active && !u.left_hand.allFinite()) return false;
   if (u.right_hand_active && !u.right_hand.allFinite()) return false;
-  if (u.left_hand_pointing && !u.left_hand_axis.allFinite()) return false;
-  if (u.right_hand_pointing && !u.right_hand_axis.allFinite()) return false;
+  if (u.left_hand_active && u.left_hand_pointing && !u.left_hand_axis.allFinite()) return false;
+  if (u.right_hand_active && u.right_hand_pointing && !u.right_hand_axis.allFinite()) return false;
   return true;
 }
 

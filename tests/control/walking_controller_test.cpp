@@ -37,9 +37,12 @@ Walk walk_to_reach(Fixture& f, int jump_tick = -1, double jump_to = 0.0) {
   for (double& c : w.closest) c = 1e9;
   for (int k = 0; k < 6000 && f.data.state != WalkState::reaching; ++k) {
     if (k == jump_tick) {
+      // in the pelvis frame (x along its heading), as the goal frame is
       hal::Goal g = f.data.goal;
-      g.drawer_distance_m = jump_to - f.data.odometry.base_position[0];
-      g.lateral_offset_m = -f.data.odometry.base_position[1];
+      const double c = std::cos(f.data.odometry.base_yaw), s = std::sin(f.data.odometry.base_yaw);
+      const double dx = jump_to - f.data.odometry.base_position[0], dy = -f.data.odometry.base_position[1];
+      g.drawer_distance_m = c * dx + s * dy;
+      g.lateral_offset_m = -s * dx + c * dy;
       g.sequence = static_cast<std::uint16_t>(g.sequence + 1);
       EXPECT_EQ(submit_goal(f.walking, f.data, g), GoalRefusal::none);
       w.jump_step = f.data.wpg_out.step_index;

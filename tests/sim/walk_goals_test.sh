@@ -94,8 +94,10 @@ need(m["hand_error_m"]["object"] is not None and m["hand_error_m"]["object"] <= 
      "right hand %s m from the object at the end of the reach (<= 0.02)" % m["hand_error_m"]["object"])
 if judge == "jump":
     need(m["replans"] == 1, "replans %s" % m["replans"])
-# peaks_by_state, recomputed from the control-rate log: its ticks and ankle pitch peaks per
-# state, and its largest peaks equal to the whole run's (the GRF peaks are physics-rate)
+# peaks_by_state against the control-rate log: the ticks and ankle pitch peaks of each
+# state (the same sensor values, so this checks which state each tick was counted in), the
+# largest ankle peak the whole run's, and no state's GRF peak above the whole run's (that
+# one also counts the physics steps before the first control tick, which no state has)
 names = ["standing", "walking", "reaching", "holding", "returning", "stopped"]
 for state, peaks in m["peaks_by_state"].items():
     rows = [r for r in log if names[int(r["state"])] == state]
@@ -103,7 +105,7 @@ for state, peaks in m["peaks_by_state"].items():
     need(peaks["ticks"] == len(rows), "peaks_by_state %s: %s ticks, the log %d" % (state, peaks["ticks"], len(rows)))
     need(abs(peaks["ankle_pitch_torque_peak_Nm"] - ankle) <= 1e-9,
          "peaks_by_state %s: ankle %s N m, the log %s" % (state, peaks["ankle_pitch_torque_peak_Nm"], ankle))
-need(max(p["grf_peak_N"] for p in m["peaks_by_state"].values()) == m["grf_peak_N"], "GRF peak not the largest per state")
+need(max(p["grf_peak_N"] for p in m["peaks_by_state"].values()) <= m["grf_peak_N"], "a state's GRF peak above the run's")
 need(max(p["ankle_pitch_torque_peak_Nm"] for p in m["peaks_by_state"].values()) == m["ankle_pitch_torque_peak_Nm"],
      "ankle peak not the largest per state")
 walk_peaks = m["peaks_by_state"].get("walking", {})
