@@ -186,7 +186,7 @@ void weight_step(Group& g, const Eigen::MatrixXcd& C, int J, double w0) {
     const Eigen::LDLT<Eigen::MatrixXd> ldlt(G);
     for (std::size_t e = 0; e < g.inst.size(); ++e) {
       const Eigen::VectorXcd x = g.X[e].row(i).transpose();
-      g.w[e].row(i) = ldlt.solve((A.adjoint() * x).real()).transpose();
+      g.w[e].row(i).head(J) = ldlt.solve((A.adjoint() * x).real()).transpose();  // the first J sources (stage 2 starts with k1 of k1 + k2)
     }
   }
 }
