@@ -182,12 +182,17 @@ void measured_hand_position(const WalkingModel& m, const WalkingData& d, int sid
   for (int i = 0; i < 3; ++i) out[i] = p[i];
 }
 
-void hand_position(const WalkingModel& m, const WalkingData& d, int side, double out[3]) {
-  // the IK's forward kinematics of the commanded q (body placements, plan frame)
+// The hand frame's offset from its body's origin (the wrist point; the IK's pointing
+// lever), by the IK's forward kinematics of the commanded q (plan frame).
+Eigen::Vector3d hand_lever(const WalkingModel& m, const WalkingData& d, int side) {
   const model::Model& r = *m.robot;
   const int f = m.hand_frame[side], b = r.frame_body[f];
-  const model::Data& md = d.ik.model_data;
-  const Eigen::Vector3d p = md.oR[b] * r.frame_translation[f] + md.op[b];
+  return d.ik.model_data.oR[b] * r.frame_translation[f];
+}
+
+void hand_position(const WalkingModel& m, const WalkingData& d, int side, double out[3]) {
+  // the IK's forward kinematics of the commanded q (body placements, plan frame)
+  const Eigen::Vector3d p = hand_lever(m, d, side) + d.ik.model_data.op[m.robot->frame_body[m.hand_frame[side]]];
   for (int i = 0; i < 3; ++i) out[i] = p[i];
 }
 
@@ -246,9 +251,9 @@ void reach_targets(const WalkingModel& m, WalkingData& d) {
   if (t >= t3 && !d.pull_measured && d.grasp_anchored) {
     double p[3];
     measured_hand_position(m, d, L, p);
-    d.measured_pull = ax * (p[0] - d.grasp_anchor[0]) + ay * (p[1] - d.grasp_anchor[1]);
+    const double measured_pull = ax * (p[0] - d.grasp_anchor[0]) + ay * (p[1] - d.grasp_anchor[1]);
     // bounded: a wrong measurement must not send the hand elsewhere
-    const double lag = std::fmin(std::fmax(c.pull_distance - d.measured_pull, -c.max_pull_correction), c.max_pull_correction);
+    const double lag = std::fmin(std::fmax(c.pull_distance - measured_pull, -c.max_pull_correction), c.max_pull_correction);
     d.reach_end[0] -= ax * lag;
     d.reach_end[1] -= ay * lag;
     d.pull_measured = true;
@@ -655,7 +660,7 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
       d.via[0] = d.reach_end[0] + ax * back, d.via[1] = d.reach_end[1] + ay * back;
       d.via[2] = k.drawer_top_height + k.reach_clearance;
       // the way out: at the via point's height, exit_clearance in front of the pulled front
-      for (int i = 0; i < 3; ++i) d.way_out[i] = d.via[i];
+      d.way_out[2] = d.via[2];
       d.way_out[0] = d.reach_end[0] + ax * (d.goal_depth + k.exit_clearance);
       d.way_out[1] = d.reach_end[1] + ay * (d.goal_depth + k.exit_clearance);
       // the right hand's pointing: along its way in, from the via point to the reach end
@@ -666,13 +671,9 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
       hand_position(m, d, ik::kRight, d.reach_start_hand[ik::kRight]);
       // where the right hand points now (wrist to hand, the IK's forward kinematics): the
       // pointing task blends from it to reach_axis on the way to the via point
-      {
-        const model::Model& r = *m.robot;
-        const int f = m.hand_frame[ik::kRight], b = r.frame_body[f];
-        const Eigen::Vector3d lever = d.ik.model_data.oR[b] * r.frame_translation[f];
-        const double n0 = lever.norm();
-        for (int i = 0; i < 3; ++i) d.reach_axis_start[i] = n0 > 1e-9 ? lever[i] / n0 : d.reach_axis[i];
-      }
+      const Eigen::Vector3d lever = hand_lever(m, d, ik::kRight);
+      const double n0 = lever.norm();
+      for (int i = 0; i < 3; ++i) d.reach_axis_start[i] = n0 > 1e-9 ? lever[i] / n0 : d.reach_axis[i];
       d.grasp_anchored = false;
       d.pull_measured = false;
     }

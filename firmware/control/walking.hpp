@@ -241,7 +241,6 @@ struct WalkingData {
   double hand_axis[2][3] = {{0.0, 0.0, -1.0}, {0.0, 0.0, -1.0}};  // this tick's pointing axes (plan frame, unit)
   bool grasp_anchored = false;         // the left hand task anchored at the grasp
   bool pull_measured = false;          // the reach end corrected by the measured pull
-  double measured_pull = 0.0;          // [m] the left hand's displacement along the drawer axis, grasp to pull end
   double via[3] = {};                  // [m] plan frame: above the drawer front, the right hand's way in and out
   double way_out[3] = {};              // [m] plan frame: in front of the drawer front, where the right hand leaves to
   double left_release[3] = {}, left_exit[3] = {};  // [m] plan frame: the left hand at the release, and where it backs off to
