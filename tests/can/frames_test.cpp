@@ -11,6 +11,7 @@
 #include "firmware/canopen/drive_pdo.hpp"
 #include "firmware/canopen/nmt.hpp"
 #include "firmware/canopen/node_frames.hpp"
+#include "firmware/canopen/sensor_pdo.hpp"
 
 namespace walkreach::canopen {
 namespace {
@@ -233,6 +234,129 @@ TEST(CommandFrame, posture_stop_resume_and_bad_values) {
   EXPECT_EQ(decode_command(frame(0x310, {9, 0}), c, arg), FrameStatus::bad_value);
   EXPECT_EQ(decode_command(frame(0x310, {1}), c, arg), FrameStatus::wrong_dlc);
   EXPECT_EQ(decode_command(frame(0x311, {1, 1}), c, arg), FrameStatus::wrong_id);
+}
+
+// ---- sensor nodes (docs/can.md "Sensor nodes") --------------------------------------------
+
+TEST(SensorFrames, wrench_bytes_are_the_documented_layout) {
+  WrenchSample s;
+  s.force[0] = 1.5, s.force[1] = -2.0, s.force[2] = 600.04;  // 0.1 N: 15, -20, 6000
+  s.torque[0] = 0.5, s.torque[1] = -30.0, s.torque[2] = 1.234;  // 0.01 N m: 50, -3000, 123
+  CanFrame f[kWrenchFrames];
+  ASSERT_EQ(encode_wrench(kRightFootSensorNode, s, f), FrameStatus::ok);
+  EXPECT_EQ(f[0].id, 0x1A8u);
+  EXPECT_EQ(f[0].dlc, 8);
+  EXPECT_EQ(get_i16(f[0].data), 15);
+  EXPECT_EQ(get_i16(f[0].data + 2), -20);
+  EXPECT_EQ(get_i16(f[0].data + 4), 6000);
+  EXPECT_EQ(get_i16(f[0].data + 6), 50);
+  EXPECT_EQ(f[1].id, 0x2A8u);
+  EXPECT_EQ(f[1].dlc, 4);
+  EXPECT_EQ(get_i16(f[1].data), -3000);
+  EXPECT_EQ(get_i16(f[1].data + 2), 123);
+  // hand-written frames decode to the same values
+  WrenchSample d;
+  std::uint8_t node = 0;
+  int part = -1;
+  ASSERT_EQ(decode_wrench_part(frame(0x1A8, {15, 0, 0xEC, 0xFF, 0x70, 0x17, 50, 0}), node, part, d), FrameStatus::ok);
+  EXPECT_EQ(node, kRightFootSensorNode);
+  EXPECT_EQ(part, 0);
+  EXPECT_DOUBLE_EQ(d.force[1], -2.0);
+  EXPECT_DOUBLE_EQ(d.force[2], 600.0);
+  ASSERT_EQ(decode_wrench_part(frame(0x2A8, {0x48, 0xF4, 123, 0}), node, part, d), FrameStatus::ok);
+  EXPECT_EQ(part, 1);
+  EXPECT_DOUBLE_EQ(d.torque[1], -30.0);
+  EXPECT_DOUBLE_EQ(d.torque[2], 1.23);
+}
+
+TEST(SensorFrames, round_trips_within_half_a_count_and_saturates) {
+  std::uint32_t state = 12345u;
+  auto uniform = [&](double lo, double hi) {
+    state = state * 1664525u + 1013904223u;
+    return lo + (hi - lo) * (state >> 8) / 16777216.0;
+  };
+  for (int trial = 0; trial < 2000; ++trial) {
+    WrenchSample w;
+    ImuSample m;
+    for (int i = 0; i < 3; ++i) {
+      w.force[i] = uniform(-3000.0, 3000.0);
+      w.torque[i] = uniform(-300.0, 300.0);
+      m.angular_velocity[i] = uniform(-30.0, 30.0);
+      m.linear_acceleration[i] = uniform(-300.0, 300.0);
+    }
+    for (double& q : m.orientation_wxyz) q = uniform(-1.0, 1.0);
+    CanFrame wf[kWrenchFrames], mf[kImuFrames];
+    ASSERT_EQ(encode_wrench(kLeftFootSensorNode, w, wf), FrameStatus::ok);
+    ASSERT_EQ(encode_imu(kImuNode, m, mf), FrameStatus::ok);
+    WrenchSample wd;
+    ImuSample md;
+    std::uint8_t node = 0;
+    int part = -1, parts = 0;
+    for (const CanFrame& f : wf) {
+      ASSERT_EQ(decode_wrench_part(f, node, part, wd), FrameStatus::ok);
+      parts |= 1 << part;
+      EXPECT_EQ(node, kLeftFootSensorNode);
+    }
+    EXPECT_EQ(parts, 3);
+    parts = 0;
+    for (const CanFrame& f : mf) {
+      ASSERT_EQ(decode_imu_part(f, node, part, md), FrameStatus::ok);
+      parts |= 1 << part;
+      EXPECT_EQ(node, kImuNode);
+    }
+    EXPECT_EQ(parts, 7);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_LE(std::fabs(wd.force[i] - w.force[i]), 0.5 / kForceScale + 1e-12);
+      EXPECT_LE(std::fabs(wd.torque[i] - w.torque[i]), 0.5 / kTorqueScale + 1e-12);
+      EXPECT_LE(std::fabs(md.angular_velocity[i] - m.angular_velocity[i]), 0.5 / kGyroScale + 1e-12);
+      EXPECT_LE(std::fabs(md.linear_acceleration[i] - m.linear_acceleration[i]), 0.5 / kAccelScale + 1e-12);
+    }
+    for (int i = 0; i < 4; ++i)
+      EXPECT_LE(std::fabs(md.orientation_wxyz[i] - m.orientation_wxyz[i]), 0.5 / kQuaternionScale + 1e-12);
+  }
+  // beyond the range: the field's end, with the sign
+  WrenchSample big;
+  big.force[0] = 1e6, big.force[1] = -1e6, big.torque[2] = 400.0;
+  CanFrame f[kWrenchFrames];
+  ASSERT_EQ(encode_wrench(kRightFootSensorNode, big, f), FrameStatus::ok);
+  EXPECT_EQ(get_i16(f[0].data), 32767);
+  EXPECT_EQ(get_i16(f[0].data + 2), -32767);
+  EXPECT_EQ(get_i16(f[1].data + 2), 32767);
+}
+
+TEST(SensorFrames, non_finite_samples_and_malformed_frames_are_refused) {
+  CanFrame f[kImuFrames];
+  for (int field = 0; field < 6; ++field) {
+    WrenchSample w;
+    (field < 3 ? w.force[field] : w.torque[field - 3]) = std::numeric_limits<double>::quiet_NaN();
+    f[0].id = 0x123;
+    EXPECT_EQ(encode_wrench(kRightFootSensorNode, w, f), FrameStatus::bad_value);
+    EXPECT_EQ(f[0].id, 0x123u) << "no frame written";
+  }
+  ImuSample m;
+  m.orientation_wxyz[2] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(encode_imu(kImuNode, m, f), FrameStatus::bad_value);
+  m = ImuSample{};
+  m.linear_acceleration[1] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(encode_imu(kImuNode, m, f), FrameStatus::bad_value);
+
+  WrenchSample w;
+  w.force[2] = 42.0;
+  std::uint8_t node = 0;
+  int part = -1;
+  EXPECT_EQ(decode_wrench_part(frame(0x1A8, {1, 2, 3}), node, part, w), FrameStatus::wrong_dlc);
+  EXPECT_EQ(decode_wrench_part(frame(0x2A8, {1, 2, 3, 4, 5, 6}), node, part, w), FrameStatus::wrong_dlc);
+  EXPECT_EQ(decode_wrench_part(frame(0x3A8, {1, 2, 3, 4, 5, 6}), node, part, w), FrameStatus::wrong_id);
+  EXPECT_EQ(decode_wrench_part(frame(0x728, {5}), node, part, w), FrameStatus::wrong_id);
+  CanFrame remote = frame(0x1A8, {0, 0, 0, 0, 0, 0, 0, 0});
+  remote.remote = true;
+  EXPECT_EQ(decode_wrench_part(remote, node, part, w), FrameStatus::not_data);
+  EXPECT_EQ(w.force[2], 42.0) << "a refused frame leaves the sample unchanged";
+  EXPECT_EQ(part, -1);
+  ImuSample d;
+  EXPECT_EQ(decode_imu_part(frame(0x3AA, {1, 2, 3, 4, 5, 6, 7, 8}), node, part, d), FrameStatus::wrong_dlc);
+  EXPECT_EQ(decode_imu_part(frame(0x4AA, {1, 2, 3, 4, 5, 6}), node, part, d), FrameStatus::wrong_id);
+  EXPECT_EQ(d.orientation_wxyz[0], 1.0);
 }
 
 }  // namespace
