@@ -92,6 +92,16 @@ bool upper_sample(const void* context, double t_ahead, filter::UpperBodyTargets&
   return true;
 }
 
+// The base orientation in the odometry frame: the IMU's yaw relative to the start, and its
+// tilt (measured about the IMU's world axes) turned into the odometry frame's axes.
+Eigen::Matrix3d base_rotation(const Odometry& o) {
+  const Eigen::Vector3d tilt_vector = yaw_rotation(-o.imu_yaw_offset) * Eigen::Vector3d(o.base_tilt[0], o.base_tilt[1], 0.0);
+  const double tilt_angle = tilt_vector.norm();
+  const Eigen::Matrix3d tilt = tilt_angle > 1e-12 ? Eigen::AngleAxisd(tilt_angle, tilt_vector / tilt_angle).toRotationMatrix()
+                                                  : Eigen::Matrix3d::Identity();
+  return tilt * yaw_rotation(o.base_yaw);
+}
+
 // ---- odometry (docs/control.md "Odometry"): base yaw from the trunk IMU, base position
 // from the stance sole held fixed on the ground and the measured leg joints. -------------
 void update_odometry(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& s, bool reset) {
@@ -125,13 +135,7 @@ void update_odometry(const WalkingModel& m, WalkingData& d, const hal::SensorFra
   }
   if (reset) o.imu_yaw_offset = imu_yaw;
   o.base_yaw = imu_yaw - o.imu_yaw_offset;
-  // the base orientation in the odometry frame: the IMU's yaw relative to the start, and its
-  // tilt (measured about the IMU's world axes) turned into the odometry frame's axes
-  const Eigen::Vector3d tilt_vector = yaw_rotation(-o.imu_yaw_offset) * Eigen::Vector3d(o.base_tilt[0], o.base_tilt[1], 0.0);
-  const double tilt_angle = tilt_vector.norm();
-  const Eigen::Matrix3d tilt = tilt_angle > 1e-12 ? Eigen::AngleAxisd(tilt_angle, tilt_vector / tilt_angle).toRotationMatrix()
-                                                  : Eigen::Matrix3d::Identity();
-  const Eigen::Matrix3d rb = tilt * yaw_rotation(o.base_yaw);
+  const Eigen::Matrix3d rb = base_rotation(o);
   const int sole[2] = {m.ik.leg[ik::kRight].sole_frame, m.ik.leg[ik::kLeft].sole_frame};
   // stance: the foot carrying clearly more weight (hysteresis: 60 %)
   const double fz[2] = {s.foot_wrench[0].force[2], s.foot_wrench[1].force[2]};
@@ -391,6 +395,8 @@ Status init_model(const WalkingConfig& config, const model::Model& robot,
   out.hand_frame[ik::kRight] = out.ik.arm[ik::kRight].hand_frame;
   out.hand_frame[ik::kLeft] = out.ik.arm[ik::kLeft].hand_frame;
   out.imu_frame = model::find_frame(robot, "CHEST_IMU");
+  out.ft_frame[ik::kRight] = model::find_frame(robot, "RLEG_FORCE_SENSOR");
+  out.ft_frame[ik::kLeft] = model::find_frame(robot, "LLEG_FORCE_SENSOR");
   out.ahead_ticks = out.filter.window_ticks + 2;
   if (out.ahead_ticks >= kAheadTicks) return Status::capacity_exceeded;
   out.valid = true;
@@ -725,6 +731,52 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
   out.enable = true;
   for (int j = 0; j < nj; ++j) out.q_ref[j] = d.q[7 + j];
   return sensors_ok ? Status::ok : Status::invalid_argument;
+}
+
+
+// Measured ZMP from the ankle F/T sensors (Kajita et al., "Introduction to humanoid
+// robotics", Sec. 3.3, eqs. 3.26-3.30), as the simulator computes it from its own sensors:
+// per foot, the ground reaction from the sensor wrench with the weight of the body below
+// the sensor (the ankle-roll link, which carries the sole) taken out statically, then the
+// centre of pressure on the ground, the feet weighted by their normal forces. The sensor
+// placements come from the forward kinematics of the measured joints (the odometry's),
+// the base orientation from the odometry (IMU tilt and yaw); the ground is the odometry
+// frame's z = 0, the stance sole's height.
+bool measured_zmp(const WalkingModel& m, const WalkingData& d, const hal::SensorFrame& s, double zmp_odometry[2],
+                  double zmp_pelvis[2]) {
+  if (!m.valid || !d.initialized) return false;
+  const model::Model& r = *m.robot;
+  const model::Data& md = d.odometry_data;
+  const Odometry& o = d.odometry;
+  const Eigen::Matrix3d rb = base_rotation(o);
+  const Eigen::Vector3d base(o.base_position[0], o.base_position[1], o.base_position[2]);
+  const Eigen::Vector3d weight_dir(0.0, 0.0, -1.0);
+  double sx = 0.0, sy = 0.0, sf = 0.0;
+  for (int foot = 0; foot < 2; ++foot) {
+    const int fr = m.ft_frame[foot];
+    if (fr < 0) return false;
+    const int body = r.frame_body[fr];
+    const Eigen::Matrix3d rs = rb * md.oRf[fr];
+    const Eigen::Vector3d ps = base + rb * md.opf[fr];
+    const hal::Wrench& w = s.foot_wrench[foot];
+    const Eigen::Vector3d f = rs * Eigen::Vector3d(w.force[0], w.force[1], w.force[2]);
+    const Eigen::Vector3d n = rs * Eigen::Vector3d(w.torque[0], w.torque[1], w.torque[2]);
+    if (!f.allFinite() || !n.allFinite()) return false;
+    const Eigen::Vector3d weight = (r.mass[body] * r.gravity.norm()) * weight_dir;
+    const Eigen::Vector3d foot_com = base + rb * (md.op[body] + md.oR[body] * r.com[body]);
+    const Eigen::Vector3d grf = f - weight;
+    const Eigen::Vector3d grm = n - (foot_com - ps).cross(weight);  // about ps
+    if (grf.z() > 1.0) {  // [N] contact threshold
+      sx += (ps.x() - (grm.y() + ps.z() * grf.x()) / grf.z()) * grf.z();
+      sy += (ps.y() + (grm.x() - ps.z() * grf.y()) / grf.z()) * grf.z();
+      sf += grf.z();
+    }
+  }
+  if (!(sf > 1.0)) return false;
+  zmp_odometry[0] = sx / sf, zmp_odometry[1] = sy / sf;
+  const Eigen::Vector3d rel = yaw_rotation(-o.base_yaw) * Eigen::Vector3d(zmp_odometry[0] - base.x(), zmp_odometry[1] - base.y(), 0.0);
+  zmp_pelvis[0] = rel.x(), zmp_pelvis[1] = rel.y();
+  return true;
 }
 
 }  // namespace walkreach::control

@@ -171,6 +171,7 @@ struct WalkingModel {
   int gripper[2] = {-1, -1};   // [right, left] gripper joints
   int hand_frame[2] = {-1, -1};
   int imu_frame = -1;          // CHEST_IMU, -1 if the model has none
+  int ft_frame[2] = {-1, -1};  // [right, left] ankle F/T sensor frames (R/LLEG_FORCE_SENSOR)
   int ahead_ticks = 0;         // synthesis run-ahead (the filter window)
   bool valid = false;
 };
@@ -271,5 +272,11 @@ GoalRefusal submit_goal(const WalkingModel& m, WalkingData& d, const hal::Goal& 
 Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& sensors, hal::JointCommand& out);
 // Fault: hold the last targets, drives disabled.
 void stop(WalkingData& d);
+// The ZMP measured by the ankle F/T sensors of `sensors` (docs/control.md "Measured ZMP"),
+// in the odometry frame and in the pelvis frame (origin the pelvis' ground projection, x
+// along its heading), [m], on the odometry of the last tick. false: no foot loaded (or no
+// sensor frames in the model, or a non-finite wrench).
+bool measured_zmp(const WalkingModel& m, const WalkingData& d, const hal::SensorFrame& sensors, double zmp_odometry[2],
+                  double zmp_pelvis[2]);
 
 }  // namespace walkreach::control

@@ -46,6 +46,9 @@ void hrp2_default_bus_map(SocketCanConfig& c) {
     c.joint_bus[j] = bus;
     c.joint_node[j] = static_cast<std::uint8_t>(j + 1);
   }
+  c.sensor_bus[0] = 0, c.sensor_node[0] = canopen::kRightFootSensorNode;
+  c.sensor_bus[1] = 1, c.sensor_node[1] = canopen::kLeftFootSensorNode;
+  c.sensor_bus[2] = 0, c.sensor_node[2] = canopen::kImuNode;
 }
 
 SocketCanHal::SocketCanHal(const SocketCanConfig& config) : config_(config) {
@@ -105,9 +108,44 @@ void SocketCanHal::raise(RobotFault fault, std::uint8_t node) {
   holding_ = true;
 }
 
+bool SocketCanHal::handle_sensor(int bus, const CanFrame& f) {
+  const std::uint32_t function = f.id & 0x780u;
+  if (function != canopen::kTpdo1Base && function != canopen::kTpdo2Base && function != canopen::kTpdo3Base)
+    return false;
+  const std::uint8_t id = static_cast<std::uint8_t>(f.id & 0x7Fu);
+  for (int k = 0; k < kSensorNodes; ++k) {
+    if (config_.sensor_node[k] == 0 || config_.sensor_node[k] != id || config_.sensor_bus[k] != bus) continue;
+    SensorNode& s = sensors_[k];
+    std::uint8_t node = 0;
+    int part = -1;
+    const bool imu = k == 2;
+    const FrameStatus st = imu ? canopen::decode_imu_part(f, node, part, s.imu)
+                               : canopen::decode_wrench_part(f, node, part, s.wrench);
+    if (st != FrameStatus::ok) {
+      ++s.diag.malformed;
+      return true;
+    }
+    ++s.diag.frames;
+    // A sample starts with its TPDO1; it is complete when every frame of it came.
+    if (part == 0) s.parts = 0;
+    s.parts = static_cast<std::uint8_t>(s.parts | (1u << part));
+    const std::uint8_t all = imu ? 0x7 : 0x3;
+    if (s.parts == all) {
+      if (imu) s.imu_latest = s.imu;
+      else s.wrench_latest = s.wrench;
+      s.parts = 0;
+      s.fresh = s.ever = true;
+      ++s.diag.samples;
+    }
+    return true;
+  }
+  return false;
+}
+
 void SocketCanHal::handle(int bus, const CanFrame& f, std::uint64_t now_us) {
   bits_[bus].rx_bits += canopen::exact_frame_bits(f);
   if (f.extended || f.remote) return;
+  if (handle_sensor(bus, f)) return;
   const std::uint32_t function = f.id & 0x780u;
   std::uint8_t node = 0;
   if (function == canopen::kTpdo1Base) {
@@ -200,10 +238,10 @@ bool SocketCanHal::sdo_write_all(std::uint16_t index, std::uint8_t sub, std::uin
 HalStatus SocketCanHal::configure() {
   if (lifecycle_ != Lifecycle::unconfigured) return HalStatus::wrong_state;
   const CanFilter filters[] = {
-      {canopen::kEmcyBase, 0x780}, {canopen::kTpdo1Base, 0x780},
-      {canopen::kSdoTxBase, 0x780}, {canopen::kHeartbeatBase, 0x780}};
+      {canopen::kEmcyBase, 0x780},  {canopen::kTpdo1Base, 0x780},     {canopen::kTpdo2Base, 0x780},
+      {canopen::kTpdo3Base, 0x780}, {canopen::kSdoTxBase, 0x780}, {canopen::kHeartbeatBase, 0x780}};
   for (int b = 0; b < config_.bus_count; ++b) {
-    if (!sockets_[b].open(config_.bus_names[b], filters, 4)) {
+    if (!sockets_[b].open(config_.bus_names[b], filters, 6)) {
       last_error_ = "cannot open a CAN interface";
       return HalStatus::io_error;
     }
@@ -427,10 +465,27 @@ HalStatus SocketCanHal::read(std::uint64_t now_us, std::uint32_t dt_us, SensorFr
     out.dq[j] = dt > 0.0 ? canopen::counts_to_radians(d.actual - d.previous_actual) / dt : 0.0;
     out.tau[j] = static_cast<double>(d.torque) * 1e-3 * config_.rated_torque_Nm[j];
   }
-  // No foot force sensors on the drive buses: wrenches and IMU are not measured here.
-  out.foot_wrench[0] = Wrench{};
-  out.foot_wrench[1] = Wrench{};
-  out.imu = ImuReading{{1.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 9.81}};
+  // The sensor nodes (docs/can.md "Sensor nodes"): the last complete sample; before the
+  // first one, or without the node, a zero wrench and an upright IMU at rest.
+  for (int k = 0; k < kSensorNodes; ++k) {
+    SensorNode& s = sensors_[k];
+    if (!s.fresh && s.ever) ++s.diag.missing_ticks;
+    s.fresh = false;
+  }
+  for (int foot = 0; foot < 2; ++foot) {
+    const canopen::WrenchSample& w = sensors_[foot].wrench_latest;
+    out.foot_wrench[foot] = sensors_[foot].ever ? Wrench{{w.force[0], w.force[1], w.force[2]},
+                                                          {w.torque[0], w.torque[1], w.torque[2]}}
+                                                : Wrench{};
+  }
+  if (sensors_[2].ever) {
+    const canopen::ImuSample& m = sensors_[2].imu_latest;
+    out.imu = ImuReading{{m.orientation_wxyz[0], m.orientation_wxyz[1], m.orientation_wxyz[2], m.orientation_wxyz[3]},
+                         {m.angular_velocity[0], m.angular_velocity[1], m.angular_velocity[2]},
+                         {m.linear_acceleration[0], m.linear_acceleration[1], m.linear_acceleration[2]}};
+  } else {
+    out.imu = ImuReading{{1.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 9.81}};
+  }
   return fault_ == RobotFault::none ? HalStatus::ok : HalStatus::device_fault;
 }
 

@@ -18,6 +18,7 @@
 #include <cstdint>
 
 #include "firmware/canopen/cia402.hpp"
+#include "firmware/canopen/sensor_pdo.hpp"
 #include "firmware/canopen/drive_pdo.hpp"
 #include "firmware/canopen/nmt.hpp"
 #include "firmware/canopen/node_frames.hpp"
@@ -43,11 +44,26 @@ struct SocketCanConfig {
   std::uint32_t enable_timeout_us = 5000000;
   std::uint32_t late_threshold_us = 1000;          // a wake this late counts as a late tick
   bool configure_drives_by_sdo = true;             // 0x6060 and 0x1017 at configure()
+  // The sensor nodes (docs/can.md "Sensor nodes"): [0] right ankle F/T, [1] left ankle
+  // F/T, [2] trunk IMU; their bus index and node id. sensor_node 0: not on the bus (the
+  // reading is then zero wrench, identity IMU).
+  std::uint8_t sensor_bus[3] = {};
+  std::uint8_t sensor_node[3] = {};
 };
 
 // HRP-2 default: bus 0 RLEG + CHEST, bus 1 LLEG + HEAD, bus 2 RARM, bus 3 LARM; node id =
-// joint index + 1 (model joint order, firmware/model/hrp2_robot.hpp).
+// joint index + 1 (model joint order, firmware/model/hrp2_robot.hpp). Sensor nodes: right
+// F/T and IMU on bus 0, left F/T on bus 1 (firmware/canopen/sensor_pdo.hpp).
 void hrp2_default_bus_map(SocketCanConfig& config);
+
+inline constexpr int kSensorNodes = 3;  // right F/T, left F/T, IMU
+
+struct SensorDiagnostics {
+  std::uint32_t samples = 0;         // complete samples received
+  std::uint32_t frames = 0;          // frames decoded
+  std::uint32_t missing_ticks = 0;   // reads with no fresh complete sample (after the first)
+  std::uint32_t malformed = 0;       // frames of the node refused by the decoder
+};
 
 struct DriveDiagnostics {
   canopen::Cia402State state = canopen::Cia402State::unknown;
@@ -102,6 +118,7 @@ class SocketCanHal final : public HardwareInterface {
   std::uint32_t missed_deadlines() const { return missed_deadlines_; }
   std::uint64_t sync_count() const { return sync_count_; }
   const DriveDiagnostics& drive(int joint) const { return drives_[joint].diag; }
+  const SensorDiagnostics& sensor(int k) const { return sensors_[k].diag; }
   BusCounters bus_counters(int bus) const;
   std::uint64_t tpdo_received_total() const;
   std::uint64_t rpdo_sent_total() const { return rpdo_sent_; }            // taken by the kernel
@@ -124,6 +141,15 @@ class SocketCanHal final : public HardwareInterface {
     DriveDiagnostics diag;
   };
 
+  struct SensorNode {
+    canopen::WrenchSample wrench, wrench_latest;  // being assembled, last complete
+    canopen::ImuSample imu, imu_latest;
+    std::uint8_t parts = 0;  // frames of the sample being assembled (bit = TPDO n - 1)
+    bool fresh = false, ever = false;
+    SensorDiagnostics diag;
+  };
+  bool handle_sensor(int bus, const canopen::CanFrame& frame);  // true: a sensor node's frame
+
   std::uint64_t now_monotonic_us() const;
   void sleep_until_us(std::uint64_t t);
   void drain();  // every drive bus, bounded; frames stamped when received
@@ -145,6 +171,7 @@ class SocketCanHal final : public HardwareInterface {
   int tx_count_[kMaxCanBuses] = {};
   bool synced_this_tick_ = false;
   Drive drives_[kMaxJoints] = {};
+  SensorNode sensors_[kSensorNodes] = {};
   std::int8_t joint_by_node_[kMaxCanBuses][128] = {};
   canopen::HeartbeatConsumer heartbeat_;
   canopen::RobotFault fault_ = canopen::RobotFault::none;

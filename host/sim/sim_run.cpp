@@ -296,7 +296,7 @@ RunResult run_simulation(const RunConfig& config) {
   std::uint64_t mb_count = 0;
   // |error| per tick and axis, for the medians: the RMS of the multibody ZMP is dominated by
   // the impacts (finite-difference accelerations over a heel strike)
-  std::vector<double> mb_abs[2], zmp_abs[2];
+  std::vector<double> mb_abs[2], zmp_abs[2], zmp_controller_abs;
   double margin_min = 1e9;
   int last_step_index = 0;
   wpg::SupportPhase last_phase = wpg::SupportPhase::double_support;
@@ -409,6 +409,16 @@ RunResult run_simulation(const RunConfig& config) {
         mb_err_sq[0] += em.x() * em.x(), mb_err_sq[1] += em.y() * em.y();
         ++mb_count;
         mb_abs[0].push_back(std::fabs(em.x())), mb_abs[1].push_back(std::fabs(em.y()));
+      }
+      // the controller's measured ZMP against the simulator's, pelvis frame
+      double zmp_odo[2], zmp_pelvis[2];
+      if (control::measured_zmp(g_walk_model, w, sensors, zmp_odo, zmp_pelvis) && s.vertical_force > 50.0) {
+        const Eigen::Vector3d heading = s.root_pose.linear().col(0);
+        const double yaw = std::atan2(heading.y(), heading.x());
+        const Eigen::Vector2d rel = s.zmp_measured - pelvis.head<2>();
+        const Eigen::Vector2d sim_pelvis(std::cos(yaw) * rel.x() + std::sin(yaw) * rel.y(),
+                                         -std::sin(yaw) * rel.x() + std::cos(yaw) * rel.y());
+        zmp_controller_abs.push_back((sim_pelvis - Eigen::Vector2d(zmp_pelvis[0], zmp_pelvis[1])).norm());
       }
       // measured ZMP inside the support polygon of the soles in contact
       std::vector<Eigen::Vector2d> corners;
@@ -571,6 +581,11 @@ RunResult run_simulation(const RunConfig& config) {
       for (int a = 0; a < 2; ++a) result.zmp_multibody_error_rms_mm[a] = 1e3 * std::sqrt(mb_err_sq[a] / static_cast<double>(mb_count));
     for (int a = 0; a < 2; ++a) {
       result.zmp_multibody_error_median_mm[a] = 1e3 * median(mb_abs[a]);
+      if (a == 0 && !zmp_controller_abs.empty()) {
+        result.zmp_controller_error_median_mm = 1e3 * median(zmp_controller_abs);
+        result.zmp_controller_error_max_mm = 1e3 * *std::max_element(zmp_controller_abs.begin(), zmp_controller_abs.end());
+        result.zmp_controller_ticks = zmp_controller_abs.size();
+      }
       result.zmp_error_median_mm[a] = 1e3 * median(zmp_abs[a]);
     }
     result.zmp_support_margin_min_mm = 1e3 * margin_min;
@@ -634,6 +649,10 @@ void write_metrics(const RunConfig& config, const RunResult& r, const std::strin
   m["state_sequence"] = r.state_sequence;
   m["zmp_error_rms_mm"] = {{"x", r.zmp_error_rms_mm[0]}, {"y", r.zmp_error_rms_mm[1]}};
   m["zmp_reference"] = r.walk ? "wpg" : "com_ground_projection";
+  m["zmp_controller_error_mm"] =
+      r.walk ? Json{{"median", r.zmp_controller_error_median_mm}, {"max", r.zmp_controller_error_max_mm},
+                    {"ticks", r.zmp_controller_ticks}}
+             : Json(nullptr);
   m["zmp_multibody_error_median_mm"] =
       r.walk ? Json{{"x", r.zmp_multibody_error_median_mm[0]}, {"y", r.zmp_multibody_error_median_mm[1]}} : Json(nullptr);
   m["zmp_error_median_mm"] =

@@ -118,6 +118,12 @@ struct RunResult {
   double reach_distance_m = -1.0, planned_reach_m = -1.0;  // pelvis to object, walking direction
   double zmp_multibody_error_rms_mm[2] = {0.0, 0.0};   // sim multibody ZMP vs the WPG reference
   double zmp_multibody_error_median_mm[2] = {0.0, 0.0};  // median |error|, the same ticks (robust to impacts)
+  // The controller's measured ZMP (control::measured_zmp: its F/T readings on its own
+  // kinematics and odometry) against the simulator's (the same readings on the ODE bodies'
+  // poses), both in the pelvis frame: median and largest |difference| over the ticks where
+  // both have one [mm], and those ticks
+  double zmp_controller_error_median_mm = 0.0, zmp_controller_error_max_mm = 0.0;
+  std::size_t zmp_controller_ticks = 0;
   double zmp_error_median_mm[2] = {0.0, 0.0};            // measured ZMP vs the reference, median |error|
   double zmp_support_margin_min_mm = 0.0; // measured ZMP to the support polygon edge (negative: outside)
   bool back_in_half_sitting = false;      // joints within 0.02 rad of half-sitting at the end

@@ -42,6 +42,7 @@
 #include "firmware/canopen/cob_id.hpp"
 #include "firmware/canopen/drive_pdo.hpp"
 #include "firmware/canopen/nmt.hpp"
+#include "firmware/canopen/sensor_pdo.hpp"
 #include "firmware/model/hrp2_robot.hpp"
 #include "hal/socketcan/can_socket.hpp"
 #include "hal/socketcan/socketcan_hal.hpp"
@@ -113,6 +114,18 @@ std::uint64_t g_max_loop_gap_us = 0;
 std::uint64_t g_started_us = 0;  // first NMT start: fault injection times count from here
 Bus g_buses[4];
 int g_bus_count = 4;
+
+// The sensor nodes (docs/can.md "Sensor nodes"): the ankle F/T sensors and the trunk IMU,
+// fed from the ODE robot's sensors and sent on SYNC once NMT-started (the servo robot has
+// no physics to measure: its sensor nodes stay silent).
+struct SensorNode {
+  int bus = 0;
+  std::uint8_t node = 0;
+  NmtState nmt = NmtState::pre_operational;
+  std::uint64_t samples = 0, refused = 0;  // sent; not encodable (non-finite reading)
+};
+SensorNode g_sensor_nodes[hal::kSensorNodes];
+void send(int b, const CanFrame& f);  // queued per bus, below
 std::uint64_t g_tpdo_sent = 0, g_tpdo_send_dropped = 0;  // TPDO1 taken by the kernel / refused (queue full)
 
 #ifdef WALKREACH_SIM_ODE
@@ -160,6 +173,43 @@ void ode_period() {
     r.fell_reported = true;
     std::fprintf(stderr, "walkreach-sim: the simulated robot fell at %.3f s (waist %.3f m, tilt %.3f rad)\n", sn.time,
                  sn.waist_height, sn.trunk_tilt);
+  }
+}
+
+// The sensor nodes of bus b: this period's F/T and IMU readings of the simulation.
+void send_sensor_frames(int b) {
+  const sim::SimSensors& sn = g_ode->sim->sensors();
+  for (int k = 0; k < hal::kSensorNodes; ++k) {
+    SensorNode& node = g_sensor_nodes[k];
+    if (node.bus != b || node.nmt != NmtState::operational) continue;
+    CanFrame frames[canopen::kImuFrames];
+    int n = 0;
+    canopen::FrameStatus st;
+    if (k < 2) {
+      canopen::WrenchSample w;
+      for (int a = 0; a < 3; ++a) {
+        w.force[a] = sn.ft[static_cast<std::size_t>(k)].force[a];
+        w.torque[a] = sn.ft[static_cast<std::size_t>(k)].torque[a];
+      }
+      st = canopen::encode_wrench(node.node, w, frames);
+      n = canopen::kWrenchFrames;
+    } else {
+      canopen::ImuSample m;
+      m.orientation_wxyz[0] = sn.imu_orientation.w(), m.orientation_wxyz[1] = sn.imu_orientation.x();
+      m.orientation_wxyz[2] = sn.imu_orientation.y(), m.orientation_wxyz[3] = sn.imu_orientation.z();
+      for (int a = 0; a < 3; ++a) {
+        m.angular_velocity[a] = sn.imu_angular_velocity[a];
+        m.linear_acceleration[a] = sn.imu_linear_acceleration[a];
+      }
+      st = canopen::encode_imu(node.node, m, frames);
+      n = canopen::kImuFrames;
+    }
+    if (st != canopen::FrameStatus::ok) {
+      ++node.refused;
+      continue;
+    }
+    for (int i = 0; i < n; ++i) send(b, frames[i]);
+    ++node.samples;
   }
 }
 #endif
@@ -250,8 +300,10 @@ void on_sync(int b, std::uint64_t t) {
 #ifdef WALKREACH_SIM_ODE
   // Lockstep: the first SYNC of period n (on whichever bus) advances the simulation from
   // SYNC n-1 to SYNC n with the targets latched at n-1; the other buses' SYNC n find it done.
-  if (g_ode != nullptr)
+  if (g_ode != nullptr) {
     while (g_ode->periods + 1 < bus.syncs) ode_period();
+    send_sensor_frames(b);
+  }
 #endif
   for (VirtualDrive& d : g_drives) {
     if (d.bus != b || d.silent || d.nmt != NmtState::operational) continue;
@@ -325,6 +377,12 @@ void on_frame(int b, const CanFrame& f, std::uint64_t t) {
   canopen::NmtCommand command;
   std::uint8_t node = 0;
   if (canopen::decode_nmt(f, command, node) == canopen::FrameStatus::ok) {
+    for (SensorNode& n : g_sensor_nodes) {
+      if (n.bus != b || (node != 0 && node != n.node)) continue;
+      if (command == canopen::NmtCommand::start) n.nmt = NmtState::operational;
+      else if (command == canopen::NmtCommand::stop) n.nmt = NmtState::stopped;
+      else n.nmt = NmtState::pre_operational;
+    }
     for (VirtualDrive& d : g_drives) {
       if (d.bus != b || d.silent || (node != 0 && node != d.node)) continue;
       switch (command) {
@@ -417,6 +475,15 @@ void write_report(const char* path, std::uint64_t started_us) {
   report["max_heartbeat_interval_us"] = hb_gap;
   report["max_heartbeat_interval_node"] = hb_gap_node;
   report["max_loop_gap_us"] = g_max_loop_gap_us;
+  Json sensors = Json::array();
+  static const char* const kSensorNames[hal::kSensorNodes] = {"right_ankle_ft", "left_ankle_ft", "trunk_imu"};
+  for (int k = 0; k < hal::kSensorNodes; ++k)
+    sensors.push_back({{"name", kSensorNames[k]},
+                       {"node", g_sensor_nodes[k].node},
+                       {"bus", g_sensor_nodes[k].bus},
+                       {"samples_sent", g_sensor_nodes[k].samples},
+                       {"samples_refused", g_sensor_nodes[k].refused}});
+  report["sensor_nodes"] = sensors;
   report["robot"] = "servo";
 #ifdef WALKREACH_SIM_ODE
   if (g_ode != nullptr) {
@@ -524,6 +591,10 @@ int main(int argc, char** argv) {
     d.node = map.joint_node[j];
     d.q = zero ? 0.0 : model::kHrp2HalfSitting[j];
     d.q_ref = d.q;
+  }
+  for (int k = 0; k < hal::kSensorNodes; ++k) {
+    g_sensor_nodes[k].bus = map.sensor_bus[k] % g_bus_count;
+    g_sensor_nodes[k].node = map.sensor_node[k];
   }
 #ifdef WALKREACH_SIM_ODE
   static OdeRobot ode_robot;
