@@ -20,6 +20,9 @@
 #include "firmware/canopen/controller_node.hpp"
 #include "firmware/common/latency_histogram.hpp"
 #include "firmware/control/controller.hpp"
+#include "firmware/control/walking.hpp"
+#include "firmware/model/model_table.hpp"
+#include "firmware/primitives/primitive_model.hpp"
 #include "firmware/control/tick_loop.hpp"
 #include "firmware/model/hrp2_robot.hpp"
 #include "hal/socketcan/can_socket.hpp"
@@ -51,6 +54,115 @@ std::uint8_t g_slot_a[capacity::kMaxFlashImageBytes];
 std::uint8_t g_slot_b[capacity::kMaxFlashImageBytes];
 
 int split(char* list, const char** names, int max) { return linux_support::split_list(list, names, max); }
+
+// ---- the walk over CAN (docs/can.md "The walk over CAN") ---------------------------------
+// The model table from a file, the primitive table from the active A/B slot; the walking
+// controller of the simulation (firmware/control/walking.hpp), with walkreach sim's
+// defaults. Static: no heap, nothing on the stack.
+std::uint8_t g_model_image[capacity::kMaxTableBytes];
+model::Model g_model;
+primitives::PrimitiveModel g_primitives;
+tables::TableView g_primitive_view;
+control::WalkingModel g_walk_model;
+control::WalkingData g_walk;
+
+// Reads and checks the model table; prints the reason and returns false when refused.
+bool load_model_table(const char* path, std::uint64_t& model_hash) {
+  FILE* f = std::fopen(path, "rb");
+  if (f == nullptr) {
+    std::fprintf(stderr, "walkreach-controller: --model-table %s: cannot open\n", path);
+    return false;
+  }
+  const std::size_t size = std::fread(g_model_image, 1, sizeof g_model_image, f);
+  const bool too_big = size == sizeof g_model_image && std::fgetc(f) != EOF;
+  std::fclose(f);
+  if (too_big) {
+    std::fprintf(stderr, "walkreach-controller: --model-table %s: larger than %zu bytes\n", path, sizeof g_model_image);
+    return false;
+  }
+  tables::TableView view;
+  tables::TableExpectation expected;
+  expected.kind = tables::TableKind::model;
+  const tables::TableStatus ts = view.parse(g_model_image, size, expected);
+  if (ts != tables::TableStatus::ok) {
+    std::fprintf(stderr, "walkreach-controller: --model-table %s: not a valid model table: %s\n", path, tables::name(ts));
+    return false;
+  }
+  model::ModelLoadError error;
+  const model::ModelStatus ms = model::load_model(view, g_model, &error);
+  if (ms != model::ModelStatus::ok) {
+    std::fprintf(stderr, "walkreach-controller: --model-table %s: model refused: %s\n", path, model::name(ms));
+    return false;
+  }
+  model_hash = view.header().model_hash;
+  return true;
+}
+
+// The walking controller's configuration: walkreach sim's defaults (host/sim/sim_command.cpp:
+// the dynamic filter on the legs, docs/control.md "Filter mode of the walk").
+control::WalkingConfig walking_config() {
+  control::WalkingConfig c;
+  c.filter.mode = filter::FilterMode::legs;
+  return c;
+}
+
+// Binds the walking controller to the model and the active primitive table. Returns false,
+// with the reason printed, when the table is refused.
+bool bind_walking(const canopen::TableSlots& slots, const std::uint8_t* slot_images[2], std::uint64_t model_hash) {
+  g_walk_model.valid = false;
+  const tables::TableView* active = slots.active_table();
+  if (active == nullptr) return false;
+  const std::uint8_t* image = slot_images[slots.active_slot()];
+  tables::TableStatus ts = tables::TableStatus::ok;
+  const primitives::PrimitiveStatus ps = primitives::load_primitive_table(image, active->header().total_size, model_hash,
+                                                                          g_primitive_view, g_primitives, &ts);
+  if (ps != primitives::PrimitiveStatus::ok) {
+    std::printf("walk: primitive table refused: %s (%s)\n", primitives::name(ps), tables::name(ts));
+    return false;
+  }
+  const Status st = control::init_model(walking_config(), g_model, g_primitives, g_walk_model);
+  if (st != Status::ok) {
+    std::printf("walk: walking controller refused its model: %s\n", name(st));
+    return false;
+  }
+  std::printf("walk: bound to the primitive table of slot %c\n", slots.active_slot() == 0 ? 'A' : 'B');
+  return true;
+}
+
+canopen::RejectReason reject_reason(control::GoalRefusal r, control::GoalVerdict verdict) {
+  switch (r) {
+    case control::GoalRefusal::none: return canopen::RejectReason::accepted;
+    case control::GoalRefusal::invalid: return static_cast<canopen::RejectReason>(verdict);
+    case control::GoalRefusal::behind: return canopen::RejectReason::goal_behind;
+    case control::GoalRefusal::unreachable: return canopen::RejectReason::goal_unreachable;
+    case control::GoalRefusal::not_ready: return canopen::RejectReason::not_ready;
+    case control::GoalRefusal::busy: return canopen::RejectReason::busy;
+  }
+  return canopen::RejectReason::not_ready;
+}
+
+canopen::NodeState node_state(control::WalkState s) {
+  switch (s) {
+    case control::WalkState::standing: return canopen::NodeState::standing;
+    case control::WalkState::walking: return canopen::NodeState::walking;
+    case control::WalkState::reaching: return canopen::NodeState::reaching;
+    case control::WalkState::holding: return canopen::NodeState::holding;
+    case control::WalkState::returning: return canopen::NodeState::returning;
+    case control::WalkState::stopped: return canopen::NodeState::stopped;
+  }
+  return canopen::NodeState::stopped;
+}
+
+// An SDO abort (CiA 301 7.2.4.3.17) for a request the node refuses in its state.
+CanFrame sdo_abort(const CanFrame& request, std::uint32_t code) {
+  CanFrame f;
+  f.id = canopen::kControllerSdoTx;
+  f.dlc = 8;
+  f.data[0] = 0x80;
+  f.data[1] = request.data[1], f.data[2] = request.data[2], f.data[3] = request.data[3];
+  canopen::put_u32(f.data + 4, code);
+  return f;
+}
 
 }  // namespace
 
@@ -120,6 +232,25 @@ int run_can(const CanRuntimeOptions& options) {
   static canopen::SdoServer sdo;
   std::uint8_t key[32] = {};
   const bool flashing = options.state_dir != nullptr;
+  // The walk (docs/can.md "The walk over CAN"): the model table, and its hash for the slots.
+  const bool walking_mode = options.model_table != nullptr;
+  std::uint64_t model_hash = options.model_hash;
+  if (walking_mode) {
+    if (!flashing) {
+      std::fprintf(stderr, "walkreach-controller: --model-table needs --state-dir (the primitive table comes from the slots)\n");
+      return 2;
+    }
+    std::uint64_t table_hash = 0;
+    if (!load_model_table(options.model_table, table_hash)) return 2;
+    if (model_hash != 0 && model_hash != table_hash) {
+      std::fprintf(stderr, "walkreach-controller: --model-hash %016llx is not the model table's %016llx\n",
+                   static_cast<unsigned long long>(model_hash), static_cast<unsigned long long>(table_hash));
+      return 2;
+    }
+    model_hash = table_hash;
+    std::printf("model table %s: %d joints, model hash %016llx\n", options.model_table, g_model.n_joints,
+                static_cast<unsigned long long>(model_hash));
+  }
   if (flashing) {
     if (options.public_key == nullptr) {
       std::fprintf(stderr, "walkreach-controller: --state-dir needs --public-key (64 hex digits or a file)\n");
@@ -134,7 +265,7 @@ int run_can(const CanRuntimeOptions& options) {
   const canopen::SlotBuffers buffers{{g_slot_a, g_slot_b}, capacity::kMaxFlashImageBytes};
   if (flashing) {
     // The slot pair holds the primitive table (docs/can.md "Flashing a table").
-    if (slots.init(buffers, tables::TableKind::primitives, key, options.model_hash, &files) !=
+    if (slots.init(buffers, tables::TableKind::primitives, key, model_hash, &files) !=
         canopen::FlashStatus::idle) {
       std::fprintf(stderr, "walkreach-controller: public key refused: %s\n", canopen::name(slots.key_status()));
       return 2;
@@ -146,6 +277,13 @@ int run_can(const CanRuntimeOptions& options) {
       std::printf("active table: none\n");
     sdo.init(canopen::kControllerNodeId, &slots, options.sdo_timeout_ms * 1000u);
   }
+  const std::uint8_t* slot_images[2] = {g_slot_a, g_slot_b};
+  bool walk_bound = walking_mode && bind_walking(slots, slot_images, model_hash);
+  bool walk_owner = false;     // the walking controller commands the joints (else the posture controller)
+  bool rebind_pending = false; // a table activated mid-walk: bound at the next standing
+  control::WalkState last_walk_state = control::WalkState::standing;
+  if (walking_mode && !walk_bound) std::printf("walk: no usable primitive table: goals are refused (not_ready)\n");
+  std::fflush(stdout);
   std::uint32_t flash_events = slots.events();
   double flash_started = 0.0;
 
@@ -187,6 +325,7 @@ int run_can(const CanRuntimeOptions& options) {
       fault = backend.fault();
       fault_node = backend.fault_node();
       controller.stop();  // controlled stop of the whole robot: every joint holds
+      if (walk_owner) control::stop(g_walk);
       node.status_event();
       std::printf("controlled stop at tick %llu: %s, node %u\n", static_cast<unsigned long long>(k),
                   canopen::name(fault), fault_node);
@@ -206,7 +345,32 @@ int run_can(const CanRuntimeOptions& options) {
       const CanFrame& frame = frames[n];
       const canopen::NodeAction action = node.on_frame(frame, now_us);
       using Kind = canopen::NodeAction::Kind;
-      if (action.kind == Kind::goal) {
+      if (action.kind == Kind::goal && walking_mode) {
+        // The walking controller takes the goal: only with a bound table, no flash in
+        // progress, no stop; from the posture controller only standing in half-sitting.
+        canopen::RejectReason verdict = canopen::RejectReason::not_ready;
+        if (walk_bound && !slots.busy() && fault == canopen::RobotFault::none) {
+          if (!walk_owner) {
+            double worst = 0.0;
+            for (int j = 0; j < model::kHrp2JointCount; ++j)
+              worst = std::fmax(worst, std::fabs(sensors.q[j] - model::kHrp2HalfSitting[j]));
+            if (controller.telemetry().state == control::ControllerState::standing && worst <= 0.02 &&
+                control::start(g_walk_model, g_walk, sensors) == Status::ok) {
+              walk_owner = true;
+              last_walk_state = g_walk.state;
+            }
+          }
+          if (walk_owner) verdict = reject_reason(control::submit_goal(g_walk_model, g_walk, action.goal), g_walk.last_verdict);
+        }
+        node.report_verdict(verdict, frame, action.goal.sequence);
+        if (verdict == canopen::RejectReason::accepted)
+          std::printf("goal %u accepted: distance %.3f m, lateral %.3f m, depth %.3f m%s\n", action.goal.sequence,
+                      action.goal.drawer_distance_m, action.goal.lateral_offset_m, action.goal.object_depth_m,
+                      g_walk.replans > 0 && g_walk.state == control::WalkState::walking ? " (re-plan)" : "");
+        else
+          std::printf("goal %u refused: %s\n", action.goal.sequence, canopen::name(verdict));
+        std::fflush(stdout);
+      } else if (action.kind == Kind::goal) {
         const control::GoalVerdict verdict = controller.submit_goal(action.goal);
         node.report_verdict(static_cast<canopen::RejectReason>(verdict), frame, action.goal.sequence);
         if (verdict == control::GoalVerdict::accepted && node.goals_accepted() <= 8)  // log the first few only
@@ -220,17 +384,22 @@ int run_can(const CanRuntimeOptions& options) {
           } else {
             double q[model::kHrp2JointCount];
             posture_targets(static_cast<canopen::PostureId>(action.argument), q);
-            if (controller.request_posture(q, 2.0) != Status::ok) verdict = canopen::RejectReason::not_ready;
+            // The walking controller hands the joints back only while standing.
+            if (walk_owner && g_walk.state == control::WalkState::standing && controller.start(sensors) == Status::ok)
+              walk_owner = false;
+            if (walk_owner || controller.request_posture(q, 2.0) != Status::ok) verdict = canopen::RejectReason::not_ready;
             else
               std::printf("posture %s started\n", canopen::name(static_cast<canopen::PostureId>(action.argument)));
           }
         } else if (action.command == canopen::NodeCommand::stop) {
           controller.stop();
+          if (walk_owner) control::stop(g_walk);
           if (fault == canopen::RobotFault::none) fault = canopen::RobotFault::stop_commanded;
         } else if (action.command == canopen::NodeCommand::resume) {
           if (backend.clear_fault() == hal::HalStatus::ok && controller.start(sensors) == Status::ok) {
             fault = canopen::RobotFault::none;
             fault_node = 0;
+            walk_owner = false;  // resumed on the posture controller, holding the measured posture
           } else {
             verdict = canopen::RejectReason::not_ready;
           }
@@ -240,6 +409,10 @@ int run_can(const CanRuntimeOptions& options) {
         CanFrame response;
         if (!flashing) {
           node.reject(canopen::RejectReason::unknown_id, frame);
+        } else if (walk_owner && g_walk.state != control::WalkState::standing && !sdo.busy()) {
+          // No table download starts during a walk: the walk reads the active slot, and the
+          // next download would land in the other (docs/can.md "The walk over CAN").
+          if (!node_bus.send(sdo_abort(frame, 0x08000022u))) ++node_tx_dropped;  // device state
         } else {
           if (!sdo.busy() && flash_started == 0.0) flash_started = monotonic_us();
           if (sdo.on_request(frame, now_us, response) && !node_bus.send(response)) ++node_tx_dropped;
@@ -255,6 +428,14 @@ int run_can(const CanRuntimeOptions& options) {
         node.flash_event();
         node.status_event();
         const canopen::FlashStatus fs = slots.status();
+        if (fs == canopen::FlashStatus::activated && walking_mode) {
+          if (walk_owner && g_walk.state != control::WalkState::standing) {
+            rebind_pending = true;
+          } else {
+            if (walk_owner && controller.start(sensors) == Status::ok) walk_owner = false;
+            walk_bound = !walk_owner && bind_walking(slots, slot_images, model_hash);
+          }
+        }
         if (fs == canopen::FlashStatus::activated) {
           std::printf("table activated: slot %c, generation %u, crc32 %08x, %u bytes, %.0f ms after the first SDO frame\n",
                       slots.active_slot() == 0 ? 'A' : 'B', slots.active_generation(), slots.active_crc(),
@@ -273,18 +454,36 @@ int run_can(const CanRuntimeOptions& options) {
 
     // The tick always writes a finite command (the held posture on bad sensors); a sensor
     // fault is counted in telemetry().sensor_faults.
-    static_cast<void>(controller.tick(sensors, now_us, dt_us, command));
+    if (walk_owner) {
+      static_cast<void>(control::tick(g_walk_model, g_walk, sensors, command));
+      if (g_walk.state != last_walk_state) {
+        std::printf("walk: %s -> %s at tick %llu (steps %d, replans %u)\n", control::name(last_walk_state),
+                    control::name(g_walk.state), static_cast<unsigned long long>(k), g_walk.steps_completed,
+                    g_walk.replans);
+        std::fflush(stdout);
+        last_walk_state = g_walk.state;
+      }
+      if (rebind_pending && g_walk.state == control::WalkState::standing) {
+        rebind_pending = false;
+        if (controller.start(sensors) == Status::ok) walk_owner = false;
+        walk_bound = !walk_owner && bind_walking(slots, slot_images, model_hash);
+      }
+    } else {
+      static_cast<void>(controller.tick(sensors, now_us, dt_us, command));
+    }
     return true;
   };
   auto on_written = [&](const control::TickTime&, hal::HalStatus) {
 
     const control::ControllerTelemetry& t = controller.telemetry();
     canopen::NodeStatus status;
-    status.state = static_cast<std::uint8_t>(t.state);
+    status.state = walk_owner ? static_cast<std::uint8_t>(node_state(g_walk.state)) : static_cast<std::uint8_t>(t.state);
     status.fault = fault;
     status.fault_node = fault_node;
-    status.goal_sequence = t.goal.sequence;
-    status.flags = static_cast<std::uint8_t>((t.has_goal ? canopen::kFlagHasGoal : 0) |
+    status.goal_sequence = walk_owner ? g_walk.goal.sequence : t.goal.sequence;
+    status.step_index = walk_owner ? static_cast<std::uint8_t>(g_walk.steps_completed > 255 ? 255 : g_walk.steps_completed) : 0;
+    const bool has_goal = walk_owner ? g_walk.has_goal : t.has_goal;
+    status.flags = static_cast<std::uint8_t>((has_goal ? canopen::kFlagHasGoal : 0) |
                                              (t.state == control::ControllerState::moving ? canopen::kFlagPostureMoving : 0) |
                                              (slots.active_slot() >= 0 ? canopen::kFlagTableActive : 0) |
                                              (slots.active_slot() == 1 ? canopen::kFlagSlotB : 0) |
@@ -297,6 +496,12 @@ int run_can(const CanRuntimeOptions& options) {
     canopen::NodeTelemetry telemetry;
     telemetry.tick_period_us = static_cast<std::uint16_t>(last_period_us > 65535 ? 65535 : last_period_us);
     telemetry.late_ticks = static_cast<std::uint16_t>(backend.late_ticks() > 65535 ? 65535 : backend.late_ticks());
+    // The ZMP from the ankle F/T nodes (control::measured_zmp), pelvis frame, [0.1 mm].
+    double zmp_odometry[2], zmp_pelvis[2];
+    if (walk_owner && control::measured_zmp(g_walk_model, g_walk, sensors, zmp_odometry, zmp_pelvis)) {
+      telemetry.zmp_x_decimm = static_cast<std::int16_t>(std::fmax(-32767.0, std::fmin(32767.0, std::round(zmp_pelvis[0] * 1e4))));
+      telemetry.zmp_y_decimm = static_cast<std::int16_t>(std::fmax(-32767.0, std::fmin(32767.0, std::round(zmp_pelvis[1] * 1e4))));
+    }
     CanFrame out[6];
     const int n_out = node.process(now_us, status, telemetry, flash, out, 6);
     for (int i = 0; i < n_out; ++i)
@@ -314,6 +519,9 @@ int run_can(const CanRuntimeOptions& options) {
     std::fprintf(stderr, "walkreach-controller: deactivate failed: %s: %s\n", hal::name(hs), backend.last_error());
 
   const control::ControllerTelemetry& t = controller.telemetry();
+  if (walking_mode)
+    std::printf("walk: state %s, %d steps, %u replans, %u goals refused\n", control::name(g_walk.state),
+                g_walk.steps_completed, g_walk.replans, g_walk.refused);
   std::printf("state %s after %u ticks, HAL errors %u, late ticks (>1 ms) %u, missed deadlines %u\n",
               control::name(t.state), t.tick, hal_errors, backend.late_ticks(), backend.missed_deadlines());
   std::printf("tick compute [us]: median %.0f  p99 %.0f  max %.1f\n", g_compute.percentile(0.5),
@@ -342,6 +550,12 @@ int run_can(const CanRuntimeOptions& options) {
                 static_cast<unsigned long long>(c.rx_frames), static_cast<unsigned long long>(c.tx_dropped),
                 c.rx_overflow, 100.0 * static_cast<double>(c.tx_bits + c.rx_bits) / (elapsed_s * 1e6),
                 100.0 * canopen::worst_case_load(traffic));
+  }
+  for (int k = 0; k < hal::kSensorNodes; ++k) {
+    static const char* const kNames[hal::kSensorNodes] = {"right ankle F/T", "left ankle F/T", "trunk IMU"};
+    const hal::SensorDiagnostics& sd = backend.sensor(k);
+    std::printf("sensor node %s: %u samples, %u frames, %u ticks without a fresh sample, %u malformed\n", kNames[k],
+                sd.samples, sd.frames, sd.missing_ticks, sd.malformed);
   }
   std::printf("sync %llu, rpdo sent %llu (send dropped %llu), tpdo received %llu\n",
               static_cast<unsigned long long>(backend.sync_count()),

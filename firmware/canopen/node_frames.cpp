@@ -104,6 +104,9 @@ const char* name(RejectReason r) {
     case RejectReason::bad_argument: return "bad_argument";
     case RejectReason::not_ready: return "not_ready";
     case RejectReason::not_data: return "not_data";
+    case RejectReason::goal_behind: return "goal_behind";
+    case RejectReason::goal_unreachable: return "goal_unreachable";
+    case RejectReason::busy: return "busy";
   }
   return "unknown";
 }

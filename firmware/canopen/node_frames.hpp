@@ -54,6 +54,9 @@ enum class RejectReason : std::uint8_t {
   bad_argument = 20,     // command argument out of range
   not_ready = 21,        // command not possible in the current state (e.g. stopped)
   not_data = 22,         // remote or extended frame
+  goal_behind = 23,      // the walking controller: the drawer is behind the pelvis
+  goal_unreachable = 24, // the walking controller: the step planner found no step sequence
+  busy = 25,             // the walking controller: reaching, holding or returning (goals while standing or walking)
 };
 const char* name(RejectReason r);
 
@@ -81,11 +84,18 @@ enum class RobotFault : std::uint8_t {
 };
 const char* name(RobotFault f);
 
+// STATUS state byte: 0-3 the posture controller's ControllerState (firmware/control/
+// controller.hpp); 4-7 the walking controller's walking, reaching, holding, returning
+// (firmware/control/walking.hpp; its standing is 1, its stopped 3).
+enum class NodeState : std::uint8_t {
+  idle = 0, standing = 1, moving = 2, stopped = 3, walking = 4, reaching = 5, holding = 6, returning = 7,
+};
+
 struct NodeStatus {
-  std::uint8_t state = 0;        // firmware/control ControllerState value
+  std::uint8_t state = 0;        // NodeState value
   RobotFault fault = RobotFault::none;
   std::uint8_t fault_node = 0;
-  std::uint8_t step_index = 0;
+  std::uint8_t step_index = 0;   // steps completed in the current walk (saturating at 255)
   std::uint16_t goal_sequence = 0;  // active goal
   std::uint8_t flags = 0;        // kFlag* below
   std::uint8_t counter = 0;      // increments with every STATUS frame sent
