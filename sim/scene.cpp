@@ -2,6 +2,7 @@
 // drawer on its slide with the handle, the object inside, and the grasps that attach a
 // closed hand to the handle or the object (docs/sim.md "Scene and grasp").
 #include <algorithm>
+#include <array>
 
 #include "sim/simulation_impl.hpp"
 
@@ -105,6 +106,44 @@ void Simulation::update_grasps() {
     }
     sensors_.grasping[k] = m.grasp_joint[k] != nullptr;
   }
+}
+
+bool Simulation::move_scene(double drawer_distance, double lateral_offset, double object_depth) {
+  Impl& m = *impl_;
+  if (!m.has_scene || m.grasp_joint[0] || m.grasp_joint[1]) return false;
+  SceneConfig& sc = m.scene.config;
+  const dReal dx = drawer_distance - sc.drawer_distance, dy = lateral_offset - sc.lateral_offset;
+  for (std::size_t i = 0; i < m.geoms.size(); ++i) {
+    if (m.geom_info[i].kind != GeomKind::cabinet) continue;
+    const dReal* p = dGeomGetPosition(m.geoms[i]);
+    dGeomSetPosition(m.geoms[i], p[0] + dx, p[1] + dy, p[2]);
+  }
+  // the drawer closed and at rest at its new place, the slide re-anchored there
+  dJointAttach(m.slide, nullptr, nullptr);
+  const dReal* c = dBodyGetPosition(m.drawer);
+  const double W = sc.drawer_width, D = sc.drawer_depth, wall = task::kDrawerWall, s = sc.object_size;
+  const Eigen::Vector3d centre(drawer_distance + 0.5 * (D - 0.02), lateral_offset, c[2]);
+  dBodySetPosition(m.drawer, centre.x(), centre.y(), centre.z());
+  dBodySetQuaternion(m.drawer, std::array<dReal, 4>{1, 0, 0, 0}.data());
+  dBodySetLinearVel(m.drawer, 0, 0, 0);
+  dBodySetAngularVel(m.drawer, 0, 0, 0);
+  dJointAttach(m.slide, m.drawer, nullptr);
+  dJointSetSliderAxis(m.slide, 1, 0, 0);
+  // the object on the drawer bottom at its new depth
+  const double depth = std::clamp(object_depth, 0.5 * s + wall, D - 0.5 * s - wall);
+  const double oy = std::clamp(lateral_offset + sc.object_lateral, lateral_offset - 0.5 * W + wall + 0.5 * s,
+                               lateral_offset + 0.5 * W - wall - 0.5 * s);
+  const dReal* o = dBodyGetPosition(m.object);
+  dBodySetPosition(m.object, drawer_distance + depth, oy, o[2]);
+  dBodySetQuaternion(m.object, std::array<dReal, 4>{1, 0, 0, 0}.data());
+  dBodySetLinearVel(m.object, 0, 0, 0);
+  dBodySetAngularVel(m.object, 0, 0, 0);
+  sc.drawer_distance = drawer_distance, sc.lateral_offset = lateral_offset, sc.object_depth = object_depth;
+  config_.scene = sc;
+  m.scene.handle_position = Eigen::Vector3d(dBodyGetPosition(m.drawer)[0], dBodyGetPosition(m.drawer)[1],
+                                            dBodyGetPosition(m.drawer)[2]) + rotation_of(m.drawer) * m.handle_in_drawer;
+  m.scene.object_position = Eigen::Vector3d(o[0], o[1], o[2]);
+  return true;
 }
 
 }  // namespace walkreach::sim

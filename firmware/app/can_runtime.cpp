@@ -360,7 +360,10 @@ int run_can(const CanRuntimeOptions& options) {
               last_walk_state = g_walk.state;
             }
           }
-          if (walk_owner) verdict = reject_reason(control::submit_goal(g_walk_model, g_walk, action.goal), g_walk.last_verdict);
+          if (walk_owner) {
+            const control::GoalRefusal refusal = control::submit_goal(g_walk_model, g_walk, action.goal);
+            verdict = reject_reason(refusal, g_walk.last_verdict);  // last_verdict: set by submit_goal
+          }
         }
         node.report_verdict(verdict, frame, action.goal.sequence);
         if (verdict == canopen::RejectReason::accepted)

@@ -81,5 +81,15 @@ if(walkreach_vcan_sim AND walkreach_vcan_flood AND TARGET walkreach-controller)
               ${CMAKE_CURRENT_SOURCE_DIR}/can_ode_closed_loop.sh ${walkreach_ctrl}
               ${walkreach_vcan_sim} ${walkreach_vcan_emulator})
     set_tests_properties(vcan_can_ode_closed_loop PROPERTIES LABELS vcan TIMEOUT 240 RESOURCE_LOCK uml)
+    # The user's story: flash a trained table, a goal by cansend, a re-plan by walkreach goal,
+    # a bad goal; the walk judged on the simulation's report (docs/can.md "The walk over CAN").
+    if(walkreach_host_cli)
+      add_test(NAME vcan_can_story
+        COMMAND ${walkreach_vcan_harness} --links 5 --timeout 400 --
+                ${CMAKE_CURRENT_SOURCE_DIR}/can_story.sh ${walkreach_ctrl}
+                ${walkreach_vcan_sim} ${walkreach_host_cli} ${PROJECT_SOURCE_DIR}/sim/robot/hrp2.urdf
+                ${walkreach_vcan_emulator})
+      set_tests_properties(vcan_can_story PROPERTIES LABELS vcan TIMEOUT 480 RESOURCE_LOCK uml)
+    endif()
   endif()
 endif()

@@ -42,6 +42,7 @@
 #include "firmware/canopen/cob_id.hpp"
 #include "firmware/canopen/drive_pdo.hpp"
 #include "firmware/canopen/nmt.hpp"
+#include "firmware/canopen/node_frames.hpp"
 #include "firmware/canopen/sensor_pdo.hpp"
 #include "firmware/model/hrp2_robot.hpp"
 #include "hal/socketcan/can_socket.hpp"
@@ -126,7 +127,8 @@ struct SensorNode {
 };
 SensorNode g_sensor_nodes[hal::kSensorNodes];
 void send(int b, const CanFrame& f);  // queued per bus, below
-std::uint64_t g_tpdo_sent = 0, g_tpdo_send_dropped = 0;  // TPDO1 taken by the kernel / refused (queue full)
+std::uint64_t g_tpdo_sent = 0, g_tpdo_send_dropped = 0;  // drives' TPDO1 taken by the kernel / refused (queue full)
+std::uint64_t g_sensor_frames_sent = 0, g_sensor_frames_dropped = 0;  // the sensor nodes' TPDO1-3, the same
 
 #ifdef WALKREACH_SIM_ODE
 // The ODE robot: one simulation for all 30 drives. Buffers are sized at start: nothing is
@@ -142,6 +144,99 @@ struct OdeRobot {
   bool fell_reported = false;
 };
 OdeRobot* g_ode = nullptr;
+
+// The scene from the goals (--scene-from-goals, docs/can.md "The virtual robot's scene"):
+// the world places the cabinet where each goal the controller accepts says it is. A GOAL
+// frame seen on the node bus is kept with the true pelvis pose at that moment; when STATUS
+// shows its sequence as the active goal, the cabinet moves there (the goal is relative to
+// the pelvis when it arrives). The task is then judged on the simulation's ground truth.
+struct PendingGoal {
+  hal::Goal goal{};
+  double x = 0.0, y = 0.0, yaw = 0.0;  // true pelvis when the frame was seen
+  bool used = false;
+};
+struct TaskTruth {
+  bool enabled = false;
+  PendingGoal pending[8];
+  int next_pending = 0;
+  int placed_sequence = -1, placements = 0;
+  double cabinet[3] = {};  // drawer distance (world x), lateral (world y), depth
+  bool grasped = false;
+  double handle_error = -1.0;   // left hand to handle when the grasp closed [m]
+  double object_closest = -1.0; // smallest right hand to object distance after the placement [m]
+  double drawer_opening = 0.0;
+  double fall_time = -1.0;
+  FILE* log = nullptr;  // per period: wall time, sim time, measured ZMP in the pelvis frame, the true pelvis
+};
+TaskTruth g_task;
+
+void pelvis_pose(const sim::SimSensors& sn, double& x, double& y, double& yaw) {
+  const Eigen::Vector3d heading = sn.root_pose.linear().col(0);
+  yaw = std::atan2(heading.y(), heading.x());
+  x = sn.root_pose.translation().x(), y = sn.root_pose.translation().y();
+}
+
+void task_after_period() {
+  sim::Simulation& s = *g_ode->sim;
+  const sim::SimSensors& sn = s.sensors();
+  TaskTruth& t = g_task;
+  if (sn.fell && t.fall_time < 0.0) t.fall_time = sn.time;
+  if (t.log != nullptr) {
+    timespec now{};
+    clock_gettime(CLOCK_REALTIME, &now);
+    double x, y, yaw;
+    pelvis_pose(sn, x, y, yaw);
+    const double rx = sn.zmp_measured.x() - x, ry = sn.zmp_measured.y() - y;
+    std::fprintf(t.log, "%.6f,%.3f,%.5f,%.5f,%.1f,%.5f,%.5f,%.5f\n",
+                 static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec), sn.time,
+                 std::cos(yaw) * rx + std::sin(yaw) * ry, -std::sin(yaw) * rx + std::cos(yaw) * ry, sn.vertical_force, x, y, yaw);
+    std::fflush(t.log);  // read while the run goes on (a test's goal from the true pelvis)
+  }
+  if (!t.enabled || t.placements == 0) return;
+  const sim::SimConfig& c = s.config();
+  const sim::Scene& scene = s.scene();
+  t.drawer_opening = std::max(t.drawer_opening, scene.drawer_opening);
+  if (sn.grasping[1] && !t.grasped) {
+    t.grasped = true;
+    t.handle_error = (s.frame_pose(c.hand_frames[1]).translation() - scene.handle_position).norm();
+  }
+  const double d = (s.frame_pose(c.hand_frames[0]).translation() - scene.object_position).norm();
+  if (t.object_closest < 0.0 || d < t.object_closest) t.object_closest = d;
+}
+
+// A frame on the node bus: GOAL kept with the pelvis pose; STATUS may place the cabinet.
+void on_node_frame(const CanFrame& f) {
+  TaskTruth& t = g_task;
+  if (!t.enabled || f.extended || f.remote) return;
+  const sim::SimSensors& sn = g_ode->sim->sensors();
+  if (f.id == canopen::kGoalId) {
+    PendingGoal& p = t.pending[t.next_pending];
+    if (canopen::decode_goal(f, p.goal) != canopen::FrameStatus::ok) return;
+    t.next_pending = (t.next_pending + 1) % 8;
+    pelvis_pose(sn, p.x, p.y, p.yaw);
+    p.used = false;
+    return;
+  }
+  canopen::NodeStatus status;
+  if (f.id != canopen::kStatusId || canopen::decode_status(f, status) != canopen::FrameStatus::ok) return;
+  if (!(status.flags & canopen::kFlagHasGoal) || status.goal_sequence == t.placed_sequence) return;
+  for (PendingGoal& p : t.pending) {
+    if (p.used || p.goal.sequence != status.goal_sequence || !std::isfinite(p.goal.drawer_distance_m)) continue;
+    const double c = std::cos(p.yaw), sy = std::sin(p.yaw);
+    const double x = p.x + c * p.goal.drawer_distance_m - sy * p.goal.lateral_offset_m;
+    const double y = p.y + sy * p.goal.drawer_distance_m + c * p.goal.lateral_offset_m;
+    if (g_ode->sim->move_scene(x, y, p.goal.object_depth_m)) {
+      p.used = true;
+      t.placed_sequence = status.goal_sequence;
+      ++t.placements;
+      t.cabinet[0] = x, t.cabinet[1] = y, t.cabinet[2] = p.goal.object_depth_m;
+      t.object_closest = -1.0;
+      std::fprintf(stderr, "walkreach-sim: goal %u placed the cabinet at x %.3f m, y %.3f m (pelvis %.3f, %.3f at the goal)\n",
+                   status.goal_sequence, x, y, p.x, p.y);
+    }
+    return;
+  }
+}
 
 // One control period: the latched targets, ramped over the period (CSP interpolation), then
 // steps_per_period physics steps. Simulation enabled while any drive is operation enabled;
@@ -169,6 +264,7 @@ void ode_period() {
   }
   if (sn.waist_height < r.min_waist) r.min_waist = sn.waist_height;
   if (sn.trunk_tilt > r.max_tilt) r.max_tilt = sn.trunk_tilt;
+  task_after_period();
   if (sn.fell && !r.fell_reported) {
     r.fell_reported = true;
     std::fprintf(stderr, "walkreach-sim: the simulated robot fell at %.3f s (waist %.3f m, tilt %.3f rad)\n", sn.time,
@@ -226,6 +322,17 @@ void flush_all() {
     // TPDOs are counted when the kernel took them, and apart when it had no room: a frame
     // lost between the two ends is then told from one never sent (docs/can.md).
     canopen::count_function(g_queue[b], g_queued[b], sent, canopen::kTpdo1Base, g_tpdo_sent, g_tpdo_send_dropped);
+    // the sensor nodes' frames apart: TPDO1 above counts the drives' only
+    for (int i = 0; i < g_queued[b]; ++i) {
+      const std::uint8_t id = static_cast<std::uint8_t>(g_queue[b][i].id & 0x7Fu);
+      const std::uint32_t function = g_queue[b][i].id & 0x780u;
+      bool sensor = false;
+      for (const SensorNode& n : g_sensor_nodes) sensor |= n.node == id && n.bus == b;
+      if (!sensor || (function != canopen::kTpdo1Base && function != canopen::kTpdo2Base && function != canopen::kTpdo3Base))
+        continue;
+      if (function == canopen::kTpdo1Base) --(i < sent ? g_tpdo_sent : g_tpdo_send_dropped);
+      ++(i < sent ? g_sensor_frames_sent : g_sensor_frames_dropped);
+    }
     for (int i = 0; i < sent; ++i) {
       ++g_buses[b].tx_frames;
       g_buses[b].bits += canopen::exact_frame_bits(g_queue[b][i]);
@@ -465,6 +572,8 @@ void write_report(const char* path, std::uint64_t started_us) {
   report["rpdo_received"] = rpdo;
   report["tpdo_sent"] = g_tpdo_sent;
   report["tpdo_send_dropped"] = g_tpdo_send_dropped;
+  report["sensor_frames_sent"] = g_sensor_frames_sent;
+  report["sensor_frames_send_dropped"] = g_sensor_frames_dropped;
   report["syncs_without_rpdo"] = missing;
   // Producer side of the heartbeat: the longest interval between two heartbeats a drive
   // sent (before it was silenced) and the longest gap of the drives' loop.
@@ -503,6 +612,18 @@ void write_report(const char* path, std::uint64_t started_us) {
         {"zmp_measured", {number_or_null(sn.zmp_measured.x()), number_or_null(sn.zmp_measured.y())}},
         {"period_compute_us_mean", number_or_null(periods > 0 ? static_cast<double>(g_ode->step_us_sum) / periods : 0.0)},
         {"period_compute_us_max", g_ode->step_us_max}};
+    if (g_task.enabled) {
+      const TaskTruth& t = g_task;
+      auto metres = [](double v) { return v < 0.0 ? Json(nullptr) : number_or_null(v); };
+      report["task"] = {{"placements", t.placements},
+                        {"goal_sequence", t.placed_sequence},
+                        {"cabinet", {number_or_null(t.cabinet[0]), number_or_null(t.cabinet[1]), number_or_null(t.cabinet[2])}},
+                        {"handle_grasped", t.grasped},
+                        {"hand_error_handle_m", metres(t.handle_error)},
+                        {"object_closest_m", metres(t.object_closest)},
+                        {"drawer_opening_m", number_or_null(t.drawer_opening)},
+                        {"fall_time_s", metres(t.fall_time)}};
+    }
   }
 #endif
   Json joints = Json::array();
@@ -544,7 +665,8 @@ int main(int argc, char** argv) {
   static const linux_support::OptionSpec kOptions[] = {
       {"buses", true},       {"robot", true},        {"initial", true},    {"seconds", true},
       {"silence-node", true}, {"silence-at", true},  {"fault-node", true}, {"fault-at", true},
-      {"report", true},      {"rt-priority", true},
+      {"report", true},      {"rt-priority", true},     {"node-bus", true},   {"scene-from-goals", false},
+      {"truth-log", true},
   };
   linux_support::ArgList args(argc, argv, kOptions, static_cast<int>(sizeof kOptions / sizeof kOptions[0]));
   static char bus_list[256];  // split in place below
@@ -565,6 +687,9 @@ int main(int argc, char** argv) {
   args.number("fault-at", fault_at);
   args.refuse_unless("silence-at", args.has("silence-node"), "needs --silence-node");
   args.refuse_unless("fault-at", args.has("fault-node"), "needs --fault-node");
+  args.refuse_unless("scene-from-goals", args.has("node-bus") && ode, "needs --node-bus and --robot ode");
+  args.refuse_unless("truth-log", ode, "needs --robot ode");
+  args.refuse_unless("node-bus", args.has("scene-from-goals"), "needs --scene-from-goals");
   if (!args.ok()) {
     std::fprintf(stderr, "walkreach-sim: %s\n", args.error());
     return usage();
@@ -602,6 +727,10 @@ int main(int argc, char** argv) {
     try {
       sim::SimConfig config = sim::hrp2_config();
       if (zero) config.initial_q.assign(kJoints, 0.0);
+      if (args.has("scene-from-goals")) {  // built far ahead; the first accepted goal moves it
+        config.scene.enabled = true;
+        config.scene.drawer_distance = 6.0;
+      }
       ode_robot.sim = std::make_unique<sim::Simulation>(config);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "walkreach-sim: ODE robot: %s\n", e.what());
@@ -617,6 +746,15 @@ int main(int argc, char** argv) {
       d.tau = sn.tau[static_cast<std::size_t>(j)];
     }
     g_ode = &ode_robot;
+    g_task.enabled = args.has("scene-from-goals");
+    if (args.has("truth-log")) {
+      g_task.log = std::fopen(args.value("truth-log"), "w");
+      if (g_task.log == nullptr) {
+        std::fprintf(stderr, "walkreach-sim: cannot write %s\n", args.value("truth-log"));
+        return 1;
+      }
+      std::fprintf(g_task.log, "wall_time_s,sim_time_s,zmp_pelvis_x_m,zmp_pelvis_y_m,vertical_force_N,pelvis_x_m,pelvis_y_m,pelvis_yaw_rad\n");
+    }
   }
 #else
   if (ode) {
@@ -650,8 +788,19 @@ int main(int argc, char** argv) {
   for (int b = 0; b < g_bus_count; ++b) std::fprintf(stderr, "%s%s", b ? "," : "", names[b]);  // strtok split the list
   std::fprintf(stderr, "), %s\n", ode ? "ODE robot (lockstep with SYNC, 5 physics steps per period)" : "servo model");
 
-  pollfd fds[4];
+  static hal::CanSocket node_socket;
+  const bool observe_node = args.has("node-bus");
+  if (observe_node) {
+    const hal::CanFilter node_filters[] = {{canopen::kGoalId, 0x7FF}, {canopen::kStatusId, 0x7FF}};
+    if (!node_socket.open(args.value("node-bus"), node_filters, 2)) {
+      std::fprintf(stderr, "walkreach-sim: cannot open %s: %s\n", args.value("node-bus"), std::strerror(errno));
+      return 1;
+    }
+  }
+  pollfd fds[5];
   for (int b = 0; b < g_bus_count; ++b) fds[b] = pollfd{g_buses[b].socket.fd(), POLLIN, 0};
+  const int n_fds = g_bus_count + (observe_node ? 1 : 0);
+  if (observe_node) fds[g_bus_count] = pollfd{node_socket.fd(), POLLIN, 0};
   std::uint64_t last_loop_us = now_us();
   while (!g_stop) {
     const std::uint64_t t = now_us();
@@ -675,8 +824,18 @@ int main(int argc, char** argv) {
     }
     send_heartbeats(t);
     flush_all();
-    const int ready = poll(fds, static_cast<nfds_t>(g_bus_count), 2);
+    const int ready = poll(fds, static_cast<nfds_t>(n_fds), 2);
     if (ready <= 0) continue;
+#ifdef WALKREACH_SIM_ODE
+    if (observe_node && (fds[g_bus_count].revents & POLLIN)) {
+      CanFrame frames[hal::CanSocket::kBatch];
+      int n = 0;
+      while ((n = node_socket.receive_batch(frames, hal::CanSocket::kBatch)) > 0) {
+        for (int i = 0; i < n; ++i) on_node_frame(frames[i]);
+        if (n < hal::CanSocket::kBatch) break;
+      }
+    }
+#endif
     for (int b = 0; b < g_bus_count; ++b) {
       if (!(fds[b].revents & POLLIN)) continue;
       CanFrame frames[hal::CanSocket::kBatch];
@@ -700,6 +859,9 @@ int main(int argc, char** argv) {
       for (int i = 0; i < n; ++i) on_frame(b, frames[i], now_us());
   }
   write_report(report, started);
+#ifdef WALKREACH_SIM_ODE
+  if (g_task.log != nullptr) std::fclose(g_task.log);
+#endif
   std::fprintf(stderr, "walkreach-sim: stopped\n");
   return 0;
 }

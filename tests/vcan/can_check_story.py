@@ -1,0 +1,117 @@
+#!/usr/bin/env python3
+"""Verdict of tests/vcan/can_story.sh (see there). The task is judged on the simulation's
+ground truth (walkreach-sim's report: its own fall detection, grasp, hand and object
+positions), the sequence on the node-bus frames decoded by the project's layouts
+(docs/walkreach.dbc), and the ZMP the controller computed from the F/T sensor nodes
+(TELEMETRY) against the simulation's own (truth.csv), matched by wall-clock time."""
+import bisect
+import json
+import os
+import re
+import struct
+import sys
+
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import can_check  # noqa: E402
+
+work = sys.argv[1]
+ctrl = open(os.path.join(work, "ctrl.out")).read()
+sim = json.load(open(os.path.join(work, "sim.json")))
+log = os.path.join(work, "node.log")
+status = can_check.status_frames(log)
+rejects = can_check.reject_frames(log)
+errors = []
+STATES = {0: "idle", 1: "standing", 2: "moving", 3: "stopped", 4: "walking", 5: "reaching", 6: "holding", 7: "returning"}
+
+
+def check(cond, what):
+    print(("ok   " if cond else "FAIL ") + what)
+    if not cond:
+        errors.append(what)
+
+
+# ---- the simulation's own report ---------------------------------------------------------
+ode, task = sim.get("ode", {}), sim.get("task", {})
+check(sim.get("robot") == "ode", "the virtual robot ran the ODE HRP-2")
+check(not ode.get("fell", True) and task.get("fall_time_s") is None,
+      "no fall (min waist height %.3f m, max trunk tilt %.3f rad)" % (ode.get("min_waist_height", 0), ode.get("max_trunk_tilt", 0)))
+check(task.get("placements") == 2, "two goals placed the cabinet (the first and the re-plan): %s" % task.get("placements"))
+check(task.get("goal_sequence") == 3, "the cabinet is the re-planned goal's (sequence %s)" % task.get("goal_sequence"))
+he, oe = task.get("hand_error_handle_m"), task.get("object_closest_m")
+check(task.get("handle_grasped") is True and he is not None and he <= 0.02,
+      "the handle grasped, left hand %s mm from it" % (None if he is None else round(1e3 * he, 1)))
+check((task.get("drawer_opening_m") or 0) >= 0.10, "the drawer opened %.3f m (>= 0.10)" % (task.get("drawer_opening_m") or 0))
+check(oe is not None and oe <= 0.02, "the object reached: right hand within %s mm of it (<= 20)" %
+      (None if oe is None else round(1e3 * oe, 1)))
+for s in sim.get("sensor_nodes", []):
+    print("sensor node %(name)s (node %(node)d, bus %(bus)d): %(samples_sent)d samples sent, %(samples_refused)d refused" % s)
+
+# ---- the frames --------------------------------------------------------------------------
+seq = []
+for s in status:
+    name = STATES.get(s["state"], str(s["state"]))
+    if not seq or seq[-1] != name:
+        seq.append(name)
+print("STATUS states:", " -> ".join(seq))
+want = ["standing", "walking", "reaching", "holding", "returning", "standing"]
+it = iter(seq)
+check(all(w in it for w in want), "STATUS shows standing -> walking -> reaching -> holding -> returning -> standing")
+steps = max((struct.unpack("<BBBBHBB", d)[3] for _, _, d in can_check.frames(log, 0x190) if len(d) == 8), default=0)
+check(steps >= 6, "STATUS step index reached %d" % steps)
+first = [r for r in rejects if r["seq"] == 1]
+check(first and first[0]["reason"] == 21, "the goal before any table refused: not_ready (21), got %s" %
+      [r["reason"] for r in first])
+bad = [r for r in rejects if r["seq"] == 4]
+check(bad and bad[0]["reason"] == 1, "the bad goal refused: non_finite (1), got %s" % [r["reason"] for r in bad])
+after_bad = [s for s in status if bad and s["t"] > bad[0]["t"]]
+check(after_bad and all(STATES.get(s["state"]) == "standing" and s["seq"] == 3 for s in after_bad),
+      "after the bad goal the robot keeps standing on goal 3 (%d STATUS frames)" % len(after_bad))
+m = re.search(r"walk: state (\w+), (\d+) steps, (\d+) replans", ctrl)
+check(m is not None and int(m.group(3)) == 1, "the controller re-planned once (%s)" % (m.group(0) if m else "no summary"))
+check("table activated" in ctrl, "the flashed table activated")
+
+# ZMP from the CAN sensor nodes (TELEMETRY, pelvis frame) against the simulation's own
+tel = []
+for t, _, d in can_check.frames(log, 0x390):
+    if len(d) == 8:
+        x, y, _, _ = struct.unpack("<hhHH", d)
+        if x != -32768:
+            tel.append((t, 1e-4 * x, 1e-4 * y))
+truth = []
+for line in open(os.path.join(work, "truth.csv")).readlines()[1:]:
+    w, _, x, y, fz = (float(v) for v in line.split(",")[:5])
+    if fz > 50.0:
+        truth.append((w, x, y))
+times = [r[0] for r in truth]
+diffs = []
+for t, x, y in tel:
+    i = bisect.bisect_left(times, t)
+    best = min((j for j in (i - 1, i) if 0 <= j < len(truth)), key=lambda j: abs(times[j] - t), default=None)
+    if best is not None and abs(times[best] - t) <= 0.003:
+        diffs.append(((x - truth[best][1]) ** 2 + (y - truth[best][2]) ** 2) ** 0.5)
+diffs.sort()
+check(len(tel) > 100, "TELEMETRY carried the ZMP in %d frames" % len(tel))
+if diffs:
+    med, p95 = diffs[len(diffs) // 2], diffs[int(0.95 * (len(diffs) - 1))]
+    print("ZMP (CAN sensors, controller) against the simulation's: %d matched frames, median %.1f mm, p95 %.1f mm" %
+          (len(diffs), 1e3 * med, 1e3 * p95))
+    check(med <= 0.01, "ZMP from the CAN sensor nodes within 10 mm of the simulation's (median)")
+else:
+    check(False, "no TELEMETRY frame matched a simulation period")
+
+# frames: nothing lost between the ends, sensor frames included
+nums = can_check.controller_numbers(ctrl)
+sensor_rx = sum(int(v) for v in re.findall(r"sensor node [^:]+: \d+ samples, (\d+) frames", ctrl))
+print("sensor frames: sent %d (send dropped %d), received %d" %
+      (sim.get("sensor_frames_sent", 0), sim.get("sensor_frames_send_dropped", 0), sensor_rx))
+check(sim.get("sensor_frames_sent", 0) > 0 and sim.get("sensor_frames_sent") == sensor_rx,
+      "every sensor frame sent was received")
+emulated = os.environ.get("WALKREACH_VCAN_EMULATED") == "1"
+can_check.judge_frames(sim, [nums], check, emulated)
+for b in sim["buses"]:
+    print("bus %s: measured load %.1f %%" % (b["name"], 100 * (b["measured_load"] or 0)))
+check(all((b["measured_load"] or 0) <= 0.60 for b in sim["buses"]), "every drive bus <= 60 % load, sensor nodes included")
+if not emulated and "period_p99" in nums:
+    print("tick period p99 %d us, over 6 ms %d of %d" % (nums["period_p99"], nums["over_6ms"], nums["ticks"]))
+sys.exit(1 if errors else 0)
