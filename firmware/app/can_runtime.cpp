@@ -17,6 +17,7 @@
 #include "firmware/canopen/table_slots.hpp"
 #include "firmware/canopen/bus_load.hpp"
 #include "firmware/canopen/cob_id.hpp"
+#include "firmware/canopen/sensor_pdo.hpp"
 #include "firmware/canopen/controller_node.hpp"
 #include "firmware/common/latency_histogram.hpp"
 #include "firmware/control/controller.hpp"
@@ -175,6 +176,7 @@ int run_can(const CanRuntimeOptions& options) {
     return 2;
   }
   for (int j = 0; j < g_config.joint_count; ++j) g_config.joint_bus[j] %= static_cast<std::uint8_t>(g_config.bus_count);
+  for (std::uint8_t& b : g_config.sensor_bus) b %= static_cast<std::uint8_t>(g_config.bus_count);
   g_config.heartbeat_consumer_us = options.heartbeat_timeout_ms * 1000u;
   static hal::SocketCanHal backend(g_config);
 
@@ -547,6 +549,9 @@ int run_can(const CanRuntimeOptions& options) {
     for (int j = 0; j < g_config.joint_count; ++j) drives += g_config.joint_bus[j] == b;
     canopen::BusTraffic traffic;
     traffic.drives = static_cast<std::uint32_t>(drives);
+    for (int k = 0; k < hal::kSensorNodes; ++k)  // the sensor nodes on this bus (docs/can.md "Sensor nodes")
+      if (g_config.sensor_node[k] != 0 && g_config.sensor_bus[k] == b)
+        traffic.extra_bits_per_period += k == 2 ? canopen::kImuBitsPerPeriod : canopen::kWrenchBitsPerPeriod;
     std::printf("bus %s: %d drives, tx %llu rx %llu frames, tx dropped %llu, rx overflow %u, "
                 "measured load %.1f %%, worst-case computed %.1f %%\n",
                 g_config.bus_names[b], drives, static_cast<unsigned long long>(c.tx_frames),

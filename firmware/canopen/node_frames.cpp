@@ -89,6 +89,20 @@ CanFrame encode_command(NodeCommand command, std::uint8_t argument) {
   return f;
 }
 
+const char* name(NodeState s) {
+  switch (s) {
+    case NodeState::idle: return "idle";
+    case NodeState::standing: return "standing";
+    case NodeState::moving: return "moving";
+    case NodeState::stopped: return "stopped";
+    case NodeState::walking: return "walking";
+    case NodeState::reaching: return "reaching";
+    case NodeState::holding: return "holding";
+    case NodeState::returning: return "returning";
+  }
+  return "unknown";
+}
+
 const char* name(RejectReason r) {
   switch (r) {
     case RejectReason::accepted: return "accepted";

@@ -90,6 +90,7 @@ const char* name(RobotFault f);
 enum class NodeState : std::uint8_t {
   idle = 0, standing = 1, moving = 2, stopped = 3, walking = 4, reaching = 5, holding = 6, returning = 7,
 };
+const char* name(NodeState s);
 
 struct NodeStatus {
   std::uint8_t state = 0;        // NodeState value

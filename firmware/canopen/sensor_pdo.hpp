@@ -12,6 +12,7 @@
 
 #include <cstdint>
 
+#include "firmware/canopen/bus_load.hpp"
 #include "firmware/canopen/can_frame.hpp"
 
 namespace walkreach::canopen {
@@ -40,6 +41,11 @@ struct ImuSample {
 
 inline constexpr int kWrenchFrames = 2;
 inline constexpr int kImuFrames = 3;
+
+// Worst-case bits per SYNC period on the wire (docs/can.md "Load per bus"): one F/T sensor
+// (8 + 4 data bytes), the IMU (8 + 6 + 6); for BusTraffic::extra_bits_per_period.
+inline constexpr std::uint32_t kWrenchBitsPerPeriod = worst_case_frame_bits(8) + worst_case_frame_bits(4);
+inline constexpr std::uint32_t kImuBitsPerPeriod = worst_case_frame_bits(8) + 2 * worst_case_frame_bits(6);
 
 // Encoders: bad_value (and no frame written) when any field is not finite; finite values
 // beyond a field's range saturate at it.

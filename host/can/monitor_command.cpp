@@ -16,8 +16,8 @@ using namespace walkreach;
 namespace {
 
 const char* state_name(std::uint8_t s) {
-  static const char* names[] = {"idle", "standing", "moving", "stopped"};
-  return s < 4 ? names[s] : "unknown";
+  return s <= static_cast<std::uint8_t>(canopen::NodeState::returning) ? canopen::name(static_cast<canopen::NodeState>(s))
+                                                                        : "unknown";
 }
 
 std::string mm(std::int16_t decimm) {
@@ -56,8 +56,8 @@ int monitor(const std::string& bus_name, double seconds, bool plain) {
     if (t - last_draw < (plain ? 1.0 : 0.2)) continue;
     last_draw = t;
     char line[6][200];
-    std::snprintf(line[0], sizeof line[0], "controller  %s  fault %s%s  goal %u%s  posture %s  heartbeat %s",
-                  have_status ? state_name(status.state) : "(no STATUS yet)",
+    std::snprintf(line[0], sizeof line[0], "controller  %s  step %u  fault %s%s  goal %u%s  posture %s  heartbeat %s",
+                  have_status ? state_name(status.state) : "(no STATUS yet)", status.step_index,
                   canopen::name(status.fault),
                   status.fault_node ? (" (node " + std::to_string(status.fault_node) + ")").c_str() : "",
                   status.goal_sequence, (status.flags & canopen::kFlagHasGoal) ? "" : " (none)",

@@ -14,6 +14,7 @@
 #include "firmware/canopen/cob_id.hpp"
 #include "firmware/canopen/drive_pdo.hpp"
 #include "firmware/canopen/node_frames.hpp"
+#include "firmware/canopen/sensor_pdo.hpp"
 
 namespace walkreach::canopen {
 namespace {
@@ -139,6 +140,38 @@ TEST(Dbc, every_drive_has_rpdo1_tpdo1_emcy_heartbeat_with_the_codec_layout) {
     EXPECT_EQ(dsig(t.id, "torque_actual_" + n, t), -25);
     EXPECT_TRUE(drive_dbc().count(kEmcyBase + node));
     EXPECT_TRUE(drive_dbc().count(kHeartbeatBase + node));
+  }
+}
+
+TEST(Dbc, sensor_nodes_have_the_codec_layout) {
+  const char* side[2] = {"right", "left"};
+  const std::uint8_t nodes[2] = {kRightFootSensorNode, kLeftFootSensorNode};
+  for (int k = 0; k < 2; ++k) {
+    WrenchSample w;
+    w.force[0] = -12.3, w.force[1] = 45.6, w.force[2] = 612.7;
+    w.torque[0] = -3.21, w.torque[1] = 28.44, w.torque[2] = -0.57;
+    CanFrame f[kWrenchFrames];
+    ASSERT_EQ(encode_wrench(nodes[k], w, f), FrameStatus::ok);
+    const std::string s = side[k];
+    EXPECT_NEAR(dsig(f[0].id, "ft_force_x_" + s, f[0]), -12.3, 1e-9);
+    EXPECT_NEAR(dsig(f[0].id, "ft_force_y_" + s, f[0]), 45.6, 1e-9);
+    EXPECT_NEAR(dsig(f[0].id, "ft_force_z_" + s, f[0]), 612.7, 1e-9);
+    EXPECT_NEAR(dsig(f[0].id, "ft_torque_x_" + s, f[0]), -3.21, 1e-9);
+    EXPECT_NEAR(dsig(f[1].id, "ft_torque_y_" + s, f[1]), 28.44, 1e-9);
+    EXPECT_NEAR(dsig(f[1].id, "ft_torque_z_" + s, f[1]), -0.57, 1e-9);
+  }
+  ImuSample m;
+  m.orientation_wxyz[0] = 0.9987, m.orientation_wxyz[1] = -0.0123, m.orientation_wxyz[2] = 0.0456, m.orientation_wxyz[3] = 0.0078;
+  m.angular_velocity[0] = 0.123, m.angular_velocity[1] = -1.5, m.angular_velocity[2] = 0.004;
+  m.linear_acceleration[0] = 0.31, m.linear_acceleration[1] = -0.2, m.linear_acceleration[2] = 9.81;
+  CanFrame f[kImuFrames];
+  ASSERT_EQ(encode_imu(kImuNode, m, f), FrameStatus::ok);
+  const char* q[4] = {"imu_quat_w", "imu_quat_x", "imu_quat_y", "imu_quat_z"};
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(dsig(f[0].id, q[i], f[0]), m.orientation_wxyz[i], 0.5 / kQuaternionScale + 1e-12);
+  const char* axis[3] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(dsig(f[1].id, std::string("imu_gyro_") + axis[i], f[1]), m.angular_velocity[i], 1e-9);
+    EXPECT_NEAR(dsig(f[2].id, std::string("imu_accel_") + axis[i], f[2]), m.linear_acceleration[i], 1e-9);
   }
 }
 

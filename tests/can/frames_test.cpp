@@ -238,6 +238,19 @@ TEST(CommandFrame, posture_stop_resume_and_bad_values) {
 
 // ---- sensor nodes (docs/can.md "Sensor nodes") --------------------------------------------
 
+TEST(SensorFrames, bus_load_with_the_sensor_nodes_matches_docs) {
+  // docs/can.md "Load per bus": bus 0 (8 drives + right F/T + IMU), bus 1 (8 drives + left F/T)
+  EXPECT_EQ(kWrenchBitsPerPeriod, 135u + 95u);
+  EXPECT_EQ(kImuBitsPerPeriod, 135u + 2u * 115u);
+  BusTraffic bus0, bus1;
+  bus0.drives = bus1.drives = 8;
+  bus0.extra_bits_per_period = kWrenchBitsPerPeriod + kImuBitsPerPeriod;
+  bus1.extra_bits_per_period = kWrenchBitsPerPeriod;
+  EXPECT_NEAR(worst_case_load(bus0), 2676.0 / 5000.0, 1e-12);  // 53.5 %
+  EXPECT_NEAR(worst_case_load(bus1), 2311.0 / 5000.0, 1e-12);  // 46.2 %
+  EXPECT_LE(worst_case_load(bus0), 0.60);
+}
+
 TEST(SensorFrames, wrench_bytes_are_the_documented_layout) {
   WrenchSample s;
   s.force[0] = 1.5, s.force[1] = -2.0, s.force[2] = 600.04;  // 0.1 N: 15, -20, 6000
