@@ -83,7 +83,7 @@ double dsig(std::uint32_t id, const std::string& name, const CanFrame& f) { retu
 
 TEST(Dbc, node_frames_decode_to_what_the_codecs_encoded) {
   ASSERT_EQ(node_dbc().size(), 9u);
-  ASSERT_EQ(drive_dbc().size(), 2u + 4u * 30u);
+  ASSERT_EQ(drive_dbc().size(), 2u + 4u * 30u + 2u * kWrenchFrames + kImuFrames);  // NMT, SYNC, 4 per drive, the sensor nodes
   CanFrame g;
   ASSERT_EQ(encode_goal(hal::Goal{2.5, -0.1, 0.2, 77}, g), FrameStatus::ok);
   EXPECT_NEAR(sig(kGoalId, "distance", g), 2.5, 1e-9);
