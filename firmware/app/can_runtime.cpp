@@ -178,6 +178,7 @@ int run_can(const CanRuntimeOptions& options) {
   for (int j = 0; j < g_config.joint_count; ++j) g_config.joint_bus[j] %= static_cast<std::uint8_t>(g_config.bus_count);
   for (std::uint8_t& b : g_config.sensor_bus) b %= static_cast<std::uint8_t>(g_config.bus_count);
   g_config.heartbeat_consumer_us = options.heartbeat_timeout_ms * 1000u;
+  g_config.tpdo_wait_us = options.tpdo_wait_us;
   static hal::SocketCanHal backend(g_config);
 
   static hal::CanSocket node_bus;
@@ -462,9 +463,10 @@ int run_can(const CanRuntimeOptions& options) {
     if (walk_owner) {
       static_cast<void>(control::tick(g_walk_model, g_walk, sensors, command));
       if (g_walk.state != last_walk_state) {
-        std::printf("walk: %s -> %s at tick %llu (steps %d, replans %u)\n", control::name(last_walk_state),
-                    control::name(g_walk.state), static_cast<unsigned long long>(k), g_walk.steps_completed,
-                    g_walk.replans);
+        const control::Odometry& o = g_walk.odometry;
+        std::printf("walk: %s -> %s at tick %llu (steps %d, replans %u; odometry pelvis %.3f %.3f m, yaw %.3f rad)\n",
+                    control::name(last_walk_state), control::name(g_walk.state), static_cast<unsigned long long>(k),
+                    g_walk.steps_completed, g_walk.replans, o.base_position[0], o.base_position[1], o.base_yaw);
         std::fflush(stdout);
         last_walk_state = g_walk.state;
       }
@@ -565,6 +567,9 @@ int run_can(const CanRuntimeOptions& options) {
     std::printf("sensor node %s: %u samples, %u frames, %u ticks without a fresh sample, %u malformed\n", kNames[k],
                 sd.samples, sd.frames, sd.missing_ticks, sd.malformed);
   }
+  if (options.tpdo_wait_us > 0)
+    std::printf("tpdo wait (%u us): %u reads waited, %u gave up\n", options.tpdo_wait_us, backend.tpdo_waits(),
+                backend.tpdo_wait_timeouts());
   std::printf("sync %llu, rpdo sent %llu (send dropped %llu), tpdo received %llu\n",
               static_cast<unsigned long long>(backend.sync_count()),
               static_cast<unsigned long long>(backend.rpdo_sent_total()),

@@ -23,6 +23,11 @@ keep=${WALKREACH_STORY_DIR:-}
 cp "$cli" "$work/walkreach" && cli="$work/walkreach"
 . "$here/can_rt_setup.sh"
 dropped_before=$(softnet_dropped)
+# The test bench (this script, candump, walkreach goal / flash) is a separate computer on a
+# real robot. In UML it shares the one CPU with the FIFO controller and virtual robot, which
+# an emulated controller keeps busy: at normal priority the bench then sent the mid-walk goal
+# after the walk had ended. It runs above them; it mostly sleeps.
+chrt -f -p 60 $$ > /dev/null 2>&1 || echo "note: the test bench runs without real-time priority"
 ctrl_pid= sim_pid= dump_pid=
 finish() {
   if [ -n "$ctrl_pid" ] && kill -TERM "$ctrl_pid" 2>/dev/null; then wait "$ctrl_pid" 2>/dev/null; fi
@@ -44,15 +49,21 @@ wait_state() {  # state (hex byte) seconds: wait until a STATUS frame has shown 
   || fail "train"
 "$cli" keygen --out "$work/test" > /dev/null || fail "keygen"
 
-candump -L vcan4 > "$work/node.log" &
+stdbuf -oL candump -L vcan4 > "$work/node.log" &   # line-buffered: the script reads STATUS from it as it runs
 dump_pid=$!
 "$sim" --robot ode --scene-from-goals --node-bus vcan4 --rt-priority 40 --report "$work/sim.json" \
   --truth-log "$work/truth.csv" > "$work/sim.out" 2>&1 &
 sim_pid=$!
 for _ in $(seq 1 100); do grep -q "virtual CiA 402 drives" "$work/sim.out" && break; sleep 0.1; done
 grep -q "ODE robot" "$work/sim.out" || fail "walkreach-sim did not start with the ODE robot"
-"${emu[@]}" "$ctrl" --hal socketcan --rt-priority 50 --heartbeat-timeout-ms 1000 --sdo-timeout-ms 5000 \
-  --state-dir "$state" --public-key "$work/test.pub" --model-table "$work/hrp2.model" > "$work/ctrl.out" 2>&1 &
+# --tpdo-wait-us: the virtual robot (ODE periods at FIFO 40 on UML's one CPU, below the
+# controller) can run behind an emulated controller; each tick then waits for the answers to
+# its last SYNC instead of reading them a few periods old (docs/can.md "The walk over CAN").
+# --heartbeat-timeout-ms 5000: the bench's exec of a tool from hostfs (walkreach goal, at
+# FIFO 60 above) can hold UML's CPU from the drives for more than a second.
+"${emu[@]}" "$ctrl" --hal socketcan --rt-priority 50 --heartbeat-timeout-ms 5000 --sdo-timeout-ms 5000 \
+  --state-dir "$state" --public-key "$work/test.pub" --model-table "$work/hrp2.model" --tpdo-wait-us 4000 \
+  > "$work/ctrl.out" 2>&1 &
 ctrl_pid=$!
 for _ in $(seq 1 150); do grep -q "backend socketcan" "$work/ctrl.out" && break; sleep 0.1; done
 grep -q "backend socketcan" "$work/ctrl.out" || fail "controller did not start"
@@ -69,7 +80,9 @@ sleep 0.5
 echo "== goal 2 with cansend: 2.5 m, object 0.15 m deep"
 cansend vcan4 210#C409000096000200   # goal 2: 2.500 m (0x09C4), 0 m, 0.150 m (0x0096)
 wait_state 04 10 || fail "the robot did not start walking"
-sleep 2.5
+# two steps into the walk (STATUS byte 3): the re-plan then has steps left to change, at any
+# speed of the emulation
+for _ in $(seq 1 300); do grep -qE " 190#04[0-9A-F]{4}(0[2-9A-F]|[1-9A-F][0-9A-F])" "$work/node.log" && break; sleep 0.2; done
 # The re-plan: the same drawer as the perception sees it now, from the true pelvis (the
 # virtual robot's truth log): the cabinet moves by what the pelvis moved between the read
 # and the goal's arrival (a few cm), and the plan changes accordingly.

@@ -310,6 +310,11 @@ void send_sensor_frames(int b) {
 }
 #endif
 
+// Receive buffers of the main loop, per bus (a backlog of up to kRxBatches batches).
+constexpr int kRxBatches = 16;
+CanFrame g_rx[4][kRxBatches * hal::CanSocket::kBatch];
+int g_rx_count[4] = {}, g_rx_next[4] = {};
+
 CanFrame g_queue[4][hal::CanSocket::kBatch];
 int g_queued[4] = {};
 
@@ -408,7 +413,11 @@ void on_sync(int b, std::uint64_t t) {
   // Lockstep: the first SYNC of period n (on whichever bus) advances the simulation from
   // SYNC n-1 to SYNC n with the targets latched at n-1; the other buses' SYNC n find it done.
   if (g_ode != nullptr) {
-    while (g_ode->periods + 1 < bus.syncs) ode_period();
+    // Period n (SYNC n-1 to SYNC n) is simulated when some bus has seen SYNC n and every bus
+    // has latched its targets at SYNC n-1 (Bus::syncs counts the SYNCs seen on a bus).
+    std::uint64_t fewest = bus.syncs, most = bus.syncs;
+    for (int k = 0; k < g_bus_count; ++k) fewest = std::min(fewest, g_buses[k].syncs), most = std::max(most, g_buses[k].syncs);
+    while (g_ode->periods + 1 < most && g_ode->periods + 1 <= fewest) ode_period();
     send_sensor_frames(b);
   }
 #endif
@@ -836,17 +845,35 @@ int main(int argc, char** argv) {
       }
     }
 #endif
+    // Every bus's frames read first, then handled period by period across the buses: bus
+    // b's frames up to and including its next SYNC, then the next bus's. With a backlog of
+    // several SYNCs (the drives starved while the controller overran), handling one bus's
+    // whole backlog first would advance the ODE robot over periods for which the other
+    // buses' drives had not latched their targets yet: the left leg a few periods behind
+    // the right (docs/can.md "Virtual drives: walkreach-sim").
+    int queued_total = 0;
     for (int b = 0; b < g_bus_count; ++b) {
+      g_rx_count[b] = g_rx_next[b] = 0;
       if (!(fds[b].revents & POLLIN)) continue;
-      CanFrame frames[hal::CanSocket::kBatch];
-      for (int round = 0; round < 16; ++round) {
-        const int n = g_buses[b].socket.receive_batch(frames, hal::CanSocket::kBatch);
-        const std::uint64_t t_rx = now_us();
-        for (int i = 0; i < n; ++i) on_frame(b, frames[i], t_rx);
-        // A backlog of SYNCs costs an ODE period each: the heartbeats must not wait for it.
-        send_heartbeats(now_us());
+      for (int round = 0; round < kRxBatches; ++round) {
+        const int n = g_buses[b].socket.receive_batch(g_rx[b] + g_rx_count[b], hal::CanSocket::kBatch);
+        g_rx_count[b] += n;
         if (n < hal::CanSocket::kBatch) break;
       }
+      queued_total += g_rx_count[b];
+    }
+    const std::uint64_t t_rx = now_us();
+    while (queued_total > 0) {
+      for (int b = 0; b < g_bus_count; ++b) {
+        while (g_rx_next[b] < g_rx_count[b]) {
+          const CanFrame& f = g_rx[b][g_rx_next[b]++];
+          --queued_total;
+          on_frame(b, f, t_rx);
+          if (f.id == canopen::kSyncId && !f.extended && !f.remote) break;  // the next bus's period
+        }
+      }
+      // A backlog of SYNCs costs an ODE period each: the heartbeats must not wait for it.
+      send_heartbeats(now_us());
     }
     flush_all();
   }
