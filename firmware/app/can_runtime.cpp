@@ -178,7 +178,6 @@ int run_can(const CanRuntimeOptions& options) {
   for (int j = 0; j < g_config.joint_count; ++j) g_config.joint_bus[j] %= static_cast<std::uint8_t>(g_config.bus_count);
   for (std::uint8_t& b : g_config.sensor_bus) b %= static_cast<std::uint8_t>(g_config.bus_count);
   g_config.heartbeat_consumer_us = options.heartbeat_timeout_ms * 1000u;
-  g_config.tpdo_wait_us = options.tpdo_wait_us;
   static hal::SocketCanHal backend(g_config);
 
   static hal::CanSocket node_bus;
@@ -567,9 +566,6 @@ int run_can(const CanRuntimeOptions& options) {
     std::printf("sensor node %s: %u samples, %u frames, %u ticks without a fresh sample, %u malformed\n", kNames[k],
                 sd.samples, sd.frames, sd.missing_ticks, sd.malformed);
   }
-  if (options.tpdo_wait_us > 0)
-    std::printf("tpdo wait (%u us): %u reads waited, %u gave up\n", options.tpdo_wait_us, backend.tpdo_waits(),
-                backend.tpdo_wait_timeouts());
   std::printf("sync %llu, rpdo sent %llu (send dropped %llu), tpdo received %llu\n",
               static_cast<unsigned long long>(backend.sync_count()),
               static_cast<unsigned long long>(backend.rpdo_sent_total()),

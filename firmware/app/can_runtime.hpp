@@ -20,7 +20,6 @@ struct CanRuntimeOptions {
   int rt_priority = 0;                            // SCHED_FIFO priority of the tick loop; 0: normal
   std::uint32_t heartbeat_timeout_ms = 400;       // drive heartbeat consumer time (4 producer periods)
   std::uint32_t sdo_timeout_ms = 1000;            // SDO server: a transfer idle this long is aborted
-  std::uint32_t tpdo_wait_us = 0;                 // read waits this long for the last SYNC's TPDOs (hal::SocketCanConfig)
 };
 
 int run_can(const CanRuntimeOptions& options);

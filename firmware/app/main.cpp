@@ -4,7 +4,7 @@
 //   walkreach-controller [--hal mock] [--seconds S] [--lockstep]
 //   walkreach-controller --hal socketcan [--buses IF0,IF1,IF2,IF3] [--node-bus IF]
 //                        [--state-dir DIR] [--public-key HEX|FILE] [--model-hash HEX] [--model-table FILE] [--seconds S]
-//                        [--rt-priority P] [--heartbeat-timeout-ms MS] [--sdo-timeout-ms MS] [--tpdo-wait-us US]
+//                        [--rt-priority P] [--heartbeat-timeout-ms MS] [--sdo-timeout-ms MS]
 //
 // Thin by design (a thin app around the pure firmware libraries): argument parsing, backend
 // selection, the loop, timing. Everything else is in the firmware libraries.
@@ -43,7 +43,7 @@ int usage() {
                "       walkreach-controller --hal socketcan [--buses IF0,IF1,IF2,IF3] [--node-bus IF]\n"
                "                            [--state-dir DIR] [--public-key HEX|FILE] [--model-hash HEX] [--model-table FILE]\n"
                "                            [--seconds S]\n"
-               "                            [--rt-priority P] [--heartbeat-timeout-ms MS] [--sdo-timeout-ms MS] [--tpdo-wait-us US]\n");
+               "                            [--rt-priority P] [--heartbeat-timeout-ms MS] [--sdo-timeout-ms MS]\n");
   return 2;
 }
 
@@ -59,24 +59,21 @@ int main(int argc, char** argv) {
       {"hal", true},        {"seconds", true},   {"lockstep", false},   {"buses", true},
       {"node-bus", true},   {"state-dir", true}, {"public-key", true},  {"model-hash", true},
       {"rt-priority", true}, {"heartbeat-timeout-ms", true}, {"sdo-timeout-ms", true}, {"model-table", true},
-      {"tpdo-wait-us", true},
   };
   linux_support::ArgList args(argc, argv, kOptions, static_cast<int>(sizeof kOptions / sizeof kOptions[0]));
   options.hal = args.value("hal", "mock");
   const bool socketcan = std::strcmp(options.hal, "socketcan") == 0;
   static const char* const kCanOnly[] = {"buses", "node-bus", "state-dir", "public-key", "model-hash", "rt-priority",
-                                         "heartbeat-timeout-ms", "sdo-timeout-ms", "model-table", "tpdo-wait-us"};
+                                         "heartbeat-timeout-ms", "sdo-timeout-ms", "model-table"};
   for (const char* o : kCanOnly) args.refuse_unless(o, socketcan, "applies to --hal socketcan only");
   args.refuse_unless("lockstep", !socketcan, "applies to --hal mock only");
   double seconds = options.seconds;
   long heartbeat_ms = static_cast<long>(can.heartbeat_timeout_ms), rt_priority = can.rt_priority;
   long sdo_ms = static_cast<long>(can.sdo_timeout_ms);
-  long tpdo_wait_us = 0;
   unsigned long long model_hash = can.model_hash;
   args.number("seconds", seconds);
   args.integer("heartbeat-timeout-ms", heartbeat_ms);
   args.integer("sdo-timeout-ms", sdo_ms);
-  args.integer("tpdo-wait-us", tpdo_wait_us);
   args.integer("rt-priority", rt_priority);
   args.hex("model-hash", model_hash);
   if (!args.ok()) {
@@ -84,7 +81,7 @@ int main(int argc, char** argv) {
     return usage();
   }
   if (!(seconds > 0.0) || seconds > 86400.0 || heartbeat_ms < 10 || heartbeat_ms > 60000 || sdo_ms < 10 ||
-      sdo_ms > 60000 || tpdo_wait_us < 0 || tpdo_wait_us > 1000000)
+      sdo_ms > 60000)
     return usage();
   const bool seconds_given = args.has("seconds");
   options.seconds = seconds;
@@ -98,7 +95,6 @@ int main(int argc, char** argv) {
   can.rt_priority = static_cast<int>(rt_priority);
   can.heartbeat_timeout_ms = static_cast<std::uint32_t>(heartbeat_ms);
   can.sdo_timeout_ms = static_cast<std::uint32_t>(sdo_ms);
-  can.tpdo_wait_us = static_cast<std::uint32_t>(tpdo_wait_us);
   if (can.public_key != nullptr) {
     // Checked before any backend starts, whichever it is: a small-order, non-canonical or
     // off-curve key is refused with the reason (docs/can.md "Signature").

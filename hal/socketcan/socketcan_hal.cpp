@@ -441,31 +441,10 @@ HalStatus SocketCanHal::wait_next_tick(std::uint64_t& now_us) {
   return status;
 }
 
-bool SocketCanHal::all_fresh() const {
-  for (int j = 0; j < config_.joint_count; ++j)
-    if (!drives_[j].fresh) return false;
-  for (int k = 0; k < kSensorNodes; ++k)
-    if (config_.sensor_node[k] != 0 && sensors_[k].ever && !sensors_[k].fresh) return false;
-  return true;
-}
-
 HalStatus SocketCanHal::read(std::uint64_t now_us, std::uint32_t dt_us, SensorFrame& out) {
   (void)dt_us;
   if (lifecycle_ == Lifecycle::unconfigured) return HalStatus::wrong_state;
   drain();
-  if (config_.tpdo_wait_us > 0 && lifecycle_ == Lifecycle::active && sync_count_ > 0 && !all_fresh()) {
-    // The answers to the last SYNC are not all in: wait for them, bounded (docs/can.md).
-    ++tpdo_waits_;
-    const std::uint64_t deadline = now_monotonic_us() + config_.tpdo_wait_us;
-    pollfd fds[kMaxCanBuses];
-    for (int b = 0; b < config_.bus_count; ++b) fds[b] = pollfd{sockets_[b].fd(), POLLIN, 0};
-    for (std::uint64_t t = now_monotonic_us(); !all_fresh() && t < deadline; t = now_monotonic_us()) {
-      const std::uint64_t left = deadline - t;
-      const timespec timeout{static_cast<time_t>(left / 1000000u), static_cast<long>((left % 1000000u) * 1000u)};
-      if (ppoll(fds, static_cast<nfds_t>(config_.bus_count), &timeout, nullptr) > 0) drain();
-    }
-    if (!all_fresh()) ++tpdo_wait_timeouts_;
-  }
   // Timeouts judged on a clock read after the drain, never before a frame's stamp.
   const canopen::HeartbeatEvent lost = heartbeat_.process(now_monotonic_us());
   if (lost.kind == canopen::HeartbeatEventKind::lost) raise(RobotFault::heartbeat_lost, lost.node_id);

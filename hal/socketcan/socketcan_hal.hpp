@@ -49,11 +49,6 @@ struct SocketCanConfig {
   // reading is then zero wrench, identity IMU).
   std::uint8_t sensor_bus[3] = {};
   std::uint8_t sensor_node[3] = {};
-  // read() waits up to this long [us] for the TPDOs that answer the last SYNC (every drive's
-  // and every sensor node's) before it returns what it has; 0: never waits (docs/can.md
-  // "The walk over CAN": for far ends that may run late, such as the virtual robot starved
-  // on one emulated CPU; a drive on a real bus answers within the SYNC window).
-  std::uint32_t tpdo_wait_us = 0;
 };
 
 // HRP-2 default: bus 0 RLEG + CHEST, bus 1 LLEG + HEAD, bus 2 RARM, bus 3 LARM; node id =
@@ -120,8 +115,6 @@ class SocketCanHal final : public HardwareInterface {
   ShutdownDrain shutdown(std::uint32_t limit_us = 10000000);
 
   std::uint32_t late_ticks() const { return late_ticks_; }
-  std::uint32_t tpdo_waits() const { return tpdo_waits_; }                  // reads that waited for TPDOs
-  std::uint32_t tpdo_wait_timeouts() const { return tpdo_wait_timeouts_; }  // ... and gave up
   std::uint32_t missed_deadlines() const { return missed_deadlines_; }
   std::uint64_t sync_count() const { return sync_count_; }
   const DriveDiagnostics& drive(int joint) const { return drives_[joint].diag; }
@@ -187,8 +180,6 @@ class SocketCanHal final : public HardwareInterface {
   std::uint64_t next_deadline_us_ = 0;
   std::uint64_t start_us_ = 0;
   std::uint32_t late_ticks_ = 0;
-  std::uint32_t tpdo_waits_ = 0, tpdo_wait_timeouts_ = 0;
-  bool all_fresh() const;  // every drive and sensor node answered since the last read
   std::uint32_t missed_deadlines_ = 0;
   std::uint64_t sync_count_ = 0;
   std::uint64_t rpdo_sent_ = 0;

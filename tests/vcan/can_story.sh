@@ -23,11 +23,15 @@ keep=${WALKREACH_STORY_DIR:-}
 cp "$cli" "$work/walkreach" && cli="$work/walkreach"
 . "$here/can_rt_setup.sh"
 dropped_before=$(softnet_dropped)
-# The test bench (this script, candump, walkreach goal / flash) is a separate computer on a
-# real robot. In UML it shares the one CPU with the FIFO controller and virtual robot, which
-# an emulated controller keeps busy: at normal priority the bench then sent the mid-walk goal
-# after the walk had ended. It runs above them; it mostly sleeps.
-chrt -f -p 60 $$ > /dev/null 2>&1 || echo "note: the test bench runs without real-time priority"
+# The test bench (this script, candump, walkreach goal) is a separate computer on a real
+# robot. In UML it shares the one CPU with the FIFO controller and virtual robot, which an
+# emulated controller keeps busy: at normal priority the bench then sent the mid-walk goal
+# after the walk had ended. With an emulated controller it runs above them (it mostly
+# sleeps); natively it stays at normal priority, where its polling would stretch the
+# controller's periods that are judged there.
+if [ ${#emu[@]} -gt 0 ]; then
+  chrt -f -p 60 $$ > /dev/null 2>&1 || echo "note: the test bench runs without real-time priority"
+fi
 ctrl_pid= sim_pid= dump_pid=
 finish() {
   if [ -n "$ctrl_pid" ] && kill -TERM "$ctrl_pid" 2>/dev/null; then wait "$ctrl_pid" 2>/dev/null; fi
@@ -49,20 +53,19 @@ wait_state() {  # state (hex byte) seconds: wait until a STATUS frame has shown 
   || fail "train"
 "$cli" keygen --out "$work/test" > /dev/null || fail "keygen"
 
-stdbuf -oL candump -L vcan4 > "$work/node.log" &   # line-buffered: the script reads STATUS from it as it runs
+# STATUS, REJECT, TELEMETRY and GOAL frames, line-buffered (the script reads STATUS from it as
+# it runs); the kernel filter keeps the table download's 24,000 SDO frames from waking it
+stdbuf -oL candump -L vcan4,190:7FF,290:7FF,390:7FF,210:7FF > "$work/node.log" &
 dump_pid=$!
 "$sim" --robot ode --scene-from-goals --node-bus vcan4 --rt-priority 40 --report "$work/sim.json" \
   --truth-log "$work/truth.csv" > "$work/sim.out" 2>&1 &
 sim_pid=$!
 for _ in $(seq 1 100); do grep -q "virtual CiA 402 drives" "$work/sim.out" && break; sleep 0.1; done
 grep -q "ODE robot" "$work/sim.out" || fail "walkreach-sim did not start with the ODE robot"
-# --tpdo-wait-us: the virtual robot (ODE periods at FIFO 40 on UML's one CPU, below the
-# controller) can run behind an emulated controller; each tick then waits for the answers to
-# its last SYNC instead of reading them a few periods old (docs/can.md "The walk over CAN").
 # --heartbeat-timeout-ms 5000: the bench's exec of a tool from hostfs (walkreach goal, at
 # FIFO 60 above) can hold UML's CPU from the drives for more than a second.
 "${emu[@]}" "$ctrl" --hal socketcan --rt-priority 50 --heartbeat-timeout-ms 5000 --sdo-timeout-ms 5000 \
-  --state-dir "$state" --public-key "$work/test.pub" --model-table "$work/hrp2.model" --tpdo-wait-us 4000 \
+  --state-dir "$state" --public-key "$work/test.pub" --model-table "$work/hrp2.model" \
   > "$work/ctrl.out" 2>&1 &
 ctrl_pid=$!
 for _ in $(seq 1 150); do grep -q "backend socketcan" "$work/ctrl.out" && break; sleep 0.1; done
@@ -73,7 +76,8 @@ echo "== a goal before any table: refused"
 cansend vcan4 210#280A0000C8000100   # goal 1: 2.600 m, 0 m, 0.200 m
 sleep 0.5
 echo "== flash the trained primitive table"
-"$cli" flash --bus vcan4 --key "$work/test.key" --no-progress --timeout 10 "$work/prim.table" > "$work/flash.out" 2>&1 \
+# at normal priority: a download at the bench's FIFO 60 held UML's CPU from the controller
+chrt -o 0 "$cli" flash --bus vcan4 --key "$work/test.key" --no-progress --timeout 10 "$work/prim.table" > "$work/flash.out" 2>&1 \
   || fail "flash: $(cat "$work/flash.out")"
 cat "$work/flash.out"
 sleep 0.5
