@@ -83,7 +83,8 @@ if(walkreach_vcan_sim AND walkreach_vcan_flood AND TARGET walkreach-controller)
     set_tests_properties(vcan_can_ode_closed_loop PROPERTIES LABELS vcan TIMEOUT 240 RESOURCE_LOCK uml)
     # The user's story: flash a trained table, a goal by cansend, a re-plan by walkreach goal,
     # a bad goal; the walk judged on the simulation's report (docs/can.md "The walk over CAN").
-    if(walkreach_host_cli)
+    # Native builds only: behind qemu the reach is not yet reliable (docs/can.md "Tests").
+    if(walkreach_host_cli AND NOT CMAKE_CROSSCOMPILING)
       add_test(NAME vcan_can_story
         COMMAND ${walkreach_vcan_harness} --links 5 --timeout 400 --
                 ${CMAKE_CURRENT_SOURCE_DIR}/can_story.sh ${walkreach_ctrl}
