@@ -2,6 +2,9 @@
 // last rejected frame with its reason, ZMP and tick timing, table slots, heartbeat.
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
+#include <regex>
+#include <fstream>
 #include <string>
 
 #include "firmware/canopen/cob_id.hpp"
@@ -9,6 +12,7 @@
 #include "firmware/canopen/node_frames.hpp"
 #include "firmware/canopen/table_slots.hpp"
 #include "host/can/can_tools.hpp"
+#include "host/can/dbc.hpp"
 #include "host/cli/command.hpp"
 
 using namespace walkreach;
@@ -96,15 +100,63 @@ int monitor(const std::string& bus_name, double seconds, bool plain) {
 
 }  // namespace
 
-WALKREACH_COMMAND(can_monitor, "monitor", "live view of the controller's CAN frames") {
+// --replay: a `candump -L` log decoded with the project's DBC files, one line per frame:
+// time since the first frame, interface, id, message and signals (docs/can.md "Host tools").
+// Frames on the node bus are read with docs/walkreach.dbc, the others with
+// docs/walkreach_drives.dbc (the networks reuse ids: 0x190 is STATUS on the node bus and a
+// drive's TPDO1 on a drive bus).
+int replay(const std::string& path, const std::string& dbc_dir, const std::string& node_bus) {
+  const host::Dbc node = host::read_dbc(dbc_dir + "/walkreach.dbc");
+  const host::Dbc drives = host::read_dbc(dbc_dir + "/walkreach_drives.dbc");
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  const std::regex line_re(R"(^\((\d+\.\d+)\)\s+(\S+)\s+([0-9A-Fa-f]{3}|[0-9A-Fa-f]{8})#(R|[0-9A-Fa-f]*)\s*$)");
+  std::string line;
+  double first = -1.0;
+  int frames = 0, unreadable = 0;
+  for (int number = 1; std::getline(in, line); ++number) {
+    std::smatch m;
+    if (!std::regex_match(line, m, line_re) || (m[4] != "R" && m[4].length() % 2 != 0) || m[4].length() > 16) {
+      std::printf("line %d: not a candump -L frame: %s\n", number, line.c_str());
+      ++unreadable;
+      continue;
+    }
+    const double t = std::stod(m[1]);
+    if (first < 0.0) first = t;
+    canopen::CanFrame f;
+    f.id = static_cast<std::uint32_t>(std::stoul(m[3], nullptr, 16));
+    f.extended = m[3].length() == 8;
+    f.remote = m[4] == "R";
+    const std::string data = f.remote ? std::string() : m[4].str();
+    f.dlc = static_cast<std::uint8_t>(data.size() / 2);
+    for (std::size_t i = 0; i < data.size() / 2; ++i) f.data[i] = static_cast<std::uint8_t>(std::stoul(data.substr(2 * i, 2), nullptr, 16));
+    const std::string text = f.extended ? "extended frame" : f.remote ? "remote frame" : host::decode_frame(m[2] == node_bus ? node : drives, f);
+    std::printf("%10.6f %-6s 0x%03X %s\n", t - first, m[2].str().c_str(), f.id, text.c_str());
+    ++frames;
+  }
+  std::printf("%d frames, %d unreadable lines\n", frames, unreadable);
+  return unreadable == 0 ? 0 : 1;
+}
+
+WALKREACH_COMMAND(can_monitor, "monitor", "live view of the controller's CAN frames, or a candump log decoded") {
   struct Options {
-    std::string bus;
+    std::string bus, replay, dbc_dir = WALKREACH_SOURCE_DIR "/docs", node_bus = "vcan4";
     double seconds = 0.0;
     bool plain = false;
   };
   auto o = std::make_shared<Options>();
-  app.add_option("--bus", o->bus, "CAN interface, e.g. vcan0")->required();
+  auto* bus = app.add_option("--bus", o->bus, "CAN interface, e.g. vcan0");
+  auto* replay_opt = app.add_option("--replay", o->replay, "decode this candump -L log instead of a live bus");
+  bus->excludes(replay_opt);
+  app.add_option("--dbc-dir", o->dbc_dir, "with --replay: the folder of walkreach.dbc and walkreach_drives.dbc")
+      ->needs(replay_opt);
+  app.add_option("--node-bus", o->node_bus, "with --replay: the interface of the node bus (the others are drive buses)")
+      ->needs(replay_opt);
   cli::add_number(app, "--seconds", o->seconds, "stop after this many seconds (0: run until Ctrl-C)");
   app.add_flag("--plain", o->plain, "one block of lines per second instead of a redrawn screen (for logs)");
-  return [o] { return monitor(o->bus, o->seconds, o->plain); };
+  return [o] {
+    if (!o->replay.empty()) return replay(o->replay, o->dbc_dir, o->node_bus);
+    if (o->bus.empty()) throw cli::UsageError{"give --bus (live) or --replay FILE"};
+    return monitor(o->bus, o->seconds, o->plain);
+  };
 }

@@ -82,5 +82,38 @@ refused "flash fault injection negative" "walkreach flash" "cut-after" \
   flash --bus vcan0 --key k --cut-after -3 "$dir/out"
 refused "extra argument" "walkreach table check" "not expected" table check a b
 
+# monitor --replay: a candump -L log decoded with the project's DBC files. The expected
+# values are worked out by hand from the byte layouts of docs/can.md, not by the codecs.
+cat > "$dir/replay.log" <<'LOG'
+(1797600000.000000) vcan4 210#C409000096000200
+(1797600000.005000) vcan4 190#0400000502000305
+(1797600000.010000) vcan0 1A8#0F00ECFF70173200
+(1797600000.015000) vcan4 390#0080008088130000
+(1797600000.020000) vcan0 190#3712FC510D00E7FF
+(1797600000.025000) vcan4 210#C4090000
+LOG
+checks=$((checks + 1))
+"$walkreach" monitor --replay "$dir/replay.log" > "$dir/replay.out" 2> "$dir/replay.err"
+rc=$?
+[ $rc -eq 0 ] || fail "replay: exit $rc ($(head -1 "$dir/replay.err"))"
+expect() {
+  grep -qF -- "$1" "$dir/replay.out" || fail "replay: no '$1' in: $(cat "$dir/replay.out")"
+}
+expect "0.000000 vcan4  0x210 GOAL distance=2.5 m lateral=0 m depth=0.15 m sequence=2"
+expect "0x190 STATUS state=walking fault=none fault_node=0 step_index=5 goal_sequence=2 has_goal=1 table_active=1"
+expect "0x1A8 TPDO1_RIGHT_FOOT_FT ft_force_x_right=1.5 N ft_force_y_right=-2 N ft_force_z_right=600 N ft_torque_x_right=0.5 N.m"
+expect "0x390 TELEMETRY zmp_x=not_available zmp_y=not_available tick_period=5000 us late_ticks=0"
+# the same id on a drive bus is another message: node 16's TPDO1 (0x190 = 0x180 + 16)
+expect "vcan0  0x190 TPDO1_HEAD_JOINT1 statusword_16=4663 position_actual_16=0.872956 rad torque_actual_16=-25"
+expect "0x210 GOAL: dlc 4, expected 8"
+expect "6 frames, 0 unreadable lines"
+echo "(1797600000.0) vcan4 not-a-frame" >> "$dir/replay.log"
+checks=$((checks + 1))
+"$walkreach" monitor --replay "$dir/replay.log" > "$dir/replay.out" 2>&1
+[ $? -eq 1 ] || fail "replay: an unreadable line did not give exit 1"
+grep -q "line 7: not a candump -L frame" "$dir/replay.out" || fail "replay: the unreadable line was not named"
+refused "replay and a live bus" "walkreach monitor" "excludes" monitor --bus vcan0 --replay "$dir/replay.log"
+refused "neither a bus nor a replay" "walkreach monitor" "give --bus" monitor
+
 echo "$checks checks, $fails failures"
 [ $fails -eq 0 ]

@@ -110,4 +110,10 @@ finish
 cat "$work/ctrl.out" "$work/sim.out"
 echo "network backlog drops during the test: $(( $(softnet_dropped) - dropped_before ))"
 python3 "$here/can_check_story.py" "$work" || fail "checks"
+# the recorded demo: the node bus log decoded with the project's DBC files
+"$cli" monitor --replay "$work/node.log" > "$work/replay.out" || fail "monitor --replay: $(tail -n 3 "$work/replay.out")"
+echo "--- decoded node bus (walkreach monitor --replay), the first frame of each state and the refusals:"
+for s in walking reaching holding returning; do grep -m1 "STATUS state=$s" "$work/replay.out"; done
+grep "REJECT" "$work/replay.out" | head -n 2
+tail -n 1 "$work/replay.out"
 echo "PASS: the story over CAN"
