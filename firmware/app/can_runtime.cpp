@@ -401,7 +401,9 @@ int run_can(const CanRuntimeOptions& options) {
           if (walk_owner) control::stop(g_walk);
           if (fault == canopen::RobotFault::none) fault = canopen::RobotFault::stop_commanded;
         } else if (action.command == canopen::NodeCommand::resume) {
-          if (backend.clear_fault() == hal::HalStatus::ok && controller.start(sensors) == Status::ok) {
+          // only after a stop: a resume during a walk would freeze the robot in mid-step
+          if (fault != canopen::RobotFault::none && backend.clear_fault() == hal::HalStatus::ok &&
+              controller.start(sensors) == Status::ok) {
             fault = canopen::RobotFault::none;
             fault_node = 0;
             walk_owner = false;  // resumed on the posture controller, holding the measured posture
@@ -475,6 +477,10 @@ int run_can(const CanRuntimeOptions& options) {
         walk_bound = !walk_owner && bind_walking(slots, slot_images, model_hash);
       }
     } else {
+      if (rebind_pending) {  // activated during a walk that a stop then ended
+        rebind_pending = false;
+        walk_bound = bind_walking(slots, slot_images, model_hash);
+      }
       static_cast<void>(controller.tick(sensors, now_us, dt_us, command));
     }
     return true;

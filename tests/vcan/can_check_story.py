@@ -113,6 +113,8 @@ print("sensor frames: sent %d (send dropped %d), received %d" %
 check(sim.get("sensor_frames_sent", 0) > 0 and sim.get("sensor_frames_sent") == sensor_rx,
       "every sensor frame sent was received")
 emulated = os.environ.get("WALKREACH_VCAN_EMULATED") == "1"
+if not emulated:
+    check(sim.get("sensor_frames_send_dropped", 0) == 0, "no sensor frame refused by a full send queue")
 can_check.judge_frames(sim, [nums], check, emulated)
 for b in sim["buses"]:
     print("bus %s: measured load %.1f %%" % (b["name"], 100 * (b["measured_load"] or 0)))

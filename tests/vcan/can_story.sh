@@ -24,14 +24,13 @@ cp "$cli" "$work/walkreach" && cli="$work/walkreach"
 . "$here/can_rt_setup.sh"
 dropped_before=$(softnet_dropped)
 # The test bench (this script, candump, walkreach goal) is a separate computer on a real
-# robot. In UML it shares the one CPU with the FIFO controller and virtual robot, which an
-# emulated controller keeps busy: at normal priority the bench then sent the mid-walk goal
-# after the walk had ended. With an emulated controller it runs above them (it mostly
-# sleeps); natively it stays at normal priority, where its polling would stretch the
-# controller's periods that are judged there.
-if [ ${#emu[@]} -gt 0 ]; then
-  chrt -f -p 60 $$ > /dev/null 2>&1 || echo "note: the test bench runs without real-time priority"
-fi
+# robot. In UML it shares the one CPU with the FIFO controller and virtual robot; starved
+# at normal priority (an emulated controller, or a loaded host), it sent the mid-walk goal
+# after the walk had ended. candump and the window from goal 2 to goal 3 run at FIFO 60,
+# above them; the rest of the script at normal priority, since its polling at FIFO 60
+# stretched the controller's periods.
+bench_rt() { chrt -f -p 60 $$ > /dev/null 2>&1 || echo "note: the test bench runs without real-time priority"; }
+bench_normal() { chrt -o -p 0 $$ > /dev/null 2>&1 || true; }
 ctrl_pid= sim_pid= dump_pid=
 finish() {
   if [ -n "$ctrl_pid" ] && kill -TERM "$ctrl_pid" 2>/dev/null; then wait "$ctrl_pid" 2>/dev/null; fi
@@ -55,7 +54,7 @@ wait_state() {  # state (hex byte) seconds: wait until a STATUS frame has shown 
 
 # STATUS, REJECT, TELEMETRY and GOAL frames, line-buffered (the script reads STATUS from it as
 # it runs); the kernel filter keeps the table download's 24,000 SDO frames from waking it
-stdbuf -oL candump -L vcan4,190:7FF,290:7FF,390:7FF,210:7FF > "$work/node.log" &
+chrt -f 60 stdbuf -oL candump -L vcan4,190:7FF,290:7FF,390:7FF,210:7FF > "$work/node.log" &
 dump_pid=$!
 "$sim" --robot ode --scene-from-goals --node-bus vcan4 --rt-priority 40 --report "$work/sim.json" \
   --truth-log "$work/truth.csv" > "$work/sim.out" 2>&1 &
@@ -76,11 +75,12 @@ echo "== a goal before any table: refused"
 cansend vcan4 210#280A0000C8000100   # goal 1: 2.600 m, 0 m, 0.200 m
 sleep 0.5
 echo "== flash the trained primitive table"
-# at normal priority: a download at the bench's FIFO 60 held UML's CPU from the controller
-chrt -o 0 "$cli" flash --bus vcan4 --key "$work/test.key" --no-progress --timeout 10 "$work/prim.table" > "$work/flash.out" 2>&1 \
+# at normal priority: a download at FIFO 60 held UML's CPU from the controller
+"$cli" flash --bus vcan4 --key "$work/test.key" --no-progress --timeout 10 "$work/prim.table" > "$work/flash.out" 2>&1 \
   || fail "flash: $(cat "$work/flash.out")"
 cat "$work/flash.out"
 sleep 0.5
+bench_rt
 echo "== goal 2 with cansend: 2.5 m, object 0.15 m deep"
 cansend vcan4 210#C409000096000200   # goal 2: 2.500 m (0x09C4), 0 m, 0.150 m (0x0096)
 wait_state 04 10 || fail "the robot did not start walking"
@@ -97,6 +97,7 @@ replan=$(tail -n 1 "$work/truth.csv" | awk -F, -v cx="${cabinet_x% *}" -v cy="${
 read -r d2 y2 <<< "$replan"
 echo "== goal 3 mid-walk with walkreach goal: the drawer $d2 m ahead, $y2 m left of the pelvis now"
 "$cli" goal --bus vcan4 --distance "$d2" --lateral "$y2" --depth 0.15 --sequence 3 --timeout 5 > "$work/goal.out" 2>&1
+bench_normal
 cat "$work/goal.out"
 echo "== waiting for the reach and the return"
 wait_state 05 60 || fail "the robot did not reach"
@@ -113,7 +114,12 @@ python3 "$here/can_check_story.py" "$work" || fail "checks"
 # the recorded demo: the node bus log decoded with the project's DBC files
 "$cli" monitor --replay "$work/node.log" > "$work/replay.out" || fail "monitor --replay: $(tail -n 3 "$work/replay.out")"
 echo "--- decoded node bus (walkreach monitor --replay), the first frame of each state and the refusals:"
-for s in walking reaching holding returning; do grep -m1 "STATUS state=$s" "$work/replay.out"; done
+for s in walking reaching holding returning; do
+  grep -m1 "STATUS state=$s" "$work/replay.out" || fail "the decoded log has no STATUS state=$s"
+done
 grep "REJECT" "$work/replay.out" | head -n 2
+grep -q "REJECT reason=not_ready .*rejected_sequence=1 " "$work/replay.out" || fail "the decoded log lacks goal 1's not_ready"
+grep -q "REJECT reason=non_finite .*rejected_sequence=4 " "$work/replay.out" || fail "the decoded log lacks goal 4's non_finite"
+! grep -qE "unknown id|: dlc " "$work/replay.out" || fail "the decoded log has frames the DBC does not describe"
 tail -n 1 "$work/replay.out"
 echo "PASS: the story over CAN"

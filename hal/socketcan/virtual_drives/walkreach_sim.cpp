@@ -414,9 +414,11 @@ void on_sync(int b, std::uint64_t t) {
   // SYNC n-1 to SYNC n with the targets latched at n-1; the other buses' SYNC n find it done.
   if (g_ode != nullptr) {
     // Period n (SYNC n-1 to SYNC n) is simulated when some bus has seen SYNC n and every bus
-    // has latched its targets at SYNC n-1 (Bus::syncs counts the SYNCs seen on a bus).
-    std::uint64_t fewest = bus.syncs, most = bus.syncs;
-    for (int k = 0; k < g_bus_count; ++k) fewest = std::min(fewest, g_buses[k].syncs), most = std::max(most, g_buses[k].syncs);
+    // has latched its targets at SYNC n-1 (Bus::syncs counts the SYNCs seen on a bus; this
+    // bus's drives latch the SYNC just counted below, after the advance).
+    std::uint64_t fewest = bus.syncs - 1, most = bus.syncs;
+    for (int k = 0; k < g_bus_count; ++k)
+      if (k != b) fewest = std::min(fewest, g_buses[k].syncs), most = std::max(most, g_buses[k].syncs);
     while (g_ode->periods + 1 < most && g_ode->periods + 1 <= fewest) ode_period();
     send_sensor_frames(b);
   }
