@@ -26,7 +26,7 @@ struct SimOptions {
   // the walk to the drawer
   double distance_m = 0.0, depth_m = 0.2, lateral_m = 0.0;
   double jump_at_s = 0.0, jump_to_m = 0.0;
-  std::string filter = "legs", hands = "ik", footsteps = "planner", pointing = "on", model, table;
+  std::string filter = "legs", hands = "ik", footsteps = "planner", pointing = "on", mode = "closed-loop", model, table, executed;
   double max_duration_s = 40.0;
   bool no_plots = false;
   // which options were given (CLI11 counts)
@@ -78,6 +78,9 @@ int simulate(const SimOptions& o) {
     w.controller.footsteps = o.footsteps == "wpg" ? control::FootstepSource::wpg : control::FootstepSource::planner;
     w.controller.reach_pointing = o.pointing == "on";  // docs/control.md "Reach"
     w.max_duration_s = o.max_duration_s;
+    w.executed_csv = o.executed;
+    w.naive = o.mode == "naive";  // docs/eval.md "The naive baseline"
+    if (w.naive && !o.executed.empty()) throw UsageError{"--executed records the closed loop, not --mode naive"};
   }
   const host::RunResult r = host::run_simulation(rc);
   if (r.walk) {
@@ -152,6 +155,14 @@ WALKREACH_COMMAND(sim, "sim", "simulate HRP-2 in ODE: stand, a motion, or the wa
       ->needs(distance);
   app.add_option("--pointing", o->pointing, "walk: with --hands ik, the right hand points along its way into the drawer (docs/control.md)")
       ->check(CLI::IsMember({"on", "off"}))
+      ->needs(distance);
+  app.add_option("--mode", o->mode,
+                 "walk: the closed loop (planner, synthesis, WPG, filter, IK), or the naive baseline: a full-body table "
+                 "played to the servos (docs/eval.md)")
+      ->check(CLI::IsMember({"closed-loop", "naive"}))
+      ->needs(distance);
+  app.add_option("--executed", o->executed,
+                 "walk: write the executed motion as a demonstration CSV (walkreach-demo v1, docs/eval.md)")
       ->needs(distance);
   cli::add_number(app, "--max-duration", o->max_duration_s, "walk: stop the run after this long [s]")
       ->check(CLI::Range(1.0, 3600.0))

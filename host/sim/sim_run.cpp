@@ -11,6 +11,7 @@
 
 #include "firmware/common/latency_histogram.hpp"
 #include "firmware/control/controller.hpp"
+#include "firmware/control/naive_player.hpp"
 #include "firmware/control/tick_loop.hpp"
 #include "firmware/model/hrp2_robot.hpp"
 #include "firmware/control/walking.hpp"
@@ -19,6 +20,7 @@
 #include "host/common/csv_writer.hpp"
 #include "host/common/json_file.hpp"
 #include "host/common/table_file.hpp"
+#include "host/demos/demo_format.hpp"
 #include "host/model/urdf_model.hpp"
 #include "hal/sim/sim_hal.hpp"
 #include "hal/linux/heap_counter.hpp"
@@ -119,6 +121,9 @@ double median(std::vector<double> v) {
 control::WalkingModel g_walk_model;
 control::WalkingData g_walk;
 primitives::PrimitiveModel g_primitives;
+// The naive baseline (WalkRun::naive, docs/eval.md): the full-body table played as is.
+control::NaiveModel g_naive_model;
+control::NaiveData g_naive;
 
 // Signed distance of p to the convex polygon of the given corners (positive inside).
 double polygon_margin(const std::vector<Eigen::Vector2d>& pts, const Eigen::Vector2d& p) {
@@ -173,8 +178,15 @@ RunResult run_simulation(const RunConfig& config) {
     if (ps != primitives::PrimitiveStatus::ok)
       throw std::runtime_error(walk.primitive_table + ": primitive table refused: " + primitives::name(ps) +
                                (ps == primitives::PrimitiveStatus::table_invalid ? std::string(" (") + tables::name(ts) + ")" : ""));
-    const Status ws = control::init_model(walk.controller, *walk_robot, g_primitives, g_walk_model);
-    if (ws != Status::ok) throw std::runtime_error(std::string("walking controller refused its model: ") + name(ws));
+    if (walk.naive) {
+      const Status ns = control::init_naive(*walk_robot, g_primitives, g_naive_model);
+      if (ns != Status::ok)
+        throw std::runtime_error(walk.primitive_table + ": the naive baseline refused it (" + name(ns) +
+                                 (g_primitives.full_body ? ")" : "; it needs a full-body table: walkreach train --full-body)"));
+    } else {
+      const Status ws = control::init_model(walk.controller, *walk_robot, g_primitives, g_walk_model);
+      if (ws != Status::ok) throw std::runtime_error(std::string("walking controller refused its model: ") + name(ws));
+    }
     // The scene holds the cabinet where the last goal puts it (a goal jump moves it before
     // the robot is near: docs/sim.md "Walking to the drawer").
     sc.scene.drawer_distance = walk.jump_at_s >= 0.0 ? walk.jump_to_m : walk.goal.drawer_distance_m;
@@ -284,7 +296,9 @@ RunResult run_simulation(const RunConfig& config) {
     throw std::runtime_error("could not activate the controller");
   if (walk.enabled) {
     g_walk = control::WalkingData{};
-    const Status st = control::start(g_walk_model, g_walk, sensors);
+    g_naive = control::NaiveData{};
+    const Status st = walk.naive ? control::start_naive(g_naive_model, g_naive, sensors)
+                                 : control::start(g_walk_model, g_walk, sensors);
     if (st != Status::ok) throw std::runtime_error(std::string("walking controller did not start: ") + name(st));
     result.walk = true;
     result.state_sequence.push_back(control::name(g_walk.state));
@@ -298,7 +312,20 @@ RunResult run_simulation(const RunConfig& config) {
   // the impacts (finite-difference accelerations over a heel strike)
   std::vector<double> mb_abs[2], zmp_abs[2], zmp_controller_abs;
   double margin_min = 1e9;
+  // the executed motion as a demonstration (WalkRun::executed_csv): the HRP-2 joints the
+  // simulation has, in the demonstration format's names
+  demos::Trial executed;
+  std::vector<std::size_t> executed_joint;
+  Eigen::Vector3d executed_origin = Eigen::Vector3d::Zero();
+  if (walk.enabled && !walk.executed_csv.empty())
+    for (const std::string& n : demos::hrp2_joint_names()) {
+      const auto it = std::find(sc.joint_names.begin(), sc.joint_names.end(), n);
+      if (it == sc.joint_names.end()) throw std::runtime_error("executed motion: the simulation has no joint " + n);
+      executed.joint_names.push_back(n);
+      executed_joint.push_back(static_cast<std::size_t>(it - sc.joint_names.begin()));
+    }
   int last_step_index = 0;
+  bool naive_contact[2] = {true, true};
   wpg::SupportPhase last_phase = wpg::SupportPhase::double_support;
   bool goal_sent = false, jump_sent = false, grasp_measured = false, reach_measured = false;
   double done_since = -1.0;
@@ -350,12 +377,16 @@ RunResult run_simulation(const RunConfig& config) {
     hal::Goal goal;
     if (walk.enabled) {
       while (hal.poll_goal(goal)) {
-        const control::GoalRefusal refusal = control::submit_goal(g_walk_model, g_walk, goal);
+        const control::GoalRefusal refusal = walk.naive ? control::submit_naive_goal(g_naive_model, g_naive, goal)
+                                                        : control::submit_goal(g_walk_model, g_walk, goal);
+        const control::GoalVerdict verdict = walk.naive ? g_naive.last_verdict : g_walk.last_verdict;
         // the refusal, with the frame check's reason when that refused it
-        result.goal_verdict = refusal == control::GoalRefusal::invalid ? std::string("invalid: ") + control::name(g_walk.last_verdict)
+        result.goal_verdict = refusal == control::GoalRefusal::invalid ? std::string("invalid: ") + control::name(verdict)
                                                                         : std::string(control::name(refusal));
       }
-      if (control::tick(g_walk_model, g_walk, in, out) != Status::ok) ++result.tick_errors;
+      const Status ts = walk.naive ? control::tick_naive(g_naive_model, g_naive, in, out)
+                                   : control::tick(g_walk_model, g_walk, in, out);
+      if (ts != Status::ok) ++result.tick_errors;
     } else {
       // A refused goal is counted in telemetry().rejected_goals (last_verdict says why).
       while (hal.poll_goal(goal)) static_cast<void>(controller.submit_goal(goal));
@@ -371,10 +402,12 @@ RunResult run_simulation(const RunConfig& config) {
     const double t = static_cast<double>(tt.now_us) * 1e-6;
 
     // metrics
-    Eigen::Vector2d zmp_ref = s.com.head<2>();  // the CoM projection when no WPG runs (standing tests)
+    // the CoM projection when no WPG runs (standing tests, the naive baseline)
+    Eigen::Vector2d zmp_ref = s.com.head<2>();
+    const control::WalkState state_now = walk.naive ? g_naive.state : g_walk.state;
     if (walk.enabled) {
       const control::WalkingData& w = g_walk;
-      zmp_ref = plan_origin + Eigen::Vector2d(w.wpg_out.zmp[0], w.wpg_out.zmp[1]);
+      if (!walk.naive) zmp_ref = plan_origin + Eigen::Vector2d(w.wpg_out.zmp[0], w.wpg_out.zmp[1]);
       // goals: the first relative to the pelvis now; a jump relative to the pelvis then
       const Eigen::Vector3d pelvis = s.root_pose.translation();
       if (!goal_sent && t >= walk.goal_at_s) {
@@ -394,13 +427,41 @@ RunResult run_simulation(const RunConfig& config) {
         if (!hal.push_goal(g)) throw std::runtime_error("goal queue full: the scripted goal jump was not sent");
         jump_sent = true;
       }
-      if (result.state_sequence.back() != control::name(w.state)) result.state_sequence.push_back(control::name(w.state));
+      if (result.state_sequence.back() != control::name(state_now)) result.state_sequence.push_back(control::name(state_now));
       // heel strikes: the foot that landed, when the WPG counts a step
       // the swing foot of the single support that just ended (sim feet: [0] right, [1] left)
-      if (w.wpg_out.step_index != last_step_index) {
+      const char* heel_strike = "";
+      if (walk.naive) {
+        // no WPG counts the steps: a heel strike is a sole that touches down again
+        for (int f = 0; f < 2; ++f) {
+          const bool c = s.foot_contact[static_cast<std::size_t>(f)];
+          if (c && !naive_contact[f] && t > walk.goal_at_s) result.landings_x.push_back(s.sole_position[static_cast<std::size_t>(f)].x());
+          naive_contact[f] = c;
+        }
+      } else if (w.wpg_out.step_index != last_step_index) {
         const int landed = last_phase == wpg::SupportPhase::left_support ? 0 : 1;
         result.landings_x.push_back(s.sole_position[static_cast<std::size_t>(landed)].x());
         last_step_index = w.wpg_out.step_index;
+        heel_strike = landed == 0 ? "RHS" : "LHS";
+      }
+      // the executed motion: the synthesis tick the robot plays now, in its planned action
+      if (!executed_joint.empty() && w.state == control::WalkState::walking && w.consumed > 0 &&
+          w.consumed <= w.synthesis.plan.total_ticks) {
+        const std::uint32_t k = w.consumed - 1;
+        int a = 0;
+        while (a + 1 < w.synthesis.plan.count && w.synthesis.plan.actions[a + 1].start_tick <= k) ++a;
+        if (executed.time.empty()) executed_origin = pelvis;
+        const Eigen::Vector3d heading = s.root_pose.linear().col(0);
+        executed.time.push_back(static_cast<double>(executed.time.size()) * hal.period_us() * 1e-6);
+        executed.segment.push_back(a);
+        executed.action.push_back(static_cast<int>(w.synthesis.plan.actions[a].action));
+        executed.event.push_back(heel_strike);
+        executed.pelvis_x.push_back(pelvis.x() - executed_origin.x());
+        executed.pelvis_y.push_back(pelvis.y() - executed_origin.y());
+        executed.pelvis_yaw.push_back(std::atan2(heading.y(), heading.x()));
+        std::vector<double> q;
+        for (std::size_t j : executed_joint) q.push_back(s.q[j]);
+        executed.joints.push_back(std::move(q));
       }
       if (w.wpg_out.phase != wpg::SupportPhase::double_support) last_phase = w.wpg_out.phase;
       // multibody ZMP (physics) against the WPG reference
@@ -434,7 +495,7 @@ RunResult run_simulation(const RunConfig& config) {
       if (!corners.empty()) {
         const double margin = polygon_margin(corners, s.zmp_measured);
         margin_min = std::min(margin_min, margin);
-        const int st = static_cast<int>(w.state);
+        const int st = static_cast<int>(state_now);
         if (st >= 0 && st < Observer::kStates) margin_by_state[st] = std::min(margin_by_state[st], margin);
       }
       result.drawer_opening_m = std::max(result.drawer_opening_m, simulation.scene().drawer_opening);
@@ -456,14 +517,14 @@ RunResult run_simulation(const RunConfig& config) {
         result.reach_distance_m = c * d.x() + sn * d.y();
         reach_measured = true;
       }
-      if (w.state == control::WalkState::standing && result.state_sequence.size() > 1 && done_since < 0.0) done_since = t;
+      if (state_now == control::WalkState::standing && result.state_sequence.size() > 1 && done_since < 0.0) done_since = t;
       // a refused first goal: the robot keeps standing; the run ends after settle_s of it
       if (goal_sent && result.state_sequence.size() == 1 && result.goal_verdict != "none" && done_since < 0.0)
         done_since = t;
       if (done_since >= 0.0 && t - done_since >= walk.settle_s) {
         return false;
       }
-      if (w.state == control::WalkState::stopped) {
+      if (state_now == control::WalkState::stopped) {
         return false;
       }
     }
@@ -481,7 +542,7 @@ RunResult run_simulation(const RunConfig& config) {
     }
     if (config.motion == Motion::stand && t > 2.0 && (config.push.time_s < 0.0 || t < config.push.time_s))
       result.force_sum_error_max_pct = std::max(result.force_sum_error_max_pct, 100.0 * std::fabs(s.vertical_force - mg) / mg);
-    const int state = walk.enabled ? static_cast<int>(g_walk.state) : -1;
+    const int state = walk.enabled ? static_cast<int>(state_now) : -1;
     for (int leg = 0; leg < 2; ++leg) {
       const std::size_t ankle = static_cast<std::size_t>(6 * leg + 4);
       if (ankle >= s.tau.size()) continue;
@@ -508,7 +569,7 @@ RunResult run_simulation(const RunConfig& config) {
       const double ox = plan_origin.x(), oy = plan_origin.y();
       const Eigen::Vector3d hr = simulation.frame_pose(sc.hand_frames[0]).translation();
       const Eigen::Vector3d hl = simulation.frame_pose(sc.hand_frames[1]).translation();
-      f.cell(walk.enabled ? static_cast<int>(w.state) : -1);
+      f.cell(walk.enabled ? static_cast<int>(state_now) : -1);
       f.cells({ox + w.wpg_out.com_pos[0], oy + w.wpg_out.com_pos[1], ox + w.targets.com_x, oy + w.targets.com_y,
                w.ik.com_error});
       f.cell(static_cast<int>(w.ik_status));
@@ -595,18 +656,36 @@ RunResult run_simulation(const RunConfig& config) {
       for (int i = 0; i < w.footstep_plan.count; ++i)
         result.planned_landings_x.push_back(plan_origin.x() + w.footstep_plan.steps[i].x);
     } else {
-      for (int i = 0; i < w.plan.footstep_count; ++i)
-        result.planned_landings_x.push_back(plan_origin.x() + w.plan_origin_x + w.plan.footsteps[i].x);
+      const planner::Plan& plan = walk.naive ? g_naive.plan : w.plan;  // the naive baseline plans from the origin
+      for (int i = 0; i < plan.footstep_count; ++i)
+        result.planned_landings_x.push_back(plan_origin.x() + (walk.naive ? 0.0 : w.plan_origin_x) + plan.footsteps[i].x);
     }
     for (std::size_t i = 1; i < result.landings_x.size(); ++i) result.steps_m.push_back(result.landings_x[i] - result.landings_x[i - 1]);
     for (std::size_t i = 1; i < result.planned_landings_x.size(); ++i)
       result.planned_steps_m.push_back(result.planned_landings_x[i] - result.planned_landings_x[i - 1]);
-    result.planned_reach_m = w.plan.count > 0 ? w.plan.reach : -1.0;
+    const planner::Plan& plan = walk.naive ? g_naive.plan : w.plan;
+    result.planned_reach_m = plan.count > 0 ? plan.reach : -1.0;
     result.reached = result.hand_error_object_m >= 0.0 && result.hand_error_object_m <= 0.02;
     double worst = 0.0;
     for (int j = 0; j < nj; ++j) worst = std::max(worst, std::fabs(s.q[static_cast<std::size_t>(j)] - q_posture[static_cast<std::size_t>(j)]));
     result.final_joint_error_rad = worst;
-    result.back_in_half_sitting = worst <= 0.02 && w.state == control::WalkState::standing;
+    result.back_in_half_sitting = worst <= 0.02 && (walk.naive ? g_naive.state : w.state) == control::WalkState::standing;
+    if (!executed_joint.empty()) {
+      // metadata as the demonstrations carry it (docs/primitives.md), measured in this run
+      auto number = [](double v) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%.6f", v);
+        return std::string(b);
+      };
+      executed.meta["start_distance_m"] = number(result.scene.drawer_distance - executed_origin.x());
+      executed.meta["object_depth_m"] = number(result.scene.object_depth);
+      executed.meta["drawer_pull_m"] = number(result.drawer_opening_m);
+      if (result.reach_distance_m >= 0.0) executed.meta["reach_distance_m"] = number(result.reach_distance_m);
+      executed.meta["source"] = "walkreach sim (executed, closed loop)";
+      executed.meta["fell"] = result.fell ? "1" : "0";
+      if (executed.time.size() < 2) throw std::runtime_error("executed motion: the walk recorded fewer than 2 ticks");
+      demos::write_trial_csv(walk.executed_csv, executed);
+    }
   }
   log.reset();
   frames.reset();
@@ -648,7 +727,8 @@ void write_metrics(const RunConfig& config, const RunResult& r, const std::strin
   m["replans"] = r.replans;
   m["state_sequence"] = r.state_sequence;
   m["zmp_error_rms_mm"] = {{"x", r.zmp_error_rms_mm[0]}, {"y", r.zmp_error_rms_mm[1]}};
-  m["zmp_reference"] = r.walk ? "wpg" : "com_ground_projection";
+  m["zmp_reference"] = r.walk && !config.walk.naive ? "wpg" : "com_ground_projection";
+  m["mode"] = !r.walk ? "stand" : config.walk.naive ? "naive" : "closed_loop";
   m["zmp_controller_error_mm"] =
       r.walk ? Json{{"median", r.zmp_controller_error_median_mm}, {"max", r.zmp_controller_error_max_mm},
                     {"ticks", r.zmp_controller_ticks}}

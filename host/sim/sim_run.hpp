@@ -47,6 +47,14 @@ struct WalkRun {
   double settle_s = 2.0;                     // [s] standing after the return before the run ends
   double max_duration_s = 40.0;
   control::WalkingConfig controller;
+  // The executed motion as a demonstration (walkreach-demo v1, docs/primitives.md): every
+  // tick of the walking state (the synthesis' actions as segments, the heel strikes as
+  // events, the simulator's pelvis and measured joints), written at the end of the run.
+  // The training loop of Sec. 4.3 learns from these (docs/eval.md). Empty: none.
+  std::string executed_csv;
+  // The naive baseline (Sec. 4.5, control::NaivePlayer): a full-body primitive table played
+  // to the servos, without the WPG, the dynamic filter and the IK (docs/eval.md).
+  bool naive = false;
 };
 
 struct RunConfig {
