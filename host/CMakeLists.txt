@@ -2,7 +2,7 @@
 # the walkreach executable or builds a library the CLI links.
 # JSON the tools write and read: nlohmann/json (docs/host.md "Files the tools write").
 find_package(nlohmann_json 3.11 REQUIRED)
-add_library(wr_host_common STATIC common/table_file.cpp common/json_file.cpp common/csv_writer.cpp
+add_library(wr_host_common STATIC common/table_file.cpp common/json_file.cpp common/csv_writer.cpp common/files.cpp common/process_pool.cpp
                                   common/plot_script.cpp)
 target_link_libraries(wr_host_common PUBLIC wr_tables walkreach_host_flags nlohmann_json::nlohmann_json)
 # the plot scripts live in the source tree (docs/host.md "Plots")

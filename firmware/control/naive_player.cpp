@@ -17,7 +17,8 @@ double quintic_fade(double u) {
 
 }  // namespace
 
-Status init_naive(const model::Model& robot, const primitives::PrimitiveModel& primitives, NaiveModel& out) {
+Status init_naive(const model::Model& robot, const primitives::PrimitiveModel& primitives, NaiveModel& out,
+                  double max_step) {
   out.valid = false;
   out.robot = &robot;
   out.primitives = &primitives;
@@ -26,6 +27,8 @@ Status init_naive(const model::Model& robot, const primitives::PrimitiveModel& p
   for (int i = 0; i < primitives.nj; ++i)
     if (primitives.joint_index[i] >= static_cast<std::uint32_t>(robot.n_joints)) return Status::invalid_argument;
   if (primitives::load_planner_model(primitives, out.planner) != planner::PlannerStatus::ok) return Status::not_ready;
+  if (!(max_step >= 0.0)) return Status::invalid_argument;
+  out.planner.max_step = max_step;
   out.valid = true;
   return Status::ok;
 }

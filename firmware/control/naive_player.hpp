@@ -40,7 +40,10 @@ struct NaiveModel {
 };
 
 // invalid_argument: the table is not a full-body table, or mixes a joint the robot lacks.
-Status init_naive(const model::Model& robot, const primitives::PrimitiveModel& primitives, NaiveModel& out);
+// `max_step` [m]: the planner's longest step between footsteps (planner::PlannerModel),
+// the closed loop's by default, so that a goal gets the plan the training runs had.
+Status init_naive(const model::Model& robot, const primitives::PrimitiveModel& primitives, NaiveModel& out,
+                  double max_step = WalkingConfig{}.wpg.step_x_max);
 
 struct NaiveData {
   WalkState state = WalkState::standing;  // standing or walking (the synthesis plays)

@@ -321,7 +321,7 @@ TrainResult train(const std::vector<demos::Trial>& trials, const std::vector<dem
   js["lwlr_memory"] = {memory[0].size(), memory[1].size(), memory[2].size()};
   js["planner"] = {{"reach0_m", res.planner[0]}, {"reach_per_depth", res.planner[1]},
                    {"reach_per_step_m", res.planner[2]}, {"l1_nominal_m", res.planner[4]},
-                   {"l2_nominal_m", res.planner[7]}};
+                   {"l2_nominal_m", res.planner[7]}, {"drawer_pull_m", res.planner[3]}};
   js["table_bytes"] = res.table.size();
   char hash[17];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(model_hash));

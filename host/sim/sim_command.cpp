@@ -28,7 +28,7 @@ struct SimOptions {
   double jump_at_s = 0.0, jump_to_m = 0.0;
   std::string filter = "legs", hands = "ik", footsteps = "planner", pointing = "on", mode = "closed-loop", model, table, executed;
   double max_duration_s = 40.0;
-  bool no_plots = false;
+  bool no_plots = false, no_logs = false;
   // which options were given (CLI11 counts)
   bool push = false, scene = false, walk = false, jump = false;
 };
@@ -39,6 +39,7 @@ int simulate(const SimOptions& o) {
   rc.posture = o.posture;
   rc.duration_s = o.duration_s;
   rc.out_dir = o.out;
+  rc.write_logs = !o.no_logs;
   if (!host::parse_motion(o.motion, rc.motion)) throw UsageError{"unknown --motion '" + o.motion + "'"};
   if (o.push) {
     rc.push.force = Eigen::Vector3d(o.push_N, 0.0, 0.0);
@@ -98,8 +99,9 @@ int simulate(const SimOptions& o) {
               r.zmp_error_rms_mm[0], r.zmp_error_rms_mm[1], r.zmp_multibody_rms_mm, r.grf_peak_N,
               r.ankle_pitch_torque_peak_Nm);
   if (!rc.out_dir.empty()) {
-    std::printf("wrote %s, %s, %s\n", r.metrics_path.c_str(), r.log_path.c_str(), r.frames_path.c_str());
-    if (!o.no_plots) {
+    std::printf("wrote %s%s%s%s%s\n", r.metrics_path.c_str(), r.log_path.empty() ? "" : ", ", r.log_path.c_str(),
+                r.frames_path.empty() ? "" : ", ", r.frames_path.c_str());
+    if (!o.no_plots && !o.no_logs) {
       const host::PlotResult plotted = host::run_plot_script("host/sim/plot_sim.py", rc.out_dir);
       if (plotted != host::PlotResult::written) {
         std::fprintf(stderr, "walkreach sim: plots not written (%s)\n", host::name(plotted));
@@ -121,6 +123,7 @@ WALKREACH_COMMAND(sim, "sim", "simulate HRP-2 in ODE: stand, a motion, or the wa
   app.add_option("--iterations", o->iterations, "quick-step iterations")->check(CLI::Range(1, 10000));
   cli::add_number(app, "--physics-dt", o->physics_dt_s, "physics step [s]")->check(CLI::Range(1e-6, 0.005));
   app.add_flag("--no-plots", o->no_plots, "do not run the plot script");
+  app.add_flag("--no-logs", o->no_logs, "write metrics.json only (no log.csv, frames.csv or plots)");
   // standing, a motion, a push, a scene without a walk
   auto* duration = cli::add_number(app, "--duration", o->duration_s, "simulated time [s]")->check(CLI::Range(1e-6, 3600.0));
   auto* motion = app.add_option("--motion", o->motion, "stand, squat or weight-shift");

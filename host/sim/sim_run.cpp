@@ -69,6 +69,8 @@ class Observer final : public hal::SimHal::StepObserver {
     limits_.resize(static_cast<std::size_t>(sim.joint_count()));
     for (int i = 0; i < sim.joint_count(); ++i) limits_[static_cast<std::size_t>(i)] = sim.torque_limit(i);
   }
+  // which joints are the legs' (the feasibility of the training loop looks at them apart)
+  void set_leg_joints(std::vector<bool> legs) { legs_ = std::move(legs); }
   void on_physics_step(const sim::Simulation& sim) override {
     const sim::SimSensors& s = sim.sensors();
     sim.robot_joint_positions(q_robot_);
@@ -82,19 +84,21 @@ class Observer final : public hal::SimHal::StepObserver {
       grf_peak = std::max(grf_peak, fz);
       if (state >= 0 && state < kStates) grf_by_state[state] = std::max(grf_by_state[state], fz);
     }
-    bool saturated = false;
+    bool saturated = false, legs_saturated = false;
     for (std::size_t i = 0; i < limits_.size(); ++i) {
       const double r = std::fabs(s.tau[i]) / limits_[i];
       ratio_max = std::max(ratio_max, r);
       saturated |= r > 0.999;
+      if (i < legs_.size() && legs_[i]) legs_saturated |= r > 0.999;
     }
     saturated_steps += saturated ? 1 : 0;
+    leg_saturated_steps += legs_saturated ? 1 : 0;
   }
   Eigen::Vector2d zmp_multibody = Eigen::Vector2d::Zero();
   double zmp_sq = 0.0;
   std::uint64_t zmp_n = 0;
   double grf_peak = 0.0, ratio_max = 0.0;
-  std::uint64_t saturated_steps = 0;
+  std::uint64_t saturated_steps = 0, leg_saturated_steps = 0;
   // the controller state the physics steps run in (set by the loop; -1: no walk)
   static constexpr int kStates = static_cast<int>(control::WalkState::stopped) + 1;
   int state = -1;
@@ -103,6 +107,7 @@ class Observer final : public hal::SimHal::StepObserver {
  private:
   sim::MultibodyZmp mbz_;
   std::vector<double> q_robot_, limits_;
+  std::vector<bool> legs_;
 };
 
 LatencyHistogram g_tick_us;  // 160 KiB: static
@@ -204,14 +209,21 @@ RunResult run_simulation(const RunConfig& config) {
   std::unique_ptr<CsvWriter> log, frames;
   if (!config.out_dir.empty()) {
     ::mkdir(config.out_dir.c_str(), 0755);  // exists already: fine; failures show on open
-    result.log_path = config.out_dir + "/log.csv";
-    result.frames_path = config.out_dir + "/frames.csv";
+    if (config.write_logs) {
+      result.log_path = config.out_dir + "/log.csv";
+      result.frames_path = config.out_dir + "/frames.csv";
+    }
     result.metrics_path = config.out_dir + "/metrics.json";
   }
 
   sim::Simulation simulation(sc);
   hal::SimHal hal(simulation);
   Observer observer(simulation);
+  {
+    std::vector<bool> legs;
+    for (const std::string& n : sc.joint_names) legs.push_back(n.find("LEG_") != std::string::npos);
+    observer.set_leg_joints(legs);
+  }
   hal.set_observer(&observer);
   const int nj = simulation.joint_count();
   const sim::RobotDescription& robot = simulation.robot();
@@ -232,7 +244,7 @@ RunResult run_simulation(const RunConfig& config) {
 
   // log.csv and frames.csv columns (docs/sim.md "log.csv", "frames.csv")
   const std::vector<std::string> extra_frames = {sc.sole_frames[0], sc.sole_frames[1], sc.hand_frames[0], sc.hand_frames[1]};
-  if (!config.out_dir.empty()) {
+  if (!result.log_path.empty()) {
     std::vector<std::string> columns = {"t"};
     for (const char* block : {"q_ref", "q", "tau"})
       for (const std::string& n : sc.joint_names) columns.push_back(std::string(block) + "." + n);
@@ -326,6 +338,21 @@ RunResult run_simulation(const RunConfig& config) {
     }
   int last_step_index = 0;
   bool naive_contact[2] = {true, true};
+  // lateral ZMP per stance interval (Fig. 14): while walking, each stretch of ticks with
+  // exactly one sole in contact (the simulator's contacts, for both modes) of at least
+  // kMinStance; the measured ZMP's y minus the reference's (the WPG's; the CoM projection
+  // for the naive baseline), world frame
+  constexpr double kMinStance = 0.2;  // [s] shorter stretches are contact chatter at impacts
+  int stance_foot = -1;
+  double stance_n = 0.0, stance_sum = 0.0, stance_sq = 0.0;
+  auto close_stance = [&] {
+    if (stance_foot >= 0 && stance_n * hal.period_us() * 1e-6 >= kMinStance) {
+      const double mean = stance_sum / stance_n;
+      result.zmp_lateral_std_by_stance_mm.push_back(1e3 * std::sqrt(std::max(0.0, stance_sq / stance_n - mean * mean)));
+    }
+    stance_foot = -1;
+    stance_n = stance_sum = stance_sq = 0.0;
+  };
   wpg::SupportPhase last_phase = wpg::SupportPhase::double_support;
   bool goal_sent = false, jump_sent = false, grasp_measured = false, reach_measured = false;
   double done_since = -1.0;
@@ -444,6 +471,16 @@ RunResult run_simulation(const RunConfig& config) {
         last_step_index = w.wpg_out.step_index;
         heel_strike = landed == 0 ? "RHS" : "LHS";
       }
+      {
+        const bool r = s.foot_contact[0], l = s.foot_contact[1];
+        const int foot = state_now == control::WalkState::walking && r != l ? (r ? 0 : 1) : -1;
+        if (foot != stance_foot) close_stance();
+        if (foot >= 0) {
+          stance_foot = foot;
+          const double y = s.zmp_measured.y() - zmp_ref.y();  // the deviation from the reference
+          stance_n += 1.0, stance_sum += y, stance_sq += y * y;
+        }
+      }
       // the executed motion: the synthesis tick the robot plays now, in its planned action
       if (!executed_joint.empty() && w.state == control::WalkState::walking && w.consumed > 0 &&
           w.consumed <= w.synthesis.plan.total_ticks) {
@@ -515,6 +552,10 @@ RunResult run_simulation(const RunConfig& config) {
         const double c = std::cos(w.goal_yaw), sn = std::sin(w.goal_yaw);
         const Eigen::Vector3d d = simulation.scene().object_position - pelvis;
         result.reach_distance_m = c * d.x() + sn * d.y();
+        // ... and from the middle of the soles, where the planner puts the pelvis (the IK
+        // moves the pelvis back to hold the CoM while the arms reach forward)
+        const Eigen::Vector3d ds = simulation.scene().object_position - 0.5 * (s.sole_position[0] + s.sole_position[1]);
+        result.reach_from_stance_m = c * ds.x() + sn * ds.y();
         reach_measured = true;
       }
       if (state_now == control::WalkState::standing && result.state_sequence.size() > 1 && done_since < 0.0) done_since = t;
@@ -599,6 +640,7 @@ RunResult run_simulation(const RunConfig& config) {
   auto hooks = control::callable_hooks(before_wait, on_wake, control_tick, on_written);
   const control::TickLoopResult loop = control::run_ticks(hal, ticks, now_us, sensors, command, hooks);
   HeapCounter::enable(false);  // a loop the simulation ended (stopped) ends in its wait
+  close_stance();
   result.tick_errors += loop.wait_errors + loop.read_errors + loop.write_errors;
   if (log) log->close();
   if (frames) frames->close();
@@ -631,6 +673,7 @@ RunResult run_simulation(const RunConfig& config) {
   }
   result.torque_limit_ratio_max = observer.ratio_max;
   result.torque_saturated_steps = observer.saturated_steps;
+  result.leg_torque_saturated_steps = observer.leg_saturated_steps;
   result.tick_us = Statistics{g_tick_us.percentile(0.5), g_tick_us.percentile(0.99), g_tick_us.max()};
   result.heap_allocations = heap_tick;
   result.sim_heap_allocations = heap_sim;
@@ -709,6 +752,7 @@ void write_metrics(const RunConfig& config, const RunResult& r, const std::strin
   m["planned_landings_x_m"] = walk_list(r.planned_landings_x);
   m["reach_distance_m"] = walk_number(r.reach_distance_m, r.reach_distance_m >= 0);
   m["planned_reach_m"] = walk_number(r.planned_reach_m, r.planned_reach_m >= 0);
+  m["reach_from_stance_m"] = walk_number(r.reach_from_stance_m, r.reach_distance_m >= 0);
   m["drawer_opening_m"] = walk_number(r.drawer_opening_m);
   m["handle_grasped"] = walk_bool(r.handle_grasped);
   m["hand_error_m"] = {{"handle", walk_number(r.hand_error_handle_m, r.hand_error_handle_m >= 0)},
@@ -743,6 +787,7 @@ void write_metrics(const RunConfig& config, const RunResult& r, const std::strin
   m["back_in_half_sitting"] = walk_bool(r.back_in_half_sitting);
   m["final_joint_error_rad"] = walk_number(r.final_joint_error_rad);
   m["zmp_lateral_std_mm"] = r.zmp_lateral_std_mm;
+  m["zmp_lateral_std_by_stance_mm"] = walk_list(r.zmp_lateral_std_by_stance_mm);
   m["zmp_multibody_rms_mm"] = r.zmp_multibody_rms_mm;
   m["force_sum_error_max_pct"] = r.force_sum_error_max_pct;
   m["ankle_pitch_torque_peak_Nm"] = r.ankle_pitch_torque_peak_Nm;
@@ -756,6 +801,7 @@ void write_metrics(const RunConfig& config, const RunResult& r, const std::strin
   m["peaks_by_state"] = by_state;
   m["torque_limit_ratio_max"] = r.torque_limit_ratio_max;
   m["torque_saturated_steps"] = r.torque_saturated_steps;
+  m["leg_torque_saturated_steps"] = r.leg_torque_saturated_steps;
   m["tick_us"] = {{"median", r.tick_us.median}, {"p99", r.tick_us.p99}, {"max", r.tick_us.max}};
   // null under sanitizers, whose allocator the counter cannot see (docs/sim.md)
   m["heap_allocations"] = r.heap_counted ? Json(r.heap_allocations) : Json(nullptr);

@@ -64,6 +64,7 @@ struct RunConfig {
   Motion motion = Motion::stand;
   Push push;
   std::string out_dir;        // empty: no files
+  bool write_logs = true;     // log.csv and frames.csv in out_dir (false: metrics.json only)
   int frames_every_ticks = 20;  // stick-figure frames every 0.1 s
   WalkRun walk;
 };
@@ -105,6 +106,7 @@ struct RunResult {
   std::vector<StatePeaks> peaks_by_state;
   double torque_limit_ratio_max = 0.0;   // max over joints and physics steps of |tau| / limit
   std::uint64_t torque_saturated_steps = 0;  // physics steps with some joint at its limit
+  std::uint64_t leg_torque_saturated_steps = 0;  // ... with some leg joint at its limit
   Statistics tick_us;                    // controller tick (read + tick + write) [us]
   std::uint64_t heap_allocations = 0;    // inside the controller tick path after start
   std::uint64_t sim_heap_allocations = 0;  // inside the physics steps (ODE)
@@ -124,6 +126,7 @@ struct RunResult {
   std::vector<double> landings_x, planned_landings_x;  // [m] world x of each heel strike
   std::vector<double> steps_m, planned_steps_m;        // [m] between successive heel strikes
   double reach_distance_m = -1.0, planned_reach_m = -1.0;  // pelvis to object, walking direction
+  double reach_from_stance_m = -1.0;  // the middle of the soles to the object, at the same instant
   double zmp_multibody_error_rms_mm[2] = {0.0, 0.0};   // sim multibody ZMP vs the WPG reference
   double zmp_multibody_error_median_mm[2] = {0.0, 0.0};  // median |error|, the same ticks (robust to impacts)
   // The controller's measured ZMP (control::measured_zmp: its F/T readings on its own
@@ -133,6 +136,10 @@ struct RunResult {
   double zmp_controller_error_median_mm = 0.0, zmp_controller_error_max_mm = 0.0;
   std::size_t zmp_controller_ticks = 0;
   double zmp_error_median_mm[2] = {0.0, 0.0};            // measured ZMP vs the reference, median |error|
+  // Fig. 14: the standard deviation of the measured ZMP's lateral deviation from the
+  // reference over each single-support interval of the walk (the simulator's contacts;
+  // intervals of at least 0.2 s) [mm]
+  std::vector<double> zmp_lateral_std_by_stance_mm;
   double zmp_support_margin_min_mm = 0.0; // measured ZMP to the support polygon edge (negative: outside)
   bool back_in_half_sitting = false;      // joints within 0.02 rad of half-sitting at the end
   double final_joint_error_rad = 0.0;
