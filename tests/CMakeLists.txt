@@ -30,7 +30,7 @@ endif()
 add_subdirectory(unit)
 add_subdirectory(vcan)
 # One folder per stage, mirroring firmware/ and host/: added when present.
-foreach(stage model qp wpg sim planner primitives can filter ik control host)
+foreach(stage model qp wpg sim planner primitives can filter ik control host eval)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
     add_subdirectory(${stage})
   endif()

@@ -29,6 +29,8 @@ packages=(
   clang-14 libclang-rt-14-dev
   # plots
   python3-matplotlib python3-pil python3-numpy
+  # the evaluation across processes and machines (docs/eval.md "Past one machine")
+  parallel
 )
 
 missing=()

@@ -9,9 +9,15 @@
 #   5. the ODE HRP-2 standing in half-sitting, 10 s          (walkreach sim)
 #   6. the firmware's 5 ms control loop against the mock HAL for 3 s of real time, printing
 #      tick timing                                          (walkreach-controller)
-#   7. the walk to the drawer in the ODE simulation: the whole closed loop (planner,
-#      synthesis, WPG, dynamic filter, IK) open loop on the servos, on a default goal and on
-#      a goal that jumps mid-walk; key metrics printed  (walkreach sim --distance)
+#   7. the training loop of the paper's Sec. 4.3: the demonstrations' goals walked in the
+#      closed loop in ODE, the feasible runs kept, the optimized primitives and the naive
+#      baseline's full-body tables learned from them     (walkreach train-loop)
+#   8. the walk to the drawer in the ODE simulation on the optimized primitives: the whole
+#      closed loop (planner, synthesis, WPG, dynamic filter, IK) open loop on the servos,
+#      on a default goal and on a goal that jumps mid-walk; key metrics printed
+#                                                         (walkreach sim --distance)
+#   9. the paper's comparison on 6 novel goals: ours against the naive baseline, report
+#      with the paper's numbers                          (walkreach eval --quick)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash toolchain/install-deps.sh
@@ -38,7 +44,9 @@ echo "==== 5. simulation: half-sitting, 10 s"
 $W sim --posture half-sitting --duration 10 --out "$out/sim"
 echo "==== 6. firmware control loop, mock HAL, 3 s real time"
 build/host/firmware/app/walkreach-controller --hal mock --seconds 3
-echo "==== 7. the walk to the drawer: 2.6 m, object 0.20 m deep; then a goal that jumps from 2.6 m to 3.1 m at t = 2 s"
+echo "==== 7. the training loop (paper Sec. 4.3): the demonstrations' goals walked in the closed loop, the feasible runs kept, the optimized primitives and the naive baseline learned from them (cached)"
+$W train-loop --demos "$out/demos" --model "$out/hrp2.model" --out "$out/training" --jobs "$(nproc)" 2>&1 | grep -v "runs \["
+echo "==== 8. the walk to the drawer on the optimized primitives: 2.6 m, object 0.20 m deep; then a goal that jumps from 2.6 m to 3.1 m at t = 2 s"
 walk_summary() {
   python3 - "$1" <<'PY'
 import json, sys
@@ -58,9 +66,11 @@ print("  while walking: ankle pitch peak %.0f N m (paper's limit 30), GRF peak %
 print("  ZMP multibody vs WPG reference, median [mm]:", m["zmp_multibody_error_median_mm"], "| tick [us]:", m["tick_us"])
 PY
 }
-$W sim --distance 2.6 --depth 0.2 --model "$out/hrp2.model" --table "$out/primitives.table" --out "$out/walk" --no-plots
+$W sim --distance 2.6 --depth 0.2 --model "$out/hrp2.model" --table "$out/training/primitives.table" --out "$out/walk" --no-plots
 walk_summary "$out/walk"
-$W sim --distance 2.6 --depth 0.2 --jump-at 2.0 --jump-to 3.1 --model "$out/hrp2.model" --table "$out/primitives.table" \
+$W sim --distance 2.6 --depth 0.2 --jump-at 2.0 --jump-to 3.1 --model "$out/hrp2.model" --table "$out/training/primitives.table" \
   --out "$out/walk_jump" --no-plots
 walk_summary "$out/walk_jump"
-echo "==== outputs in $out/: tables, demos, plan/, wpg/, sim/ (metrics.json, log, PNG plots), walk/ and walk_jump/ (metrics.json, log.csv, frames.csv)"
+echo "==== 9. the paper's comparison, --quick (6 novel goals; the whole evaluation: README \"Evaluation\")"
+$W eval --quick --training "$out/training" --out "$out/eval" --jobs "$(nproc)" 2>&1 | grep -v "evaluation \["
+echo "==== outputs in $out/: tables, demos, plan/, wpg/, sim/ (metrics.json, log, PNG plots), training/ (training_loop.json, the optimized and naive tables), walk/ and walk_jump/ (metrics.json, log.csv, frames.csv), eval/report.md"

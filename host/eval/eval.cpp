@@ -201,6 +201,8 @@ Json eval_results(const std::string& dir) {
         e["reached"] = m.at("reached");
         e["hand_error_m"] = m.at("hand_error_m");
         e["state_sequence"] = m.at("state_sequence");
+        // the controller state the robot fell in (the last one it reached)
+        e["fall_state"] = m.at("fell").get<bool>() && !m.at("state_sequence").empty() ? m.at("state_sequence").back() : Json(nullptr);
         e["steps_m"] = m.at("steps_m");
         e["planned_steps_m"] = m.at("planned_steps_m");
         e["reach_distance_m"] = m.at("reach_distance_m");
@@ -226,12 +228,13 @@ Json eval_results(const std::string& dir) {
   // ---- Table 1: falls per speed third
   Json table1 = Json::object();
   for (const std::string& mode : kModes) {
-    int falls[3] = {0, 0, 0}, walked[3] = {0, 0, 0}, not_run[3] = {0, 0, 0};
+    int falls[3] = {0, 0, 0}, walked[3] = {0, 0, 0}, not_run[3] = {0, 0, 0}, falls_walking[3] = {0, 0, 0};
     for (const Json* e : main_runs(mode)) {
       const int third = goals[static_cast<std::size_t>(e->at("goal").get<int>())].third;
       if (e->at("status") == "ok" || e->at("status") == "refused") {
         ++walked[third];
         if (e->at("fell").get<bool>()) ++falls[third];
+        if (e->at("fell").get<bool>() && e->at("fall_state") == "walking") ++falls_walking[third];
       } else {
         ++not_run[third];
       }
@@ -240,6 +243,7 @@ Json eval_results(const std::string& dir) {
     for (const PaperFalls& p : kPaperTable1)
       if (mode == p.mode) paper = {p.falls[0], p.falls[1], p.falls[2]};
     table1[mode] = {{"falls", {falls[0], falls[1], falls[2]}},
+                    {"falls_while_walking", {falls_walking[0], falls_walking[1], falls_walking[2]}},
                     {"runs", {walked[0], walked[1], walked[2]}},
                     {"not_run", {not_run[0], not_run[1], not_run[2]}},
                     {"paper_falls_of_10", paper}};
@@ -481,11 +485,11 @@ void write_report(const std::string& dir, const Json& r, const Json& timing) {
   md << "Goals: " << r.at("goals").size() << (r.at("quick").get<bool>() ? " (--quick)" : "")
      << ", seed " << r.at("seed").dump() << "; training loop: " << r.at("training").at("kept").dump() << " of "
      << r.at("training").at("runs").dump() << " closed-loop runs kept.\n\n";
-  md << "## Table 1: falls per speed third (slow / middle / fast)\n\n| | paper (of 10 each) | walkreach | runs |\n|---|---|---|---|\n";
+  md << "## Table 1: falls per speed third (slow / middle / fast)\n\n| | paper (of 10 each) | walkreach | of which while walking | runs |\n|---|---|---|---|---|\n";
   for (const auto& [mode, t] : r.at("table1").items()) {
     auto trio = [](const Json& a) { return a.is_null() ? std::string("-") : a[0].dump() + " / " + a[1].dump() + " / " + a[2].dump(); };
     md << "| " << mode << " | " << trio(t.at("paper_falls_of_10")) << " | " << trio(t.at("falls")) << " | "
-       << trio(t.at("runs")) << " |\n";
+       << trio(t.at("falls_while_walking")) << " | " << trio(t.at("runs")) << " |\n";
   }
   md << "\n## The task (walkreach's own measure): the right hand at the object (within 2 cm) at the end of the reach\n\n"
         "| mode | reached | object error median / max [mm] | handle error median / max [mm] |\n|---|---|---|---|\n";

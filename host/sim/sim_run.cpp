@@ -556,6 +556,7 @@ RunResult run_simulation(const RunConfig& config) {
         // moves the pelvis back to hold the CoM while the arms reach forward)
         const Eigen::Vector3d ds = simulation.scene().object_position - 0.5 * (s.sole_position[0] + s.sole_position[1]);
         result.reach_from_stance_m = c * ds.x() + sn * ds.y();
+        result.drawer_opening_at_reach_m = simulation.scene().drawer_opening;
         reach_measured = true;
       }
       if (state_now == control::WalkState::standing && result.state_sequence.size() > 1 && done_since < 0.0) done_since = t;
@@ -722,8 +723,13 @@ RunResult run_simulation(const RunConfig& config) {
       };
       executed.meta["start_distance_m"] = number(result.scene.drawer_distance - executed_origin.x());
       executed.meta["object_depth_m"] = number(result.scene.object_depth);
-      executed.meta["drawer_pull_m"] = number(result.drawer_opening_m);
-      if (result.reach_distance_m >= 0.0) executed.meta["reach_distance_m"] = number(result.reach_distance_m);
+      // the pull as it was when the right hand reached the object (the largest opening comes
+      // later, when the hands leave the drawer). No reach_distance_m: the trainer then takes
+      // the reach as the planner defines it, from the pelvis where the walk ended (standoff
+      // + depth - pull, docs/primitives.md); the pelvis at the end of the reach stands 5-8
+      // cm further back (the IK holds the CoM while the arms reach forward), and learning
+      // that reach made the planner stop that much shorter (docs/eval.md)
+      if (result.drawer_opening_at_reach_m >= 0.0) executed.meta["drawer_pull_m"] = number(result.drawer_opening_at_reach_m);
       executed.meta["source"] = "walkreach sim (executed, closed loop)";
       executed.meta["fell"] = result.fell ? "1" : "0";
       if (executed.time.size() < 2) throw std::runtime_error("executed motion: the walk recorded fewer than 2 ticks");

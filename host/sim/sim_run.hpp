@@ -127,6 +127,7 @@ struct RunResult {
   std::vector<double> steps_m, planned_steps_m;        // [m] between successive heel strikes
   double reach_distance_m = -1.0, planned_reach_m = -1.0;  // pelvis to object, walking direction
   double reach_from_stance_m = -1.0;  // the middle of the soles to the object, at the same instant
+  double drawer_opening_at_reach_m = -1.0;  // the drawer's opening at the same instant
   double zmp_multibody_error_rms_mm[2] = {0.0, 0.0};   // sim multibody ZMP vs the WPG reference
   double zmp_multibody_error_median_mm[2] = {0.0, 0.0};  // median |error|, the same ticks (robust to impacts)
   // The controller's measured ZMP (control::measured_zmp: its F/T readings on its own
