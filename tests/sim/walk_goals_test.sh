@@ -9,7 +9,8 @@
 #   - the right hand within 2 cm of the object at the end of the reach (the simulator's
 #     hand frame to the object's centre);
 #   - a goal jump re-plans once;
-#   - the controller's odometry within 10 mm of the simulator's pelvis while walking;
+#   - the controller's odometry within 10 mm of the simulator's pelvis while walking, and
+#     its measured ZMP within 2 mm (median) of the simulator's;
 #   - with the planner's footsteps (the default, docs/control.md "Footsteps"): every landing
 #     within 10 mm of the footstep the controller gave the WPG; the WPG's own footstep
 #     placement (--footsteps wpg) is run on one goal and judged without that check.
@@ -81,6 +82,11 @@ need(m["state_sequence"] == ["standing", "walking", "reaching", "holding", "retu
      "states %s" % m["state_sequence"])
 need(m["back_in_half_sitting"] is True, "not back in half-sitting (largest joint error %s rad)" % m["final_joint_error_rad"])
 need(odometry_error <= 0.010, "odometry %.1f mm from the pelvis while walking" % (1e3 * odometry_error))
+# the controller's measured ZMP (its F/T readings on its own kinematics and odometry)
+# against the simulator's (the same readings on the ODE bodies' poses), pelvis frame
+zc = m["zmp_controller_error_mm"]
+need(zc["ticks"] > 1000 and zc["median"] <= 2.0, "controller's measured ZMP %.2f mm (median) from the simulator's over %d ticks" % (
+    zc["median"], zc["ticks"]))
 if judge in ("planned", "jump"):  # the planner's footsteps (the default)
     landing = [a - b for a, b in zip(m["landings_x_m"], m["planned_landings_x_m"])]
     need(len(m["landings_x_m"]) == len(m["planned_landings_x_m"]), "landings %d for %d planned footsteps" % (
