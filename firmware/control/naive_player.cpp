@@ -47,13 +47,8 @@ Status start_naive(const NaiveModel& m, NaiveData& d, const hal::SensorFrame& se
 }
 
 GoalRefusal submit_naive_goal(const NaiveModel& m, NaiveData& d, const hal::Goal& goal) {
-  GoalRefusal refusal = GoalRefusal::none;
-  d.last_verdict = check_goal(goal, d.has_goal, d.goal.sequence);
-  const bool behind = std::isfinite(goal.drawer_distance_m) && goal.drawer_distance_m < kMinDrawerDistance;
-  if (!m.valid || !d.initialized) refusal = GoalRefusal::not_ready;
-  else if (behind) refusal = GoalRefusal::behind;
-  else if (d.last_verdict != GoalVerdict::accepted) refusal = GoalRefusal::invalid;
-  else if (d.state != WalkState::standing) refusal = GoalRefusal::busy;
+  GoalRefusal refusal = screen_goal(goal, m.valid && d.initialized, d.state == WalkState::standing, d.has_goal,
+                                    d.goal.sequence, d.last_verdict);
   if (refusal == GoalRefusal::none) {
     planner::PlanGoal pg;
     pg.distance = goal.drawer_distance_m;

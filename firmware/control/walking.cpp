@@ -445,16 +445,23 @@ Status start(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& sens
   return Status::ok;
 }
 
-GoalRefusal submit_goal(const WalkingModel& m, WalkingData& d, const hal::Goal& goal) {
-  GoalRefusal refusal = GoalRefusal::none;
-  d.last_verdict = check_goal(goal, d.has_goal, d.goal.sequence);
+GoalRefusal screen_goal(const hal::Goal& goal, bool ready, bool accepting, bool has_goal,
+                        std::uint16_t active_sequence, GoalVerdict& verdict) {
+  verdict = check_goal(goal, has_goal, active_sequence);
   // a drawer behind the pelvis or closer than the shortest reach is "behind", before the
   // range check that would call it out of range
   const bool behind = std::isfinite(goal.drawer_distance_m) && goal.drawer_distance_m < kMinDrawerDistance;
-  if (!m.valid || !d.initialized) refusal = GoalRefusal::not_ready;
-  else if (behind) refusal = GoalRefusal::behind;
-  else if (d.last_verdict != GoalVerdict::accepted) refusal = GoalRefusal::invalid;
-  else if (d.state != WalkState::standing && d.state != WalkState::walking) refusal = GoalRefusal::busy;
+  if (!ready) return GoalRefusal::not_ready;
+  if (behind) return GoalRefusal::behind;
+  if (verdict != GoalVerdict::accepted) return GoalRefusal::invalid;
+  if (!accepting) return GoalRefusal::busy;
+  return GoalRefusal::none;
+}
+
+GoalRefusal submit_goal(const WalkingModel& m, WalkingData& d, const hal::Goal& goal) {
+  GoalRefusal refusal = screen_goal(goal, m.valid && d.initialized,
+                                    d.state == WalkState::standing || d.state == WalkState::walking, d.has_goal,
+                                    d.goal.sequence, d.last_verdict);
   if (refusal == GoalRefusal::none) {
     // pelvis frame at arrival -> odometry frame
     const Odometry& o = d.odometry;

@@ -85,6 +85,11 @@ enum class [[nodiscard]] GoalRefusal : std::uint8_t {
   busy = 5,           // reaching / holding / returning: goals only while standing or walking
 };
 const char* name(GoalRefusal r);
+// The checks every goal passes before it is planned, in this order: not_ready (`ready`
+// false), behind (a drawer closer than kMinDrawerDistance), invalid (check_goal, its
+// verdict in `verdict`), busy (`accepting` false: the controller takes no goal now).
+GoalRefusal screen_goal(const hal::Goal& goal, bool ready, bool accepting, bool has_goal,
+                        std::uint16_t active_sequence, GoalVerdict& verdict);
 
 enum class HandMode : std::uint8_t {
   primitives = 0,  // the upper body exactly as synthesized (the paper)
