@@ -125,7 +125,7 @@ std::string ensure_training(const EvalOptions& o) {
   std::vector<ProcessJob> prep;
   if (!file_exists(model))
     prep.push_back({{exe, "model", "build", "--urdf", sim::default_hrp2_urdf(), "--out", model}, o.out_dir + "/model.log"});
-  if (list_files(demos, "trial", ".csv").empty() || !std::filesystem::exists(demos)) {
+  if (!std::filesystem::is_directory(demos) || list_files(demos, "trial", ".csv").empty()) {
     make_directories(demos);
     prep.push_back({{exe, "demos", "generate", "--out", demos}, o.out_dir + "/demos.log"});
   }
