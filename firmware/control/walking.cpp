@@ -617,7 +617,10 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
                                 : t < c.lift_time ? (t - half_lift) / half_lift
                                                   : (t - c.lift_time) / c.stow_time);
       for (int i = 0; i < 3; ++i) d.hand_target[ik::kRight][i] = from[i] + w * (to[i] - from[i]);
-      if (t >= c.lift_time) d.hand_pointing[ik::kRight] = false;
+      // the pointing ends at the via point: on the way out toward the body it asked the arm
+      // to fold with the forearm still along the way into the drawer, which it cannot
+      // (hand_not_converged, the hand stuck above the front; docs/eval.md section 4)
+      if (t >= half_lift) d.hand_pointing[ik::kRight] = false;
       reach_posture(m, d, t < c.lift_time ? 1.0 : 1.0 - w);
       const double wl = min_jerk(t / c.lift_time);
       for (int i = 0; i < 3; ++i) d.hand_target[ik::kLeft][i] = d.left_release[i] + wl * (d.left_exit[i] - d.left_release[i]);

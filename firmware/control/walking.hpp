@@ -119,8 +119,9 @@ struct WalkingConfig {
   double max_pull_correction = 0.05;                   // [m] largest move of the reach end by the measured pull
   double exit_clearance = 0.10;                        // [m] in front of the drawer front, where the right hand leaves to
   // With the hand tasks, the right hand points along its way down into the drawer (via
-  // point to object) from the reach's start to the end of the lift, so that the wrist
-  // trails the hand above the front (docs/control.md "Reach"; ik::IkTargets pointing).
+  // point to object) from the reach's start until it is back up at the via point, so that
+  // the wrist trails the hand above the front (docs/control.md "Reach"; ik::IkTargets
+  // pointing).
   bool reach_pointing = true;
   bool blend_pointing = false;  // blend the pointing axis in from the hand's at the reach's start (docs/control.md "Reach")
   // With the hand tasks, the reach posture (priority 3), reached while the left hand opens
