@@ -7,6 +7,7 @@
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
@@ -220,11 +221,11 @@ TrainLoopResult run_train_loop(const TrainLoopOptions& o) {
                         {"hand_error_object_m", number_or_null(e.hand_error_object_m, e.hand_error_object_m >= 0.0)},
                         {"kept", e.kept},
                         {"reason", e.reason},
-                        {"run", e.run_dir}});
+                        {"run", std::filesystem::absolute(e.run_dir).string()}});
   Json s;
   s["inputs_hash"] = hash_text;
   s["demonstrations"] = trials.size();
-  s["model_table"] = o.model_table;
+  s["model_table"] = std::filesystem::absolute(o.model_table).string();  // read from other directories
   s["runs"] = res.examples.size();
   s["kept"] = res.kept;
   s["feasibility"] = {{"fall", false}, {"leg_torque_at_limit", false}, {"grf_walking_limit_N", o.grf_limit_N}};

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "host/cli/command.hpp"
+#include "host/common/json_file.hpp"
 #include "host/common/plot_script.hpp"
 #include "host/sim/sim_run.hpp"
 #include "sim/hrp2.hpp"
@@ -26,7 +27,7 @@ struct SimOptions {
   // the walk to the drawer
   double distance_m = 0.0, depth_m = 0.2, lateral_m = 0.0;
   double jump_at_s = 0.0, jump_to_m = 0.0;
-  std::string filter = "legs", hands = "ik", footsteps = "planner", pointing = "on", mode = "closed-loop", model, table, executed;
+  std::string filter = "legs", hands = "ik", footsteps = "planner", pointing = "on", mode = "closed-loop", model, table, executed, training, sources = "4+3";
   double max_duration_s = 40.0;
   bool no_plots = false, no_logs = false;
   // which options were given (CLI11 counts)
@@ -59,6 +60,15 @@ int simulate(const SimOptions& o) {
     w.enabled = true;
     w.model_table = o.model;
     w.primitive_table = o.table;
+    // a training loop's directory (docs/eval.md): its optimized primitives, or for
+    // --mode naive its full-body table of --sources, and the model table it trained on
+    if (!o.training.empty()) {
+      if (w.primitive_table.empty())
+        w.primitive_table = o.training + (o.mode == "naive" ? "/naive_" + o.sources + ".table" : "/primitives.table");
+      if (w.model_table.empty()) w.model_table = host::read_json(o.training + "/training_loop.json").at("model_table");
+    }
+    if (w.model_table.empty() || w.primitive_table.empty())
+      throw UsageError{"a walk needs --model and --table, or --training DIR (a walkreach train-loop directory)"};
     w.goal.drawer_distance_m = o.distance_m;
     w.goal.object_depth_m = o.depth_m;
     w.goal.lateral_offset_m = o.lateral_m;
@@ -138,9 +148,16 @@ WALKREACH_COMMAND(sim, "sim", "simulate HRP-2 in ODE: stand, a motion, or the wa
   // the walk to the drawer
   auto* distance = cli::add_number(app, "--distance", o->distance_m, "walk: the goal, distance to the drawer [m]");
   distance->excludes(duration)->excludes(motion)->excludes(scene);
-  auto* model = app.add_option("--model", o->model, "walk: the model table")->needs(distance);
+  app.add_option("--model", o->model, "walk: the model table")->needs(distance);
   auto* table = app.add_option("--table", o->table, "walk: the primitive table")->needs(distance);
-  distance->needs(model)->needs(table);
+  auto* training = app.add_option("--training", o->training,
+                                  "walk: a walkreach train-loop directory: its optimized primitives (--mode naive: its "
+                                  "full-body table of --sources) and its model table, unless --table / --model say")
+                       ->needs(distance);
+  app.add_option("--sources", o->sources, "walk, --mode naive with --training: which full-body table")
+      ->check(CLI::IsMember({"3+2", "4+3", "5+4"}))
+      ->needs(training)
+      ->excludes(table);
   cli::add_number(app, "--depth", o->depth_m, "walk: depth of the object in the drawer [m]")->needs(distance);
   cli::add_number(app, "--lateral", o->lateral_m, "walk: lateral offset of the drawer, +y left [m]")->needs(distance);
   auto* jump_at = cli::add_number(app, "--jump-at", o->jump_at_s, "walk: the goal moves at this time [s]")->needs(distance);

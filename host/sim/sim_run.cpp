@@ -779,6 +779,7 @@ void write_metrics(const RunConfig& config, const RunResult& r, const std::strin
   m["zmp_error_rms_mm"] = {{"x", r.zmp_error_rms_mm[0]}, {"y", r.zmp_error_rms_mm[1]}};
   m["zmp_reference"] = r.walk && !config.walk.naive ? "wpg" : "com_ground_projection";
   m["mode"] = !r.walk ? "stand" : config.walk.naive ? "naive" : "closed_loop";
+  m["tables"] = r.walk ? Json{{"model", config.walk.model_table}, {"primitives", config.walk.primitive_table}} : Json(nullptr);
   m["zmp_controller_error_mm"] =
       r.walk ? Json{{"median", r.zmp_controller_error_median_mm}, {"max", r.zmp_controller_error_max_mm},
                     {"ticks", r.zmp_controller_ticks}}

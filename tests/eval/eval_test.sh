@@ -56,5 +56,17 @@ mkdir -p "$dir/empty_demos"
 expect_refusal 1 "too few trials\|trial" "$walkreach" train-loop --demos "$dir/empty_demos" --model "$dir/hrp2.model" \
   --out "$dir/bad_training"
 
+# walkreach sim on a training directory: the table it names, the model it trained on
+"$walkreach" sim --mode naive --sources 5+4 --distance 1.9 --depth 0.2 --training "$dir/training" --no-logs \
+  --out "$dir/naive_cli" > /dev/null 2>&1 || fail "sim --mode naive --training"
+python3 - "$dir" <<'PY' || fail "sim --training took another table"
+import json, os, sys
+m = json.load(open(os.path.join(sys.argv[1], "naive_cli", "metrics.json")))
+assert m["mode"] == "naive", m["mode"]
+assert m["tables"]["primitives"].endswith("/training/naive_5+4.table"), m["tables"]
+assert os.path.samefile(m["tables"]["model"], os.path.join(sys.argv[1], "hrp2.model")), m["tables"]
+PY
+expect_refusal 2 "needs --model and --table" "$walkreach" sim --distance 2.6 --depth 0.2
+
 python3 "$here/eval_check.py" "$dir" || fails=$((fails + 1))
 [ "$fails" -eq 0 ] && echo "eval_test: all checks passed" || { echo "eval_test: $fails failures"; exit 1; }

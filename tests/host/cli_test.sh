@@ -66,7 +66,7 @@ refused "scene option without the scene" "walkreach sim" "--object-depth require
 refused "push time without a push" "walkreach sim" "--push-at requires --push" sim --push-at 1 --out "$dir/out"
 refused "walk and a motion" "walkreach sim" "excludes" \
   sim --distance 2 --model m --table t --motion squat --out "$dir/out"
-refused "walk without tables" "walkreach sim" "requires --model" sim --distance 2 --out "$dir/out"
+refused "walk without tables" "walkreach sim" "needs --model and --table, or --training" sim --distance 2 --out "$dir/out"
 refused "jump without its target" "walkreach sim" "--jump-at requires --jump-to" \
   sim --distance 2 --model m --table t --jump-at 3 --out "$dir/out"
 refused "limits from a URDF and a model" "walkreach train" "excludes" \
