@@ -27,7 +27,7 @@ Status init_naive(const model::Model& robot, const primitives::PrimitiveModel& p
   for (int i = 0; i < primitives.nj; ++i)
     if (primitives.joint_index[i] >= static_cast<std::uint32_t>(robot.n_joints)) return Status::invalid_argument;
   if (primitives::load_planner_model(primitives, out.planner) != planner::PlannerStatus::ok) return Status::not_ready;
-  if (!(max_step >= 0.0)) return Status::invalid_argument;
+  if (!(max_step >= 0.0) || !(out.blend_s > 0.0) || !std::isfinite(out.blend_s)) return Status::invalid_argument;
   out.planner.max_step = max_step;
   out.valid = true;
   return Status::ok;
@@ -74,20 +74,22 @@ Status tick_naive(const NaiveModel& m, NaiveData& d, const hal::SensorFrame& sen
   out.joint_count = nj;
   out.enable = m.valid && d.initialized;
   if (!out.enable) {
-    for (int j = 0; j < nj && j < sensors.joint_count; ++j) out.q_ref[j] = std::isfinite(sensors.q[j]) ? sensors.q[j] : 0.0;
+    for (int j = 0; j < nj; ++j)
+      out.q_ref[j] = j < sensors.joint_count && std::isfinite(sensors.q[j]) ? sensors.q[j] : 0.0;
     return Status::not_ready;
   }
   if (d.state == WalkState::walking) {
     const primitives::PrimitiveModel& p = *m.primitives;
-    if (primitives::synthesize_tick(p, d.synthesis) != primitives::PrimitiveStatus::ok) {
-      d.state = WalkState::stopped;  // hold the last targets (numerical_failure below)
+    bool finite = primitives::synthesize_tick(p, d.synthesis) == primitives::PrimitiveStatus::ok;
+    for (int i = 0; finite && i < p.nj; ++i) finite = std::isfinite(d.synthesis.q[i]);
+    if (!finite) {
+      d.state = WalkState::stopped;  // the last targets held (numerical_failure below)
     } else {
       const double fade = quintic_fade(d.play_tick * kDt / m.blend_s);
       for (int i = 0; i < p.nj; ++i) {
         const int j = static_cast<int>(p.joint_index[i]);
         if (d.play_tick == 0) d.offset[j] = d.hold[j] - d.synthesis.q[i];
-        const double q = d.synthesis.q[i] + fade * d.offset[j];
-        if (std::isfinite(q)) d.hold[j] = q;
+        d.hold[j] = fade > 0.0 ? d.synthesis.q[i] + fade * d.offset[j] : d.synthesis.q[i];
       }
       ++d.play_tick;
       if (primitives::finished(d.synthesis)) d.state = WalkState::standing;  // the last posture held

@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cerrno>
 #include <cstring>
 #include <map>
 #include <stdexcept>
@@ -44,23 +45,35 @@ void run_processes(const std::vector<ProcessJob>& list, int jobs,
   if (jobs < 1) jobs = 1;
   std::map<pid_t, std::pair<std::size_t, double>> running;  // pid -> (index, start time)
   std::size_t next = 0;
-  while (next < list.size() || !running.empty()) {
-    while (next < list.size() && static_cast<int>(running.size()) < jobs) {
-      running[start(list[next])] = {next, now_s()};
-      ++next;
+  try {
+    while (next < list.size() || !running.empty()) {
+      while (next < list.size() && static_cast<int>(running.size()) < jobs) {
+        running[start(list[next])] = {next, now_s()};
+        ++next;
+      }
+      int status = 0;
+      const pid_t pid = ::waitpid(-1, &status, 0);
+      if (pid < 0 && errno == EINTR) continue;
+      if (pid < 0) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+      const auto it = running.find(pid);
+      if (it == running.end()) continue;  // not one of ours
+      ProcessOutcome out;
+      out.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      out.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+      out.wall_s = now_s() - it->second.second;
+      const std::size_t index = it->second.first;
+      running.erase(it);
+      if (done) done(index, out);
     }
-    int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, 0);
-    if (pid < 0) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;  // not one of ours
-    ProcessOutcome out;
-    out.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    out.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
-    out.wall_s = now_s() - it->second.second;
-    const std::size_t index = it->second.first;
-    running.erase(it);
-    if (done) done(index, out);
+  } catch (...) {
+    // a job that cannot start or a callback that throws: the jobs still running are
+    // waited for (their results are not reported), then the error goes on
+    for (const auto& [pid, job] : running) {
+      int status = 0;
+      while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
+    }
+    throw;
   }
 }
 

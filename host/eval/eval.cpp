@@ -9,6 +9,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "firmware/common/checksum.hpp"
 #include "host/common/files.hpp"
 #include "host/common/plot_script.hpp"
 #include "host/common/process_pool.hpp"
@@ -194,7 +195,10 @@ Json eval_results(const std::string& dir) {
       } else {
         const Json m = read_json(rd + "/metrics.json");
         const bool refused = m.at("goal_verdict").get<std::string>() != "none";
-        e["status"] = refused ? "refused" : "ok";
+        // a run the controller ended in a fault (stopped) or with failed ticks is not a walk
+        const bool faulted = m.at("tick_errors").get<std::uint64_t>() > 0 ||
+                             (!m.at("state_sequence").empty() && m.at("state_sequence").back() == "stopped");
+        e["status"] = refused ? "refused" : faulted ? "faulted" : "ok";
         e["goal_verdict"] = m.at("goal_verdict");
         e["fell"] = m.at("fell");
         e["fall_time_s"] = m.at("fall_time_s");
@@ -231,7 +235,9 @@ Json eval_results(const std::string& dir) {
     int falls[3] = {0, 0, 0}, walked[3] = {0, 0, 0}, not_run[3] = {0, 0, 0}, falls_walking[3] = {0, 0, 0};
     for (const Json* e : main_runs(mode)) {
       const int third = goals[static_cast<std::size_t>(e->at("goal").get<int>())].third;
-      if (e->at("status") == "ok" || e->at("status") == "refused") {
+      // only a walk that ran as planned counts; a refused goal, a fault, a crash or a
+      // missing run is "not run", never a run without a fall
+      if (e->at("status") == "ok") {
         ++walked[third];
         if (e->at("fell").get<bool>()) ++falls[third];
         if (e->at("fell").get<bool>() && e->at("fall_state") == "walking") ++falls_walking[third];
@@ -252,6 +258,10 @@ Json eval_results(const std::string& dir) {
   // ---- the task itself (not in the paper's tables): the object reached, the hand errors
   Json task = Json::object();
   for (const std::string& mode : kModes) {
+    if (mode.rfind("naive", 0) == 0) {
+      task[mode] = nullptr;  // the naive player has no reach of its own: nothing to measure
+      continue;
+    }
     int reached = 0, runs_ok = 0;
     std::vector<double> object_err, handle_err;
     for (const Json* e : main_runs(mode)) {
@@ -381,7 +391,8 @@ Json run_eval(const EvalOptions& o) {
     for (const std::string& d : o.merge_dirs) {
       const Json c = read_json(d + "/eval.json");
       if (cfg.is_null()) cfg = c;
-      else if (c.at("goals") != cfg.at("goals") || c.at("training_dir") != cfg.at("training_dir"))
+      else if (c.at("goals") != cfg.at("goals") || c.at("training_dir") != cfg.at("training_dir") ||
+               c.at("inputs_hash") != cfg.at("inputs_hash") || c.at("binary_hash") != cfg.at("binary_hash"))
         throw std::runtime_error(d + ": a shard of another evaluation (goals or training differ)");
     }
     cfg["shard"] = "merged";
@@ -391,7 +402,7 @@ Json run_eval(const EvalOptions& o) {
       bool found = false;
       for (const std::string& d : o.merge_dirs)
         if (file_exists(run_dir(d, rs.id) + "/exit.json")) {
-          if (std::filesystem::absolute(d) != std::filesystem::absolute(o.out_dir))
+          if (!std::filesystem::equivalent(d, o.out_dir))
             std::filesystem::copy(run_dir(d, rs.id), run_dir(o.out_dir, rs.id),
                                   std::filesystem::copy_options::recursive | std::filesystem::copy_options::overwrite_existing);
           run_wall += number(read_json(run_dir(d, rs.id) + "/exit.json").at("wall_s"), 0.0);
@@ -409,13 +420,25 @@ Json run_eval(const EvalOptions& o) {
         make_eval_goals(o.quick ? kQuickGoals : kFullGoals, o.seed, planner.at("reach0_m").get<double>(),
                         planner.at("reach_per_depth").get<double>(), planner.at("reach_per_step_m").get<double>(),
                         planner.at("drawer_pull_m").get<double>());
-    Json cfg = {{"seed", o.seed}, {"quick", o.quick}, {"goals", goals_json(goals)}, {"training_dir", training},
-                {"model_table", tl.at("model_table")}, {"inputs_hash", tl.at("inputs_hash")}};
+    // the runs depend on the walkreach binary too: a rebuilt one starts a new evaluation
+    const std::string exe_bytes = read_text_file(self_executable());
+    char binary_hash[24];
+    std::snprintf(binary_hash, sizeof binary_hash, "%016llx",
+                  static_cast<unsigned long long>(fnv1a64(exe_bytes.data(), exe_bytes.size())));
+    Json cfg = {{"seed", o.seed},
+                {"quick", o.quick},
+                {"goals", goals_json(goals)},
+                {"training_dir", training},
+                {"model_table", tl.at("model_table")},
+                {"inputs_hash", tl.at("inputs_hash")},
+                {"binary_hash", binary_hash}};
     const std::string cfg_path = o.out_dir + "/eval.json";
     if (file_exists(cfg_path)) {
       const Json old = read_json(cfg_path);
       if (old.at("goals") != cfg.at("goals") || old.at("inputs_hash") != cfg.at("inputs_hash"))
         throw std::runtime_error(o.out_dir + " holds an evaluation of other goals or another training; use a new --out");
+      if (old.value("binary_hash", std::string()) != binary_hash)
+        throw std::runtime_error(o.out_dir + " holds runs of another walkreach binary; use a new --out");
     }
     write_json(cfg_path, cfg);
     // the runs of this shard not done yet (a run is done when its exit.json exists)
@@ -493,10 +516,15 @@ void write_report(const std::string& dir, const Json& r, const Json& timing) {
   }
   md << "\n## The task (walkreach's own measure): the right hand at the object (within 2 cm) at the end of the reach\n\n"
         "| mode | reached | object error median / max [mm] | handle error median / max [mm] |\n|---|---|---|---|\n";
-  for (const auto& [mode, t] : r.at("task").items())
+  for (auto [mode, t] : r.at("task").items()) {
+    if (t.is_null()) {
+      md << "| " << mode << " | not measured (the naive player has no reach of its own) | - | - |\n";
+      continue;
+    }
     md << "| " << mode << " | " << t.at("reached").dump() << " of " << t.at("runs").dump() << " | "
        << fmt(t["object_error_mm"]["median"]) << " / " << fmt(t["object_error_mm"]["max"]) << " | "
        << fmt(t["handle_error_mm"]["median"]) << " / " << fmt(t["handle_error_mm"]["max"]) << " |\n";
+  }
   const Json& f9 = r.at("fig9");
   md << "\n## Fig. 9: planned against executed (ours)\n\n| | paper | walkreach median | max | below 5 mm |\n|---|---|---|---|---|\n";
   md << "| step length [mm] | < 10, mostly < 5 | " << fmt(f9["step_error_mm"]["median"]) << " | "

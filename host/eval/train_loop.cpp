@@ -19,6 +19,7 @@
 #include "host/common/files.hpp"
 #include "host/primitives/model_check.hpp"
 #include "host/primitives/training.hpp"
+#include "sim/hrp2.hpp"
 
 namespace walkreach::host {
 
@@ -42,6 +43,7 @@ std::uint64_t inputs_hash(const TrainLoopOptions& o, const std::vector<std::stri
   for (const std::string& f : demo_files) add_file(f);
   add_file(o.model_table);
   add_file(self_executable());
+  add_file(sim::default_hrp2_urdf());  // the simulated robot (and its torque limits) the runs load
   h = fnv1a64(&o.grf_limit_N, sizeof o.grf_limit_N, h);
   for (const std::string& s : o.naive_sources) h = fnv1a64(s.data(), s.size(), h);
   return h;
@@ -117,6 +119,7 @@ TrainLoopResult run_train_loop(const TrainLoopOptions& o) {
     std::snprintf(name, sizeof name, "trial%02d_x%.2f", ex.trial, ex.scale);
     e.run_dir = o.out_dir + "/runs/" + name;
     make_directories(e.run_dir);
+    for (const char* stale : {"/metrics.json", "/executed.csv"}) std::remove((e.run_dir + stale).c_str());
     ProcessJob job;
     job.argv = {exe, "sim", "--distance", format_number(e.distance_m), "--depth", format_number(e.depth_m), "--model",
                 o.model_table, "--table", res.demo_table, "--out", e.run_dir, "--no-logs", "--executed",
@@ -149,7 +152,11 @@ TrainLoopResult run_train_loop(const TrainLoopOptions& o) {
       }
       const Json& h = m.at("hand_error_m").at("object");
       e.hand_error_object_m = h.is_number() ? h.get<double>() : -1.0;
-      if (e.fell) e.reason = "fell";
+      const bool faulted = m.at("tick_errors").get<std::uint64_t>() > 0 ||
+                           (!m.at("state_sequence").empty() && m.at("state_sequence").back() == "stopped");
+      if (m.at("goal_verdict").get<std::string>() != "none") e.reason = "goal refused: " + m.at("goal_verdict").get<std::string>();
+      else if (faulted) e.reason = "the controller faulted (stopped or failed ticks)";
+      else if (e.fell) e.reason = "fell";
       else if (e.leg_torque_saturated_steps > 0) e.reason = "a leg joint's torque at its limit";
       else if (!(e.grf_walking_N <= o.grf_limit_N)) e.reason = "ground reaction over the limit while walking";
       else if (out.exit_code != 0) e.reason = "the simulation exited with " + std::to_string(out.exit_code);

@@ -774,6 +774,7 @@ void write_metrics(const RunConfig& config, const RunResult& r, const std::strin
     m["scene"] = nullptr;
   }
   m["goal_verdict"] = r.goal_verdict;
+  m["tick_errors"] = r.tick_errors;
   m["replans"] = r.replans;
   m["state_sequence"] = r.state_sequence;
   m["zmp_error_rms_mm"] = {{"x", r.zmp_error_rms_mm[0]}, {"y", r.zmp_error_rms_mm[1]}};

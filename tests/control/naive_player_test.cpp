@@ -84,8 +84,13 @@ TEST(NaivePlayer, refuses_an_upper_body_table) {
 TEST(NaivePlayer, refuses_bad_goals_and_keeps_standing) {
   Tables& t = tables();
   static NaiveModel m;
+  m.blend_s = 0.0;  // the fade would divide by zero
+  EXPECT_EQ(init_naive(*t.robot, t.primitives, m), Status::invalid_argument);
+  m.blend_s = 0.4;
+  EXPECT_EQ(init_naive(*t.robot, t.primitives, m, -0.1), Status::invalid_argument);
   ASSERT_EQ(init_naive(*t.robot, t.primitives, m), Status::ok);
   static NaiveData d;
+  EXPECT_EQ(submit_naive_goal(m, d, goal(2.5, 0.2)), GoalRefusal::not_ready);  // before start
   hal::SensorFrame s = half_sitting(*t.robot);
   s.q[3] = std::nan("");
   EXPECT_EQ(start_naive(m, d, s), Status::invalid_argument);

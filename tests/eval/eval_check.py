@@ -48,12 +48,17 @@ def main(d):
     cfg = load(os.path.join(full, "eval.json"))
     goals = cfg["goals"]
 
-    # the goals: six, in the paper's ranges, two per speed third, thirds ordered by step1
+    # the goals: six, in the paper's ranges, two per speed third, thirds ordered by step1;
+    # the reach and the distance from the optimized table's planner regression
+    tl = load(os.path.join(d, "training", "training_loop.json"))
+    pl = tl["optimized_table"]["summary"]["planner"]
     check(len(goals) == 6, "--quick has 6 goals")
     for g in goals:
         check(0.505 <= g["step1_m"] <= 0.561 and 0.163 <= g["step2_m"] <= 0.359 and 0.124 <= g["depth_m"] <= 0.273,
               "goal %d outside the paper's ranges" % g["id"])
-        check(near(g["distance_m"], 2 * g["step1_m"] + g["step2_m"] + g["reach_m"] - g["depth_m"] + 0.2, 0.05),
+        reach = pl["reach0_m"] + pl["reach_per_depth"] * g["depth_m"] + pl["reach_per_step_m"] * g["step2_m"]
+        check(near(g["reach_m"], reach), "goal %d: reach not the planner's regression" % g["id"])
+        check(near(g["distance_m"], 2 * g["step1_m"] + g["step2_m"] + reach - g["depth_m"] + pl["drawer_pull_m"]),
               "goal %d: distance not from its parameters" % g["id"])
     for k in range(3):
         check(sum(1 for g in goals if g["third"] == k) == 2, "third %d has 2 goals" % k)
@@ -70,25 +75,42 @@ def main(d):
     for mode in modes:
         main_runs = [(e, m) for e, m in runs.values() if e["mode"] == mode and e["filter"] == "legs"]
         check(len(main_runs) == 6, mode + ": one run per goal")
-        falls, walking = [0, 0, 0], [0, 0, 0]
+        falls, walking, walked, not_run = [0, 0, 0], [0, 0, 0], [0, 0, 0], [0, 0, 0]
         for e, m in main_runs:
-            falls[goals[e["goal"]]["third"]] += 1 if m["fell"] else 0
-            walking[goals[e["goal"]]["third"]] += 1 if m["fell"] and m["state_sequence"][-1] == "walking" else 0
+            third = goals[e["goal"]]["third"]
+            ran = m["goal_verdict"] == "none" and m["tick_errors"] == 0 and m["state_sequence"][-1] != "stopped"
+            if not ran:
+                not_run[third] += 1
+                continue
+            walked[third] += 1
+            falls[third] += 1 if m["fell"] else 0
+            walking[third] += 1 if m["fell"] and m["state_sequence"][-1] == "walking" else 0
         check(r["table1"][mode]["falls_while_walking"] == walking, mode + ": Table 1 falls while walking")
+        check(r["table1"][mode]["runs"] == walked and r["table1"][mode]["not_run"] == not_run, mode + ": Table 1 runs")
+        if mode == "ours":
+            check(r["goals_met"]["ours_no_falls"] == (sum(falls) == 0 and sum(not_run) == 0), "goals_met: ours_no_falls")
         check(r["table1"][mode]["falls"] == falls, "%s: Table 1 falls %s, recomputed %s" % (mode, r["table1"][mode]["falls"], falls))
-        ok = [(e, m) for e, m in main_runs if m["goal_verdict"] == "none"]
-        check(r["task"][mode]["reached"] == sum(1 for e, m in ok if m["reached"]), mode + ": reached count")
+        ok = [(e, m) for e, m in main_runs if m["goal_verdict"] == "none" and m["tick_errors"] == 0
+              and m["state_sequence"][-1] != "stopped"]
+        if mode.startswith("naive"):
+            check(r["task"][mode] is None, mode + ": no reach to measure")
+        else:
+            check(r["task"][mode]["reached"] == sum(1 for e, m in ok if m["reached"]), mode + ": reached count")
         ankle = [m["peaks_by_state"]["walking"]["ankle_pitch_torque_peak_Nm"] for e, m in ok if "walking" in m["peaks_by_state"]]
         grf = [m["peaks_by_state"]["walking"]["grf_peak_N"] for e, m in ok if "walking" in m["peaks_by_state"]]
         check(near(r["fig15"][mode]["max_Nm"], max(ankle) if ankle else None), mode + ": Fig. 15 max")
         check(near(r["fig16"][mode]["max_N"], max(grf) if grf else None), mode + ": Fig. 16 max")
+        if mode == "ours":
+            check(r["goals_met"]["grf_below_800N"] == (max(grf) < 800.0), "goals_met: grf")
+            check(r["goals_met"]["ankle_pitch_below_30Nm"] == (max(ankle) < 30.0), "goals_met: ankle")
         stds = [v for e, m in ok for v in (m["zmp_lateral_std_by_stance_mm"] or [])]
         check(near(r["fig14"][mode]["median_mm"], median(stds)), mode + ": Fig. 14 median")
         check(r["fig14"][mode]["intervals"] == len(stds), mode + ": Fig. 14 intervals")
     # Fig. 9: executed against planned steps and reach, ours, from metrics.json
     step_err, reach_err = [], []
     for e, m in runs.values():
-        if e["mode"] != "ours" or e["filter"] != "legs" or m["fell"] or m["goal_verdict"] != "none":
+        if e["mode"] != "ours" or e["filter"] != "legs" or m["fell"] or m["goal_verdict"] != "none" \
+                or m["tick_errors"] != 0 or m["state_sequence"][-1] == "stopped":
             continue
         step_err += [1e3 * abs(a - b) for a, b in zip(m["steps_m"], m["planned_steps_m"])]
         if m["reach_distance_m"] is not None and m["planned_reach_m"] is not None:
@@ -111,13 +133,13 @@ def main(d):
     check(not os.path.exists(os.path.join(full, "runs", "g01_ours", "log.csv")), "only the Fig. 11 runs keep their logs")
 
     # the training loop: the kept runs follow the documented criteria, on their own metrics
-    tl = load(os.path.join(d, "training", "training_loop.json"))
     check(tl["runs"] == 30, "the training loop walks 10 trials x 3 scalings")
     kept = 0
     for ex in tl["examples"]:
         m = load(os.path.join(ex["run"], "metrics.json"))
         walking = m["peaks_by_state"].get("walking", {})
-        feasible = (not m["fell"]) and m["leg_torque_saturated_steps"] == 0 and walking.get("grf_peak_N", 1e9) <= 800.0
+        feasible = (not m["fell"]) and m["leg_torque_saturated_steps"] == 0 and walking.get("grf_peak_N", 1e9) <= 800.0 \
+            and m["tick_errors"] == 0 and m["state_sequence"][-1] != "stopped" and m["goal_verdict"] == "none"
         check(feasible == ex["kept"], "training run %s: kept %s, criteria say %s" % (ex["run"], ex["kept"], feasible))
         kept += 1 if feasible else 0
         check(m["goal_verdict"] == "none", "training run %s refused its goal" % ex["run"])

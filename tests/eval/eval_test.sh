@@ -33,7 +33,7 @@ rm "$dir/full/runs/g03_naive_4+3/exit.json"
 cp "$dir/full/results.json" "$dir/results_before_resume.json"
 "$walkreach" eval --quick --training "$dir/training" --out "$dir/full" --jobs 2 > "$dir/resume.out" 2>&1 \
   || { cat "$dir/resume.out"; fail "resume"; }
-grep -q "1 to do" "$dir/resume.out" || { cat "$dir/resume.out"; fail "the resume did not run exactly the one missing run"; }
+grep -q " 1 to do$" "$dir/resume.out" || { cat "$dir/resume.out"; fail "the resume did not run exactly the one missing run"; }
 cmp -s "$dir/full/results.json" "$dir/results_before_resume.json" || fail "the resumed results differ"
 
 # bad input: a clear message and a non-zero exit, nothing crashed
@@ -53,7 +53,7 @@ expect_refusal 1 "no training_loop.json" "$walkreach" eval --quick --training "$
 expect_refusal 1 "another evaluation" "$walkreach" eval --merge "$dir/shard1" "$dir/other_seed" --out "$dir/bad_merge"
 expect_refusal 1 "other goals" "$walkreach" eval --quick --seed 7 --training "$dir/training" --out "$dir/full"
 mkdir -p "$dir/empty_demos"
-expect_refusal 1 "too few trials\|trial" "$walkreach" train-loop --demos "$dir/empty_demos" --model "$dir/hrp2.model" \
+expect_refusal 1 "found 0 trial\*.csv files, need at least 3" "$walkreach" train-loop --demos "$dir/empty_demos" --model "$dir/hrp2.model" \
   --out "$dir/bad_training"
 
 # walkreach sim on a training directory: the table it names, the model it trained on
