@@ -195,10 +195,7 @@ Json eval_results(const std::string& dir) {
       } else {
         const Json m = read_json(rd + "/metrics.json");
         const bool refused = m.at("goal_verdict").get<std::string>() != "none";
-        // a run the controller ended in a fault (stopped) or with failed ticks is not a walk
-        const bool faulted = m.at("tick_errors").get<std::uint64_t>() > 0 ||
-                             (!m.at("state_sequence").empty() && m.at("state_sequence").back() == "stopped");
-        e["status"] = refused ? "refused" : faulted ? "faulted" : "ok";
+        e["status"] = refused ? "refused" : run_faulted(m) ? "faulted" : "ok";
         e["goal_verdict"] = m.at("goal_verdict");
         e["fell"] = m.at("fell");
         e["fall_time_s"] = m.at("fall_time_s");

@@ -65,6 +65,11 @@ primitives::TrainResult train_from(const std::vector<demos::Trial>& trials, cons
 
 }  // namespace
 
+bool run_faulted(const Json& m) {
+  return m.at("tick_errors").get<std::uint64_t>() > 0 ||
+         (!m.at("state_sequence").empty() && m.at("state_sequence").back() == "stopped");
+}
+
 TrainLoopResult run_train_loop(const TrainLoopOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   if (o.demos_dir.empty() || o.model_table.empty() || o.out_dir.empty())
@@ -152,10 +157,8 @@ TrainLoopResult run_train_loop(const TrainLoopOptions& o) {
       }
       const Json& h = m.at("hand_error_m").at("object");
       e.hand_error_object_m = h.is_number() ? h.get<double>() : -1.0;
-      const bool faulted = m.at("tick_errors").get<std::uint64_t>() > 0 ||
-                           (!m.at("state_sequence").empty() && m.at("state_sequence").back() == "stopped");
       if (m.at("goal_verdict").get<std::string>() != "none") e.reason = "goal refused: " + m.at("goal_verdict").get<std::string>();
-      else if (faulted) e.reason = "the controller faulted (stopped or failed ticks)";
+      else if (run_faulted(m)) e.reason = "the controller faulted (stopped or failed ticks)";
       else if (e.fell) e.reason = "fell";
       else if (e.leg_torque_saturated_steps > 0) e.reason = "a leg joint's torque at its limit";
       else if (!(e.grf_walking_N <= o.grf_limit_N)) e.reason = "ground reaction over the limit while walking";

@@ -49,6 +49,10 @@ struct TrainLoopResult {
   Json summary;                              // DIR/training_loop.json
 };
 
+// A run the controller ended in a fault (the stopped state) or with failed ticks, from its
+// metrics.json (docs/sim.md): not a walk, for the training loop and the evaluation alike.
+bool run_faulted(const Json& metrics);
+
 // Runs the loop into out_dir, or returns the cached result when out_dir holds one made
 // from the same inputs (demonstrations, model table, options and walkreach binary). Throws
 // std::runtime_error on bad input or when fewer than 3 runs are feasible.

@@ -437,6 +437,9 @@ RunResult run_simulation(const RunConfig& config) {
       if (!walk.naive) zmp_ref = plan_origin + Eigen::Vector2d(w.wpg_out.zmp[0], w.wpg_out.zmp[1]);
       // goals: the first relative to the pelvis now; a jump relative to the pelvis then
       const Eigen::Vector3d pelvis = s.root_pose.translation();
+      // the pelvis' heading in the world (its x axis projected on the ground), once a tick
+      const Eigen::Vector3d heading = s.root_pose.linear().col(0);
+      const double pelvis_yaw = std::atan2(heading.y(), heading.x());
       if (!goal_sent && t >= walk.goal_at_s) {
         if (!hal.push_goal(walk.goal)) throw std::runtime_error("goal queue full: the scripted goal was not sent");
         goal_sent = true;
@@ -445,8 +448,7 @@ RunResult run_simulation(const RunConfig& config) {
         // in the pelvis frame (its heading wobbles by a few 0.01 rad while walking: a
         // world-aligned offset read in that frame put the drawer 5 cm aside)
         hal::Goal g = walk.goal;
-        const Eigen::Vector3d heading = s.root_pose.linear().col(0);
-        const double yaw = std::atan2(heading.y(), heading.x());
+        const double yaw = pelvis_yaw;
         const Eigen::Vector2d to_drawer(walk.jump_to_m - pelvis.x(), walk.goal.lateral_offset_m - pelvis.y());
         g.drawer_distance_m = std::cos(yaw) * to_drawer.x() + std::sin(yaw) * to_drawer.y();
         g.lateral_offset_m = -std::sin(yaw) * to_drawer.x() + std::cos(yaw) * to_drawer.y();
@@ -488,14 +490,13 @@ RunResult run_simulation(const RunConfig& config) {
         int a = 0;
         while (a + 1 < w.synthesis.plan.count && w.synthesis.plan.actions[a + 1].start_tick <= k) ++a;
         if (executed.time.empty()) executed_origin = pelvis;
-        const Eigen::Vector3d heading = s.root_pose.linear().col(0);
         executed.time.push_back(static_cast<double>(executed.time.size()) * hal.period_us() * 1e-6);
         executed.segment.push_back(a);
         executed.action.push_back(static_cast<int>(w.synthesis.plan.actions[a].action));
         executed.event.push_back(heel_strike);
         executed.pelvis_x.push_back(pelvis.x() - executed_origin.x());
         executed.pelvis_y.push_back(pelvis.y() - executed_origin.y());
-        executed.pelvis_yaw.push_back(std::atan2(heading.y(), heading.x()));
+        executed.pelvis_yaw.push_back(pelvis_yaw);
         std::vector<double> q;
         for (std::size_t j : executed_joint) q.push_back(s.q[j]);
         executed.joints.push_back(std::move(q));
@@ -511,8 +512,7 @@ RunResult run_simulation(const RunConfig& config) {
       // the controller's measured ZMP against the simulator's, pelvis frame
       double zmp_odo[2], zmp_pelvis[2];
       if (control::measured_zmp(g_walk_model, w, sensors, zmp_odo, zmp_pelvis) && s.vertical_force > 50.0) {
-        const Eigen::Vector3d heading = s.root_pose.linear().col(0);
-        const double yaw = std::atan2(heading.y(), heading.x());
+        const double yaw = pelvis_yaw;
         const Eigen::Vector2d rel = s.zmp_measured - pelvis.head<2>();
         const Eigen::Vector2d sim_pelvis(std::cos(yaw) * rel.x() + std::sin(yaw) * rel.y(),
                                          -std::sin(yaw) * rel.x() + std::cos(yaw) * rel.y());
