@@ -45,8 +45,8 @@ if(TARGET walkreach-controller AND NOT CMAKE_CROSSCOMPILING)
 endif()
 
 # The virtual drives' options (hal/linux ArgList): defaults parse, bad options refused.
-if(TARGET walkreach-sim AND NOT CMAKE_CROSSCOMPILING)
-  add_test(NAME virtual_drives_options_test
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/virtual_drives_options_test.sh $<TARGET_FILE:walkreach-sim>)
-  set_tests_properties(virtual_drives_options_test PROPERTIES LABELS unit TIMEOUT 60)
+if(TARGET walkreach-virtual-robot AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME virtual_robot_options_test
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/virtual_robot_options_test.sh $<TARGET_FILE:walkreach-virtual-robot>)
+  set_tests_properties(virtual_robot_options_test PROPERTIES LABELS unit TIMEOUT 60)
 endif()

@@ -16,13 +16,13 @@ set_tests_properties(vcan_smoke PROPERTIES LABELS vcan TIMEOUT 180 RESOURCE_LOCK
 
 # ---- CAN node and CiA 402 drives (docs/can.md) -------------------------------------------
 # Cross builds run the aarch64 controller under qemu-aarch64 inside UML, against the host
-# build's walkreach-sim and can_flood: the virtual drives and the flood stand in for the
+# build's walkreach-virtual-robot and can_flood: the virtual drives and the flood stand in for the
 # robot's hardware and the test bench, so they run natively and leave the guest's one CPU
 # to the firmware under test. The host CLI (`walkreach goal`, `walkreach flash`; it signs
 # with libsodium) is this build's, or in a cross build the host build's.
 # toolchain/run-tests.sh builds host first.
 if(CMAKE_CROSSCOMPILING)
-  find_program(WALKREACH_HOST_SIM walkreach-sim PATHS ${PROJECT_SOURCE_DIR}/build/host/hal/socketcan/virtual_drives
+  find_program(WALKREACH_HOST_SIM walkreach-virtual-robot PATHS ${PROJECT_SOURCE_DIR}/build/host/sim/virtual_robot
                NO_DEFAULT_PATH)
   find_program(WALKREACH_HOST_FLOOD can_flood PATHS ${PROJECT_SOURCE_DIR}/build/host/tests/vcan NO_DEFAULT_PATH)
   find_program(WALKREACH_HOST_CLI walkreach PATHS ${PROJECT_SOURCE_DIR}/build/host/host NO_DEFAULT_PATH)
@@ -30,7 +30,7 @@ if(CMAKE_CROSSCOMPILING)
   set(walkreach_vcan_flood ${WALKREACH_HOST_FLOOD})
   set(walkreach_host_cli ${WALKREACH_HOST_CLI})
   if(NOT WALKREACH_HOST_SIM OR NOT WALKREACH_HOST_FLOOD)
-    message(STATUS "walkreach: CAN vcan tests need the host build's walkreach-sim and can_flood (build host first)")
+    message(STATUS "walkreach: CAN vcan tests need the host build's walkreach-virtual-robot and can_flood (build host first)")
   endif()
 else()
   if(TARGET wr_hal_socketcan)
@@ -39,8 +39,8 @@ else()
     target_compile_options(can_flood PRIVATE ${WALKREACH_UNUSED_RESULT_ERROR})
     set(walkreach_vcan_flood $<TARGET_FILE:can_flood>)
   endif()
-  if(TARGET walkreach-sim)
-    set(walkreach_vcan_sim $<TARGET_FILE:walkreach-sim>)
+  if(TARGET walkreach-virtual-robot)
+    set(walkreach_vcan_sim $<TARGET_FILE:walkreach-virtual-robot>)
   endif()
   if(TARGET walkreach)
     set(walkreach_host_cli $<TARGET_FILE:walkreach>)
@@ -73,14 +73,7 @@ if(walkreach_vcan_sim AND walkreach_vcan_flood AND TARGET walkreach-controller)
             ${CMAKE_CURRENT_SOURCE_DIR}/can_heartbeat.sh ${walkreach_ctrl}
             ${walkreach_vcan_sim} ${walkreach_vcan_emulator})
   set_tests_properties(vcan_can_heartbeat PROPERTIES LABELS vcan TIMEOUT 420 RESOURCE_LOCK uml)
-  # The firmware over CAN with the ODE-simulated robot behind the drives (walkreach-sim
-  # --robot ode: the host walkreach-sim is built with the simulator).
   if(WALKREACH_HOST_TOOLS OR CMAKE_CROSSCOMPILING)
-    add_test(NAME vcan_can_ode_closed_loop
-      COMMAND ${walkreach_vcan_harness} --links 5 --timeout 180 --
-              ${CMAKE_CURRENT_SOURCE_DIR}/can_ode_closed_loop.sh ${walkreach_ctrl}
-              ${walkreach_vcan_sim} ${walkreach_vcan_emulator})
-    set_tests_properties(vcan_can_ode_closed_loop PROPERTIES LABELS vcan TIMEOUT 240 RESOURCE_LOCK uml)
     # The user's story: flash a trained table, a goal by cansend, a re-plan by walkreach goal,
     # a bad goal; the walk judged on the simulation's report (docs/can.md "The walk over CAN").
     # Native builds only: behind qemu the reach is not yet reliable (docs/can.md "Tests").

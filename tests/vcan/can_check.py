@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Checks for the CAN vcan tests: reads candump -L logs, the controller's stdout and the
-walkreach-sim report, and asserts what tests/vcan/can_*.sh ask for. Independent of the
+walkreach-virtual-robot report, and asserts what tests/vcan/can_*.sh ask for. Independent of the
 firmware codecs: frames are decoded here from the byte layout in docs/can.md."""
 import json
+import os
 import re
 import struct
 import sys
@@ -72,7 +73,7 @@ def controller_numbers(text):
 
 
 def judge_frames(sim, runs, check, emulated):
-    """Frame accounting between walkreach-sim (sim.json) and one or more controller runs
+    """Frame accounting between walkreach-virtual-robot (sim.json) and one or more controller runs
     (controller_numbers of each), docs/can.md "Frame accounting". Both ends count a PDO
     when the kernel took it and apart when its queue was full. A frame lost between the
     two ends is a failure always. A frame the sender's kernel had no room for is judged
@@ -101,3 +102,73 @@ def judge_frames(sim, runs, check, emulated):
 
 if __name__ == "__main__":
     print(json.dumps(controller_numbers(open(sys.argv[1]).read()), indent=1))
+
+
+def hold_errors(sim, posture, seeds, margin=0.003):
+    """Physics-aware hold check on the virtual robot's report. A position servo of stiffness
+    kp under a static load tau sits |tau|/kp from its target; each time a hold is seeded from
+    the measured position (the virtual robot's power-on, the controller's start, a stop, a
+    resume) the target takes that deflection on, so after `seeds` seeds a joint commanded to
+    `posture` may sit up to (1 + seeds) |tau| / kp from it, plus `margin` for the load
+    changing between seeds. The servo model has no load (kp null): margin only.
+    Returns [(joint, |q - posture|, bound)] for every joint of `posture`."""
+    out = []
+    for j in sim["joints"]:
+        if j["name"] not in posture:
+            continue
+        deflection = abs(j["tau"]) / j["kp"] if j.get("kp") else 0.0
+        out.append((j["name"], abs(j["q"] - posture[j["name"]]), (1 + seeds) * deflection + margin))
+    return out
+
+
+def check_held(check, what, sim, posture, seeds, margin=0.003):
+    """check(cond, text) on hold_errors: every joint within its bound; names the worst."""
+    errors = hold_errors(sim, posture, seeds, margin)
+    worst = max(errors, key=lambda e: e[1] / e[2]) if errors else ("none", 0.0, 1.0)
+    largest = max(errors, key=lambda e: e[1]) if errors else ("none", 0.0, 1.0)
+    check(len(errors) == len(posture) and all(e <= b for _, e, b in errors),
+          "%s (%d joints; closest to its bound %s: %.1f of %.1f mrad = %d x |tau|/kp + %.0f mrad; largest error %s "
+          "%.1f mrad)" % (what, len(errors), worst[0], 1e3 * worst[1], 1e3 * worst[2], 1 + seeds, 1e3 * margin,
+                          largest[0], 1e3 * largest[1]))
+
+
+def half_sitting(root):
+    """Half-sitting from the firmware's robot file (firmware/model/hrp2_robot.hpp): the joint
+    names and angles in joint order."""
+    text = open(os.path.join(root, "firmware/model/hrp2_robot.hpp")).read()
+    body = re.sub(r"//[^\n]*", "", re.search(r"kHrp2HalfSitting\[kHrp2JointCount\] = \{(.*?)\};", text, re.S).group(1))
+    angles = [float(v) for v in body.replace("\n", " ").split(",") if v.strip()]
+    names = re.sub(r"//[^\n]*", "", re.search(r"kHrp2JointNames\[kHrp2JointCount\] = \{(.*?)\};", text, re.S).group(1))
+    return re.findall(r'"(\w+)"', names), angles
+
+
+def reach_ready_targets(root):
+    """reach_ready from the firmware's own tables: half-sitting (firmware/model/hrp2_robot.hpp)
+    with the overrides of the reach_ready case (firmware/app/postures.hpp). Returns
+    ({joint name: rad} for all 30 joints, the indices reach_ready moves)."""
+    names, target = half_sitting(root)
+    case = re.search(r"case canopen::PostureId::reach_ready:(.*?)break;",
+                     open(os.path.join(root, "firmware/app/postures.hpp")).read(), re.S).group(1)
+    moved = {int(i): float(v) for i, v in re.findall(r"q\[(\d+)\]\s*=\s*(-?[\d.]+)", case)}
+    for i, v in moved.items():
+        target[i] = v
+    return dict(zip(names, target)), sorted(moved)
+
+
+def judge_ode_robot(sim, check):
+    """The ODE robot behind the drives stood throughout and ran in lockstep with SYNC (one
+    simulated 5 ms period per SYNC period, docs/can.md "The virtual robot")."""
+    check(sim.get("robot") == "ode", "the virtual robot ran the ODE HRP-2")
+    ode = sim.get("ode", {})
+    if not ode:
+        return
+    check(not ode["fell"], "the simulated robot did not fall")
+    # half-sitting waist height 0.6487 m (docs/sim.md)
+    check(ode["min_waist_height"] > 0.60 and abs(ode["waist_height"] - 0.6487) < 0.02,
+          "waist height %.4f m at the end, min %.4f m (half-sitting 0.6487 m)" % (ode["waist_height"], ode["min_waist_height"]))
+    check(ode["max_trunk_tilt"] < 0.1, "trunk tilt at most %.4f rad" % ode["max_trunk_tilt"])
+    syncs = max(b["syncs"] for b in sim["buses"])
+    check(ode["physics_steps"] == 5 * ode["periods"] and abs(ode["periods"] - (syncs - 1)) <= 1,
+          "lockstep: %d SYNC, %d periods simulated, %d physics steps, %.3f s simulated" %
+          (syncs, ode["periods"], ode["physics_steps"], ode["sim_time"]))
+    print("ODE compute per 5 ms period: mean %.0f us, max %d us" % (ode["period_compute_us_mean"], ode["period_compute_us_max"]))

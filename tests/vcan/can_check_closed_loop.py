@@ -10,7 +10,7 @@ sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import can_check  # noqa: E402
 
-work, cli = sys.argv[1], sys.argv[2]
+work, cli, root = sys.argv[1], sys.argv[2], sys.argv[3]
 ctrl = open(os.path.join(work, "ctrl.out")).read()
 sim = json.load(open(os.path.join(work, "sim.json")))
 log = os.path.join(work, "node.log")
@@ -33,12 +33,23 @@ if cli != "-":
 check(any(s["seq"] == 80 for s in status), "goal 80 after the flood accepted (last STATUS sequences %s, last rejects %s)" %
       (sorted({s["seq"] for s in status[-50:]}), [(r["reason"], r["seq"]) for r in rejects[-3:]]))
 
-# Posture change executed by the simulated robot.
-q = {j["name"]: j["q"] for j in sim["joints"]}
-check(abs(q["RARM_JOINT0"] + 0.7) < 0.01 and abs(q["RARM_JOINT3"] + 1.2) < 0.01 and abs(q["HEAD_JOINT1"] - 0.3) < 0.01,
-      "reach_ready posture reached: RARM_JOINT0 %.4f, RARM_JOINT3 %.4f, HEAD_JOINT1 %.4f" %
-      (q["RARM_JOINT0"], q["RARM_JOINT3"], q["HEAD_JOINT1"]))
-check(abs(q["RLEG_JOINT3"] - 0.8727) < 0.01, "legs still half-sitting")
+# Posture change executed by the simulated robot: the commanded targets are reach_ready's
+# (from the firmware's tables), and every simulated joint sits within its servo's static
+# deflection of them (can_check.hold_errors: the command is not seeded from a measurement).
+target, moved = can_check.reach_ready_targets(root)
+joints = sim["joints"]
+check(len(target) == 30 and len(moved) >= 3, "reach_ready targets read (%d joints moved)" % len(moved))
+cmd_err = max(abs(j["rpdo_target"] - target[j["name"]]) for j in joints)
+check(cmd_err < 1e-5, "last RPDO targets = reach_ready (max difference %.2e rad)" % cmd_err)
+check(all(j["transitions"] & (1 << 4) for j in joints), "all 30 drives were operation enabled (CiA 402 transition 4)")
+check("posture reach_ready started" in ctrl, "controller started the posture change")
+check(any(s["flags"] & 16 for s in status), "STATUS reported the posture moving")
+can_check.check_held(check, "reach_ready executed by the simulated robot", sim, target, seeds=0)
+for i in moved:
+    j = joints[i]
+    print("%s simulated %.4f rad, reach_ready %.4f (error %+.1f mrad, tau %.2f N m)" %
+          (j["name"], j["q"], target[j["name"]], 1e3 * (j["q"] - target[j["name"]]), j["tau"]))
+can_check.judge_ode_robot(sim, check)
 
 # Bad input: each injected frame answered by its own REJECT. The floods produce every
 # reason by themselves, so a reason seen anywhere proves nothing: the REJECT frame echoes

@@ -16,7 +16,7 @@ sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import can_check  # noqa: E402
 
-work, timeout_ms = sys.argv[1], int(sys.argv[2])
+work, timeout_ms, root = sys.argv[1], int(sys.argv[2]), sys.argv[3]
 errors = []
 
 
@@ -28,7 +28,7 @@ def check(cond, what):
 
 STOPPED = 3
 FAULTS = {1: "heartbeat_lost", 2: "drive_fault"}
-half_sitting = {"RLEG_JOINT3": 0.8727, "LLEG_JOINT2": -0.4538, "RARM_JOINT0": 0.2618, "LARM_JOINT3": -0.5236}
+half_sitting = dict(zip(*can_check.half_sitting(root)))  # every joint but the faulted one (see held)
 
 
 def resume_times(name):
@@ -47,9 +47,19 @@ def load(name):
     return ctrl, sim, status, drives
 
 
+# Holds seeded from the measured posture before the end of each case (can_check.hold_errors):
+# the virtual robot's power-on hold and the controller's start hold in every case, then the
+# stop (the drives leave operation enabled and brake where they are) and, in the EMCY case,
+# the resume (the controller holds the measured posture again).
+HOLD_SEEDS = {"silent": 3, "emcy": 4, "stall": 2}
+
+
+FAULTED_JOINT = {"silent": "CHEST_JOINT0", "emcy": "RARM_JOINT3"}  # nodes 13 and 20
+
+
 def held(name, sim):
-    q = {j["name"]: j["q"] for j in sim["joints"]}
-    check(all(abs(q[k] - v) < 0.01 for k, v in half_sitting.items()), "%s: the other joints held their posture" % name)
+    others = {k: v for k, v in half_sitting.items() if k != FAULTED_JOINT.get(name)}
+    can_check.check_held(check, "%s: the other joints held half-sitting" % name, sim, others, HOLD_SEEDS[name])
 
 
 def figures(name, ctrl, sim):

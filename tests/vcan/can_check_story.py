@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Verdict of tests/vcan/can_story.sh (see there). The task is judged on the simulation's
-ground truth (walkreach-sim's report: its own fall detection, grasp, hand and object
+ground truth (walkreach-virtual-robot's report: its own fall detection, grasp, hand and object
 positions), the sequence on the node-bus frames decoded by the project's layouts
 (docs/walkreach.dbc), and the ZMP the controller computed from the F/T sensor nodes
 (TELEMETRY) against the simulation's own (truth.csv), matched by wall-clock time."""

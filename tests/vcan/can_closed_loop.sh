@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Closed loop over vcan, inside User-Mode Linux (toolchain/uml-vcan.sh --links 5): the
-# controller (--hal socketcan) drives the 30 virtual CiA 402 drives of walkreach-sim on
-# vcan0..3 and is a node on vcan4. Checks: goals by cansend (and by `walkreach goal` when
-# the host CLI is given) accepted and reported in STATUS; the posture change executed by
-# the simulated robot; bad input (wrong DLC, unknown id, NaN, out-of-range, a 10,000
+# controller (--hal socketcan) drives the 30 virtual CiA 402 drives of walkreach-virtual-robot
+# (the ODE HRP-2) on vcan0..3 and is a node on vcan4. Checks: goals by cansend (and by
+# `walkreach goal` when the host CLI is given) accepted and reported in STATUS; the posture
+# change executed by the simulated robot, which stands throughout in lockstep with SYNC; bad input (wrong DLC, unknown id, NaN, out-of-range, a 10,000
 # frames/s flood on the goal id, random frames) rejected with REJECT frames, each tied to
 # the frame that caused it by the echoed id, DLC and sequence, while the 5 ms period is
 # kept; no frame lost; bus load per bus measured under 60 %.
@@ -94,5 +94,5 @@ cat "$work/ctrl.out"
 [ $ctrl_status -eq 0 ] || fail "controller exit $ctrl_status"
 
 echo "network backlog drops during the test: $(( $(softnet_dropped) - dropped_before ))"
-python3 "$here/can_check_closed_loop.py" "$work" "$cli" || fail "checks"
+python3 "$here/can_check_closed_loop.py" "$work" "$cli" "$(cd "$here/../.." && pwd)" || fail "checks"
 echo "PASS: CAN closed loop"

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Table flashing over CAN, inside User-Mode Linux (--links 5): with the robot standing
-# (controller + walkreach-sim), `walkreach flash` downloads signed tables by SDO block
+# (controller + walkreach-virtual-robot), `walkreach flash` downloads signed tables by SDO block
 # transfer into the inactive A/B slot. Checks: two good tables become active (A then B);
 # a flash cut off halfway, a flipped byte, a wrong signature and a table for another model
 # are refused with the reason while the old table stays active; after a restart the last

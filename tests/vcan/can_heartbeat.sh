@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Drive supervision, inside User-Mode Linux (--links 5). Three runs of the controller against
-# walkreach-sim:
+# walkreach-virtual-robot:
 #   silent  drive 13 (CHEST_JOINT0) goes silent 3 s after NMT start: the controller must
 #           report heartbeat_lost for node 13 (and no other node) and make a controlled stop
 #           of the whole robot, every other joint held; resume (0x310 03 00) is refused while
@@ -70,5 +70,5 @@ run_case silent 20 vcan0,70D:7FF --silence-node 13 --silence-at 3    # evidence:
 run_case emcy 20 vcan2,094:7FF --fault-node 20 --fault-at 3         # node 20's EMCY
 run_case stall 6 vcan0,701:7FF                                 # node 1's heartbeat
 echo "network backlog drops during the test: $(( $(softnet_dropped) - dropped_before ))"
-python3 "$here/can_check_heartbeat.py" "$work" $timeout_ms || fail "checks"
+python3 "$here/can_check_heartbeat.py" "$work" $timeout_ms "$(cd "$here/../.." && pwd)" || fail "checks"
 echo "PASS: CAN heartbeat loss, EMCY and a stalled controller"

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The user's story over CAN, inside User-Mode Linux (--links 5; docs/can.md "The walk over
-# CAN"): the virtual robot (walkreach-sim --robot ode: the ODE HRP-2 behind the 30 CiA 402
+# CAN"): the virtual robot (walkreach-virtual-robot --robot ode: the ODE HRP-2 behind the 30 CiA 402
 # drives and the F/T and IMU sensor nodes, the cabinet placed where each accepted goal says)
 # and the controller with the model table (--model-table) start; a goal before any table is
 # refused (not_ready); a freshly trained primitive table is flashed and activates; a goal
@@ -60,7 +60,7 @@ dump_pid=$!
   --truth-log "$work/truth.csv" > "$work/sim.out" 2>&1 &
 sim_pid=$!
 for _ in $(seq 1 100); do grep -q "virtual CiA 402 drives" "$work/sim.out" && break; sleep 0.1; done
-grep -q "ODE robot" "$work/sim.out" || fail "walkreach-sim did not start with the ODE robot"
+grep -q "ODE robot" "$work/sim.out" || fail "walkreach-virtual-robot did not start with the ODE robot"
 # --heartbeat-timeout-ms 5000: the bench's exec of a tool from hostfs (walkreach goal, at
 # FIFO 60 above) can hold UML's CPU from the drives for more than a second.
 "${emu[@]}" "$ctrl" --hal socketcan --rt-priority 50 --heartbeat-timeout-ms 5000 --sdo-timeout-ms 5000 \

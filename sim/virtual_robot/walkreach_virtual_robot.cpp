@@ -1,17 +1,17 @@
-// walkreach-sim: the simulated HRP-2 as 30 virtual CiA 402 drives on vcan, one process for
-// every bus (docs/can.md "Virtual drives"). Each drive is a CANopen slave: NMT, boot-up and
-// heartbeat producer, expedited SDO server (0x6060, 0x1017), RPDO1 in / TPDO1 out on SYNC,
-// the CiA 402 device state machine (firmware/canopen/cia402.hpp), EMCY on a fault. Two
-// robots behind the drives:
-//   --robot ode    the ODE-simulated HRP-2 (sim/, wr_sim; host builds with
-//                  WALKREACH_HOST_TOOLS only, compile definition WALKREACH_SIM_ODE), stepped
-//                  in lockstep with the SYNC frames: each new SYNC period = 5 physics steps
-//                  of 1 ms; the simulation is the time base. TPDO1 position and torque are
-//                  the simulated servos'; the targets latched at SYNC go to set_targets.
-//   --robot servo  first-order, velocity-limited position servos (the hal/mock model).
-// Default: servo (docs/can.md "Virtual drives": the ODE robot's CPU cost in UML).
+// walkreach-virtual-robot: the far end of the bus. The simulated HRP-2 as 30 virtual CiA 402
+// drives and 3 sensor nodes on vcan, one process for every bus (docs/can.md "The virtual
+// robot"). It is not a HAL backend: the controller's HAL (hal/socketcan) talks to it as it
+// would to the robot. Each drive is a CANopen slave: NMT, boot-up and heartbeat producer,
+// expedited SDO server (0x6060, 0x1017), RPDO1 in / TPDO1 out on SYNC, the CiA 402 device
+// state machine (firmware/canopen/cia402.hpp), EMCY on a fault. Two robots behind the drives:
+//   --robot ode    (the default) the ODE-simulated HRP-2 (sim/), stepped in lockstep with the
+//                  SYNC frames: each new SYNC period = 5 physics steps of 1 ms; the
+//                  simulation is the time base. TPDO1 position and torque are the simulated
+//                  servos'; the targets latched at SYNC go to set_targets.
+//   --robot servo  first-order, velocity-limited position servos (the hal/mock model) on the
+//                  wall clock: no physics, no sensors' loads.
 //
-//   walkreach-sim [--buses vcan0,vcan1,vcan2,vcan3] [--robot ode|servo] [--initial half-sitting|zero]
+//   walkreach-virtual-robot [--buses vcan0,vcan1,vcan2,vcan3] [--robot ode|servo] [--initial half-sitting|zero]
 //                 [--seconds S] [--silence-node N --silence-at S] [--fault-node N --fault-at S]
 //                 [--report FILE] [--rt-priority P]
 // --silence-at and --fault-at count seconds from the first NMT start (the controller's
@@ -48,13 +48,11 @@
 #include "hal/socketcan/can_socket.hpp"
 #include "hal/socketcan/socketcan_hal.hpp"
 
-#ifdef WALKREACH_SIM_ODE
 #include <exception>
 #include <memory>
 
 #include "sim/hrp2.hpp"
 #include "sim/simulation.hpp"
-#endif
 
 namespace {
 
@@ -110,7 +108,7 @@ constexpr double kRatedTorque = 300.0;       // [N m] 0x6076
 VirtualDrive g_drives[kJoints];
 // Longest time the drives' loop was not scheduled (poll wakes at least every 2 ms): on the
 // one virtual CPU of UML the drives share the CPU with the controller under test, and a
-// drive that does not run sends no heartbeat (docs/can.md "Virtual drives: walkreach-sim").
+// drive that does not run sends no heartbeat (docs/can.md "Virtual drives: walkreach-virtual-robot").
 std::uint64_t g_max_loop_gap_us = 0;
 std::uint64_t g_started_us = 0;  // first NMT start: fault injection times count from here
 Bus g_buses[4];
@@ -130,7 +128,6 @@ void send(int b, const CanFrame& f);  // queued per bus, below
 std::uint64_t g_tpdo_sent = 0, g_tpdo_send_dropped = 0;  // drives' TPDO1 taken by the kernel / refused (queue full)
 std::uint64_t g_sensor_frames_sent = 0, g_sensor_frames_dropped = 0;  // the sensor nodes' TPDO1-3, the same
 
-#ifdef WALKREACH_SIM_ODE
 // The ODE robot: one simulation for all 30 drives. Buffers are sized at start: nothing is
 // allocated per SYNC (sim::Simulation::step() allocates nothing either).
 struct OdeRobot {
@@ -231,7 +228,7 @@ void on_node_frame(const CanFrame& f) {
       ++t.placements;
       t.cabinet[0] = x, t.cabinet[1] = y, t.cabinet[2] = p.goal.object_depth_m;
       t.object_closest = -1.0;
-      std::fprintf(stderr, "walkreach-sim: goal %u placed the cabinet at x %.3f m, y %.3f m (pelvis %.3f, %.3f at the goal)\n",
+      std::fprintf(stderr, "walkreach-virtual-robot: goal %u placed the cabinet at x %.3f m, y %.3f m (pelvis %.3f, %.3f at the goal)\n",
                    status.goal_sequence, x, y, p.x, p.y);
     }
     return;
@@ -267,7 +264,7 @@ void ode_period() {
   task_after_period();
   if (sn.fell && !r.fell_reported) {
     r.fell_reported = true;
-    std::fprintf(stderr, "walkreach-sim: the simulated robot fell at %.3f s (waist %.3f m, tilt %.3f rad)\n", sn.time,
+    std::fprintf(stderr, "walkreach-virtual-robot: the simulated robot fell at %.3f s (waist %.3f m, tilt %.3f rad)\n", sn.time,
                  sn.waist_height, sn.trunk_tilt);
   }
 }
@@ -308,7 +305,6 @@ void send_sensor_frames(int b) {
     ++node.samples;
   }
 }
-#endif
 
 // Receive buffers of the main loop, per bus (a backlog of up to kRxBatches batches).
 constexpr int kRxBatches = 16;
@@ -409,7 +405,6 @@ void on_sync(int b, std::uint64_t t) {
   }
   ++bus.syncs;
   bus.last_sync_us = t;
-#ifdef WALKREACH_SIM_ODE
   // Lockstep: the first SYNC of period n (on whichever bus) advances the simulation from
   // SYNC n-1 to SYNC n with the targets latched at n-1; the other buses' SYNC n find it done.
   if (g_ode != nullptr) {
@@ -422,7 +417,6 @@ void on_sync(int b, std::uint64_t t) {
     while (g_ode->periods + 1 < most && g_ode->periods + 1 <= fewest) ode_period();
     send_sensor_frames(b);
   }
-#endif
   for (VirtualDrive& d : g_drives) {
     if (d.bus != b || d.silent || d.nmt != NmtState::operational) continue;
     // CiA 402 on SYNC: the controlword and target of the last RPDO1 take effect.
@@ -442,7 +436,6 @@ void on_sync(int b, std::uint64_t t) {
     d.previous_controlword = d.controlword;
     if (!d.rpdo_since_sync) ++d.syncs_without_rpdo;
     d.rpdo_since_sync = false;
-#ifdef WALKREACH_SIM_ODE
     if (g_ode != nullptr) {
       const bool enabled =
           d.state == Cia402State::operation_enabled && d.mode == canopen::kModeCyclicSynchronousPosition;
@@ -458,7 +451,6 @@ void on_sync(int b, std::uint64_t t) {
       send_tpdo1(d);
       continue;
     }
-#endif
     double dt = d.last_sync_us ? static_cast<double>(t - d.last_sync_us) * 1e-6 : 0.0;
     if (dt > 0.05) dt = 0.05;
     d.last_sync_us = t;
@@ -605,7 +597,6 @@ void write_report(const char* path, std::uint64_t started_us) {
                        {"samples_refused", g_sensor_nodes[k].refused}});
   report["sensor_nodes"] = sensors;
   report["robot"] = "servo";
-#ifdef WALKREACH_SIM_ODE
   if (g_ode != nullptr) {
     const sim::SimSensors& sn = g_ode->sim->sensors();
     const double periods = static_cast<double>(g_ode->periods);
@@ -636,7 +627,6 @@ void write_report(const char* path, std::uint64_t started_us) {
                         {"fall_time_s", metres(t.fall_time)}};
     }
   }
-#endif
   Json joints = Json::array();
   for (int j = 0; j < kJoints; ++j) {
     const VirtualDrive& d = g_drives[j];
@@ -647,6 +637,10 @@ void write_report(const char* path, std::uint64_t started_us) {
                       {"target", number_or_null(d.q_ref)},
                       {"rpdo_target", number_or_null(canopen::counts_to_radians(d.rpdo_target))},
                       {"tau", number_or_null(d.tau)},
+                      // the ODE servo's stiffness [N m/rad]: |q - target| <= |tau| / kp is the
+                      // servo's static deflection under its load (null: servo model, no load)
+                      {"kp", g_ode != nullptr ? number_or_null(g_ode->sim->config().servos[static_cast<std::size_t>(j)].kp)
+                                              : Json(nullptr)},
                       {"state", canopen::name(d.state)},
                       {"mode", d.mode},
                       {"transitions", d.transitions}});
@@ -655,7 +649,7 @@ void write_report(const char* path, std::uint64_t started_us) {
   const std::string text = report.dump(2) + "\n";
   FILE* out = path ? std::fopen(path, "w") : stdout;
   if (out == nullptr) {
-    std::fprintf(stderr, "walkreach-sim: cannot write the report %s\n", path);
+    std::fprintf(stderr, "walkreach-virtual-robot: cannot write the report %s\n", path);
     return;
   }
   std::fputs(text.c_str(), out);
@@ -664,9 +658,10 @@ void write_report(const char* path, std::uint64_t started_us) {
 
 int usage() {
   std::fprintf(stderr,
-               "usage: walkreach-sim [--buses IF0,IF1,IF2,IF3] [--robot ode|servo] [--initial half-sitting|zero]\n"
+               "usage: walkreach-virtual-robot [--buses IF0,IF1,IF2,IF3] [--robot ode|servo] [--initial half-sitting|zero]\n"
                "                     [--seconds S] [--silence-node N --silence-at S] [--fault-node N --fault-at S]\n"
-               "                     [--report FILE] [--rt-priority P]\n");
+               "                     [--report FILE] [--rt-priority P]\n"
+               "                     [--scene-from-goals --node-bus IF] [--truth-log FILE]   (ODE robot only)\n");
   return 2;
 }
 
@@ -685,7 +680,7 @@ int main(int argc, char** argv) {
   const char* names[4] = {};
   const char* report = args.value("report");
   const char* initial = args.value("initial", "half-sitting");
-  const char* robot = args.value("robot", "servo");  // docs/can.md "Virtual drives" says why
+  const char* robot = args.value("robot", "ode");
   const bool zero = std::strcmp(initial, "zero") == 0;
   const bool ode = std::strcmp(robot, "ode") == 0;
   double seconds = 0.0, silence_at = 0.0, fault_at = 0.0;
@@ -702,20 +697,20 @@ int main(int argc, char** argv) {
   args.refuse_unless("truth-log", ode, "needs --robot ode");
   args.refuse_unless("node-bus", args.has("scene-from-goals"), "needs --scene-from-goals");
   if (!args.ok()) {
-    std::fprintf(stderr, "walkreach-sim: %s\n", args.error());
+    std::fprintf(stderr, "walkreach-virtual-robot: %s\n", args.error());
     return usage();
   }
   if (!zero && std::strcmp(initial, "half-sitting") != 0) {
-    std::fprintf(stderr, "walkreach-sim: --initial: '%s' is not half-sitting or zero\n", initial);
+    std::fprintf(stderr, "walkreach-virtual-robot: --initial: '%s' is not half-sitting or zero\n", initial);
     return usage();
   }
   if (!ode && std::strcmp(robot, "servo") != 0) {
-    std::fprintf(stderr, "walkreach-sim: --robot: '%s' is not ode or servo\n", robot);
+    std::fprintf(stderr, "walkreach-virtual-robot: --robot: '%s' is not ode or servo\n", robot);
     return usage();
   }
   g_bus_count = split_buses(bus_list, names);
   if (g_bus_count < 1) {
-    std::fprintf(stderr, "walkreach-sim: --buses: no bus in '%s'\n", bus_list);
+    std::fprintf(stderr, "walkreach-virtual-robot: --buses: no bus in '%s'\n", bus_list);
     return usage();
   }
 
@@ -732,7 +727,6 @@ int main(int argc, char** argv) {
     g_sensor_nodes[k].bus = map.sensor_bus[k] % g_bus_count;
     g_sensor_nodes[k].node = map.sensor_node[k];
   }
-#ifdef WALKREACH_SIM_ODE
   static OdeRobot ode_robot;
   if (ode) {
     try {
@@ -744,7 +738,7 @@ int main(int argc, char** argv) {
       }
       ode_robot.sim = std::make_unique<sim::Simulation>(config);
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "walkreach-sim: ODE robot: %s\n", e.what());
+      std::fprintf(stderr, "walkreach-virtual-robot: ODE robot: %s\n", e.what());
       return 1;
     }
     const double steps = 0.005 / ode_robot.sim->config().physics_dt;
@@ -761,23 +755,17 @@ int main(int argc, char** argv) {
     if (args.has("truth-log")) {
       g_task.log = std::fopen(args.value("truth-log"), "w");
       if (g_task.log == nullptr) {
-        std::fprintf(stderr, "walkreach-sim: cannot write %s\n", args.value("truth-log"));
+        std::fprintf(stderr, "walkreach-virtual-robot: cannot write %s\n", args.value("truth-log"));
         return 1;
       }
       std::fprintf(g_task.log, "wall_time_s,sim_time_s,zmp_pelvis_x_m,zmp_pelvis_y_m,vertical_force_N,pelvis_x_m,pelvis_y_m,pelvis_yaw_rad\n");
     }
   }
-#else
-  if (ode) {
-    std::fprintf(stderr, "walkreach-sim: built without the ODE robot (WALKREACH_HOST_TOOLS off): --robot servo\n");
-    return 2;
-  }
-#endif
   const hal::CanFilter filters[] = {
       {canopen::kNmtId, 0x7FF}, {canopen::kSyncId, 0x7FF}, {canopen::kRpdo1Base, 0x780}, {canopen::kSdoRxBase, 0x780}};
   for (int b = 0; b < g_bus_count; ++b) {
     if (!g_buses[b].socket.open(names[b], filters, 4)) {
-      std::fprintf(stderr, "walkreach-sim: cannot open %s: %s\n", names[b], std::strerror(errno));
+      std::fprintf(stderr, "walkreach-virtual-robot: cannot open %s: %s\n", names[b], std::strerror(errno));
       return 1;
     }
   }
@@ -787,7 +775,7 @@ int main(int argc, char** argv) {
     sched_param p{};
     p.sched_priority = static_cast<int>(rt_priority);
     if (sched_setscheduler(0, SCHED_FIFO, &p) != 0 || mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
-      std::fprintf(stderr, "walkreach-sim: no real-time priority\n");
+      std::fprintf(stderr, "walkreach-virtual-robot: no real-time priority\n");
   }
   const std::uint64_t started = now_us();
   for (VirtualDrive& d : g_drives) boot(d);  // power-on: boot-up message, pre-operational
@@ -795,7 +783,7 @@ int main(int argc, char** argv) {
     std::uint8_t transition = 0;
     d.state = canopen::device_step(d.state, 0, 0, false, transition);  // 1: initialisation done
   }
-  std::fprintf(stderr, "walkreach-sim: %d virtual CiA 402 drives on %d buses (", kJoints, g_bus_count);
+  std::fprintf(stderr, "walkreach-virtual-robot: %d virtual CiA 402 drives on %d buses (", kJoints, g_bus_count);
   for (int b = 0; b < g_bus_count; ++b) std::fprintf(stderr, "%s%s", b ? "," : "", names[b]);  // strtok split the list
   std::fprintf(stderr, "), %s\n", ode ? "ODE robot (lockstep with SYNC, 5 physics steps per period)" : "servo model");
 
@@ -804,7 +792,7 @@ int main(int argc, char** argv) {
   if (observe_node) {
     const hal::CanFilter node_filters[] = {{canopen::kGoalId, 0x7FF}, {canopen::kStatusId, 0x7FF}};
     if (!node_socket.open(args.value("node-bus"), node_filters, 2)) {
-      std::fprintf(stderr, "walkreach-sim: cannot open %s: %s\n", args.value("node-bus"), std::strerror(errno));
+      std::fprintf(stderr, "walkreach-virtual-robot: cannot open %s: %s\n", args.value("node-bus"), std::strerror(errno));
       return 1;
     }
   }
@@ -823,13 +811,13 @@ int main(int argc, char** argv) {
     for (VirtualDrive& d : g_drives) {
       if (silence_node == d.node && !d.silent && since_start >= silence_at) {
         d.silent = true;
-        std::fprintf(stderr, "walkreach-sim: node %d (%s) goes silent at %.2f s\n", d.node, kHrp2JointNames[d.node - 1],
+        std::fprintf(stderr, "walkreach-virtual-robot: node %d (%s) goes silent at %.2f s\n", d.node, kHrp2JointNames[d.node - 1],
                      elapsed);
       }
       if (fault_node == d.node && since_start >= fault_at) {
         d.fault_pending = true;
         fault_node = 0;
-        std::fprintf(stderr, "walkreach-sim: node %d (%s) faults at %.2f s\n", d.node, kHrp2JointNames[d.node - 1],
+        std::fprintf(stderr, "walkreach-virtual-robot: node %d (%s) faults at %.2f s\n", d.node, kHrp2JointNames[d.node - 1],
                      elapsed);
       }
     }
@@ -837,7 +825,6 @@ int main(int argc, char** argv) {
     flush_all();
     const int ready = poll(fds, static_cast<nfds_t>(n_fds), 2);
     if (ready <= 0) continue;
-#ifdef WALKREACH_SIM_ODE
     if (observe_node && (fds[g_bus_count].revents & POLLIN)) {
       CanFrame frames[hal::CanSocket::kBatch];
       int n = 0;
@@ -846,13 +833,12 @@ int main(int argc, char** argv) {
         if (n < hal::CanSocket::kBatch) break;
       }
     }
-#endif
     // Every bus's frames read first, then handled period by period across the buses: bus
     // b's frames up to and including its next SYNC, then the next bus's. With a backlog of
     // several SYNCs (the drives starved while the controller overran), handling one bus's
     // whole backlog first would advance the ODE robot over periods for which the other
     // buses' drives had not latched their targets yet: the left leg a few periods behind
-    // the right (docs/can.md "Virtual drives: walkreach-sim").
+    // the right (docs/can.md "Virtual drives: walkreach-virtual-robot").
     int queued_total = 0;
     for (int b = 0; b < g_bus_count; ++b) {
       g_rx_count[b] = g_rx_next[b] = 0;
@@ -888,9 +874,7 @@ int main(int argc, char** argv) {
       for (int i = 0; i < n; ++i) on_frame(b, frames[i], now_us());
   }
   write_report(report, started);
-#ifdef WALKREACH_SIM_ODE
   if (g_task.log != nullptr) std::fclose(g_task.log);
-#endif
-  std::fprintf(stderr, "walkreach-sim: stopped\n");
+  std::fprintf(stderr, "walkreach-virtual-robot: stopped\n");
   return 0;
 }

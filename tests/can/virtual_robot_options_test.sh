@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
-# The virtual drives' command line (walkreach-sim, hal/linux ArgList): the defaults parse
+# The virtual robot's command line (walkreach-virtual-robot, hal/linux ArgList): the defaults parse
 # (the default bus list reaches the sockets), and an unknown option, a malformed value, a
 # value not in its set and an option without the one it needs are refused with exit 2 and
 # a line naming the option, before any bus is opened.
 set -u
-sim=${1:?walkreach-sim binary}
+sim=${1:?walkreach-virtual-robot binary}
 fails=0
 fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
-run() { out=$("$sim" "$@" 2>&1); rc=$?; echo "\$ walkreach-sim $* -> exit $rc: $(echo "$out" | head -1)"; }
+run() { out=$("$sim" "$@" 2>&1); rc=$?; echo "\$ walkreach-virtual-robot $* -> exit $rc: $(echo "$out" | head -1)"; }
 
 # defaults: the buses are vcan0..3; on a host without them the socket refuses, never usage
 run --seconds 0.2
@@ -30,5 +30,10 @@ refused "'sideways' is not half-sitting or zero" --initial sideways
 refused "silence-at: needs --silence-node" --silence-at 3
 refused "fault-at: needs --fault-node" --fault-at 3
 refused "silence-node" --silence-node x13 --silence-at 3
-[ $fails -eq 0 ] && echo "PASS: walkreach-sim options"
+refused "truth-log: needs --robot ode" --robot servo --truth-log /tmp/truth.csv
+refused "scene-from-goals: needs --node-bus and --robot ode" --robot servo --scene-from-goals --node-bus vcan4
+# the default robot is the ODE HRP-2: its options need no --robot (the run ends at the bus)
+run --seconds 0.2 --buses wrnone0 --truth-log /dev/null
+echo "$out" | grep -q "cannot open wrnone0" || fail "the default robot is not the ODE robot: $out"
+[ $fails -eq 0 ] && echo "PASS: walkreach-virtual-robot options"
 exit $((fails > 0))
