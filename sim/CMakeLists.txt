@@ -14,3 +14,6 @@ add_library(wr_sim STATIC simulation.cpp model_building.cpp ode_world.cpp collis
 target_link_libraries(wr_sim PUBLIC wr_robot_description walkreach_host_flags Eigen3::Eigen PkgConfig::WR_ODE)
 # ODE headers default to dDOUBLE (ode/precision.h); simulation.cpp asserts dReal is double.
 target_compile_definitions(wr_sim PRIVATE WALKREACH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The virtual robot on the CAN buses (walkreach-virtual-robot): the simulator behind virtual drives.
+add_subdirectory(virtual_robot)

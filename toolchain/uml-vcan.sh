@@ -43,10 +43,16 @@ trap 'rm -rf "$work"' EXIT
 quoted=""
 for a in "$@"; do quoted+=" $(printf '%q' "$a")"; done
 
+# The caller's WALKREACH_* variables reach the test inside (for example WALKREACH_STORY_DIR,
+# WALKREACH_VCAN_STRICT_TIMING): the guest starts with an empty environment.
+passed_env=""
+for v in $(compgen -e | grep '^WALKREACH_' || true); do passed_env+="export $v=$(printf '%q' "${!v}")"$'\n'; done
+
 cat > "$work/init" <<INIT
 #!/bin/bash
 # PID 1 inside UML.
 export PATH=$(printf '%q' "$PATH")
+$passed_env
 export HOME=/root
 export UML_VCAN_LINKS=$links
 mount -t proc proc /proc

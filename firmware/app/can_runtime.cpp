@@ -1,5 +1,6 @@
 #include "hal/linux/arg_list.hpp"
 #include "hal/linux/monotonic_clock.hpp"
+#include "hal/linux/realtime.hpp"
 #include "firmware/app/can_runtime.hpp"
 
 #include <sched.h>
@@ -197,11 +198,11 @@ int run_can(const CanRuntimeOptions& options) {
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
   if (options.rt_priority > 0) {
-    // Real-time tick loop: fixed priority, memory locked (no page faults in the loop).
-    sched_param p{};
-    p.sched_priority = options.rt_priority;
-    if (sched_setscheduler(0, SCHED_FIFO, &p) != 0 || mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
-      std::fprintf(stderr, "walkreach-controller: warning: no real-time priority (needs root or CAP_SYS_NICE)\n");
+    // Real-time tick loop: fixed priority, memory locked and touched (no page faults in the loop).
+    const linux_support::RealtimeStatus rt = linux_support::enter_realtime(options.rt_priority);
+    if (rt != linux_support::RealtimeStatus::ok)
+      std::fprintf(stderr, "walkreach-controller: warning: no real-time set-up (%s; needs root or CAP_SYS_NICE)\n",
+                   linux_support::name(rt));
   }
 
   hal::HalStatus hs = backend.configure();

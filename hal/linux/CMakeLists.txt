@@ -1,6 +1,6 @@
 # Linux support shared by every Linux-side program (docs/architecture.md "Layout"):
-# monotonic clock, absolute sleeps, argument lists; built in every preset but bare-metal.
-add_library(wr_linux STATIC monotonic_clock.cpp arg_list.cpp)
+# monotonic clock, absolute sleeps, argument lists, real-time set-up; built in every preset but bare-metal.
+add_library(wr_linux STATIC monotonic_clock.cpp arg_list.cpp realtime.cpp)
 target_link_libraries(wr_linux PUBLIC walkreach_includes PRIVATE walkreach_firmware_flags)
 
 # Heap allocation counter (interposes malloc and operator new): only in the binaries that

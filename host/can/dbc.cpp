@@ -51,25 +51,38 @@ Dbc read_dbc(const std::string& path) {
   return dbc;
 }
 
-std::string decode_frame(const Dbc& dbc, const canopen::CanFrame& f) {
+const DbcMessage* decode_signals(const Dbc& dbc, const canopen::CanFrame& f, std::vector<DecodedSignal>& out) {
+  out.clear();
   const auto it = dbc.messages.find(f.id);
-  if (it == dbc.messages.end()) return "unknown id";
-  const DbcMessage& msg = it->second;
-  std::string out = msg.name;
-  if (f.dlc != msg.dlc) return out + ": dlc " + std::to_string(f.dlc) + ", expected " + std::to_string(msg.dlc);
+  if (it == dbc.messages.end() || f.dlc != it->second.dlc) return nullptr;
   std::uint64_t raw = 0;
   for (int i = 0; i < 8; ++i) raw |= static_cast<std::uint64_t>(f.data[i]) << (8 * i);
-  for (const DbcSignal& s : msg.signals) {
+  for (const DbcSignal& s : it->second.signals) {
     const std::uint64_t v = s.length == 64 ? raw : (raw >> s.start) & ((1ull << s.length) - 1);
     long long x = static_cast<long long>(v);
     if (s.is_signed && s.length < 64 && ((v >> (s.length - 1)) & 1)) x -= 1ll << s.length;
     const auto name = s.values.find(x);
+    out.push_back({&s, x, static_cast<double>(x) * s.factor + s.offset, name != s.values.end() ? &name->second : nullptr});
+  }
+  return &it->second;
+}
+
+std::string decode_frame(const Dbc& dbc, const canopen::CanFrame& f) {
+  const auto it = dbc.messages.find(f.id);
+  if (it == dbc.messages.end()) return "unknown id";
+  const DbcMessage& msg = it->second;
+  if (f.dlc != msg.dlc) return msg.name + ": dlc " + std::to_string(f.dlc) + ", expected " + std::to_string(msg.dlc);
+  std::vector<DecodedSignal> signals;
+  decode_signals(dbc, f, signals);
+  std::string out = msg.name;
+  for (const DecodedSignal& d : signals) {
+    const DbcSignal& s = *d.signal;
     char b[96];
-    if (name != s.values.end()) std::snprintf(b, sizeof b, " %s=%s", s.name.c_str(), name->second.c_str());
-    else if (s.factor == 1.0 && s.offset == 0.0) std::snprintf(b, sizeof b, " %s=%lld", s.name.c_str(), x);
-    else std::snprintf(b, sizeof b, " %s=%.6g", s.name.c_str(), static_cast<double>(x) * s.factor + s.offset);
+    if (d.label != nullptr) std::snprintf(b, sizeof b, " %s=%s", s.name.c_str(), d.label->c_str());
+    else if (s.factor == 1.0 && s.offset == 0.0) std::snprintf(b, sizeof b, " %s=%lld", s.name.c_str(), d.raw);
+    else std::snprintf(b, sizeof b, " %s=%.6g", s.name.c_str(), d.value);
     out += b;
-    if (!s.unit.empty() && name == s.values.end()) out += " " + s.unit;
+    if (!s.unit.empty() && d.label == nullptr) out += " " + s.unit;
   }
   return out;
 }

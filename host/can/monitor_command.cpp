@@ -2,6 +2,8 @@
 // last rejected frame with its reason, ZMP and tick timing, table slots, heartbeat.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <memory>
 #include <stdexcept>
 #include <regex>
 #include <fstream>
@@ -14,6 +16,8 @@
 #include "host/can/can_tools.hpp"
 #include "host/can/dbc.hpp"
 #include "host/cli/command.hpp"
+#include "host/common/csv_writer.hpp"
+#include "host/common/plot_script.hpp"
 
 using namespace walkreach;
 
@@ -104,15 +108,29 @@ int monitor(const std::string& bus_name, double seconds, bool plain) {
 // time since the first frame, interface, id, message and signals (docs/can.md "Host tools").
 // Frames on the node bus are read with docs/walkreach.dbc, the others with
 // docs/walkreach_drives.dbc (the networks reuse ids: 0x190 is STATUS on the node bus and a
-// drive's TPDO1 on a drive bus).
-int replay(const std::string& path, const std::string& dbc_dir, const std::string& node_bus) {
+// drive's TPDO1 on a drive bus). With `plots_dir`, every decoded signal also goes to
+// DIR/replay.csv (one row per signal: time_s, bus, id, message, signal, value, label; the
+// label is the DBC's name for the raw value: a state's or a reason's name, or
+// not_available / not_a_number, and then the value is no measurement) and
+// host/can/plot_replay.py draws DIR/replay.png from it.
+int replay(const std::string& path, const std::string& dbc_dir, const std::string& node_bus,
+           const std::string& plots_dir) {
   const host::Dbc node = host::read_dbc(dbc_dir + "/walkreach.dbc");
   const host::Dbc drives = host::read_dbc(dbc_dir + "/walkreach_drives.dbc");
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open");
   const std::regex line_re(R"(^\((\d+\.\d+)\)\s+(\S+)\s+([0-9A-Fa-f]{3}|[0-9A-Fa-f]{8})#(R|[0-9A-Fa-f]*)\s*$)");
+  std::unique_ptr<host::CsvWriter> csv;
+  if (!plots_dir.empty()) {
+    std::filesystem::create_directories(plots_dir);
+    csv = std::make_unique<host::CsvWriter>(plots_dir + "/replay.csv",
+                                            std::vector<std::string>{"time_s", "bus", "id", "message", "signal", "value", "label"},
+                                            std::vector<std::string>{"walkreach monitor --replay " + path});
+  }
+  std::vector<host::DecodedSignal> signals;
   std::string line;
-  double first = -1.0;
+  long long first = -1;  // whole seconds of the first frame: times are kept as offsets from it, since
+                         // an epoch time in one double keeps only ~0.2 us
   int frames = 0, unreadable = 0;
   for (int number = 1; std::getline(in, line); ++number) {
     std::smatch m;
@@ -121,8 +139,11 @@ int replay(const std::string& path, const std::string& dbc_dir, const std::strin
       ++unreadable;
       continue;
     }
-    const double t = std::stod(m[1]);
-    if (first < 0.0) first = t;
+    const std::string stamp = m[1];
+    const std::size_t point = stamp.find('.');
+    const long long seconds = std::stoll(stamp.substr(0, point));
+    if (first < 0) first = seconds;
+    const double since_first = static_cast<double>(seconds - first) + std::stod("0" + stamp.substr(point));
     canopen::CanFrame f;
     f.id = static_cast<std::uint32_t>(std::stoul(m[3], nullptr, 16));
     f.extended = m[3].length() == 8;
@@ -131,16 +152,31 @@ int replay(const std::string& path, const std::string& dbc_dir, const std::strin
     f.dlc = static_cast<std::uint8_t>(data.size() / 2);
     for (std::size_t i = 0; i < data.size() / 2; ++i) f.data[i] = static_cast<std::uint8_t>(std::stoul(data.substr(2 * i, 2), nullptr, 16));
     const std::string text = f.extended ? "extended frame" : f.remote ? "remote frame" : host::decode_frame(m[2] == node_bus ? node : drives, f);
-    std::printf("%10.6f %-6s 0x%03X %s\n", t - first, m[2].str().c_str(), f.id, text.c_str());
+    std::printf("%10.6f %-6s 0x%03X %s\n", since_first, m[2].str().c_str(), f.id, text.c_str());
     ++frames;
+    if (csv && !f.extended && !f.remote) {
+      const host::DbcMessage* msg = host::decode_signals(m[2] == node_bus ? node : drives, f, signals);
+      for (const host::DecodedSignal& d : signals) {
+        csv->cell(since_first).cell(m[2].str()).cell(static_cast<long long>(f.id)).cell(msg->name).cell(d.signal->name);
+        csv->cell(d.value).cell(d.label != nullptr ? *d.label : std::string());
+        csv->end_row();
+      }
+    }
   }
   std::printf("%d frames, %d unreadable lines\n", frames, unreadable);
+  if (csv) {
+    csv->close();
+    const host::PlotResult plotted = host::run_plot_script("host/can/plot_replay.py", plots_dir, true);
+    std::printf("decoded signals: %s/replay.csv; plot: %s\n", plots_dir.c_str(),
+                plotted == host::PlotResult::written ? (plots_dir + "/replay.png").c_str() : host::name(plotted));
+    if (plotted == host::PlotResult::failed) return 1;
+  }
   return unreadable == 0 ? 0 : 1;
 }
 
 WALKREACH_COMMAND(can_monitor, "monitor", "live view of the controller's CAN frames, or a candump log decoded") {
   struct Options {
-    std::string bus, replay, dbc_dir = WALKREACH_SOURCE_DIR "/docs", node_bus = "vcan4";
+    std::string bus, replay, dbc_dir = WALKREACH_SOURCE_DIR "/docs", node_bus = "vcan4", plots;
     double seconds = 0.0;
     bool plain = false;
   };
@@ -152,10 +188,12 @@ WALKREACH_COMMAND(can_monitor, "monitor", "live view of the controller's CAN fra
       ->needs(replay_opt);
   app.add_option("--node-bus", o->node_bus, "with --replay: the interface of the node bus (the others are drive buses)")
       ->needs(replay_opt);
+  app.add_option("--plots", o->plots, "with --replay: write DIR/replay.csv (every decoded signal) and DIR/replay.png")
+      ->needs(replay_opt);
   cli::add_number(app, "--seconds", o->seconds, "stop after this many seconds (0: run until Ctrl-C)");
   app.add_flag("--plain", o->plain, "one block of lines per second instead of a redrawn screen (for logs)");
   return [o] {
-    if (!o->replay.empty()) return replay(o->replay, o->dbc_dir, o->node_bus);
+    if (!o->replay.empty()) return replay(o->replay, o->dbc_dir, o->node_bus, o->plots);
     if (o->bus.empty()) throw cli::UsageError{"give --bus (live) or --replay FILE"};
     return monitor(o->bus, o->seconds, o->plain);
   };

@@ -37,6 +37,7 @@
 
 #include "hal/linux/arg_list.hpp"
 #include "hal/linux/monotonic_clock.hpp"
+#include "hal/linux/realtime.hpp"
 #include "firmware/canopen/bus_load.hpp"
 #include "firmware/canopen/cia402.hpp"
 #include "firmware/canopen/cob_id.hpp"
@@ -772,10 +773,9 @@ int main(int argc, char** argv) {
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
   if (rt_priority > 0) {  // the drives are hardware: nothing on the host may starve them
-    sched_param p{};
-    p.sched_priority = static_cast<int>(rt_priority);
-    if (sched_setscheduler(0, SCHED_FIFO, &p) != 0 || mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
-      std::fprintf(stderr, "walkreach-virtual-robot: no real-time priority\n");
+    const linux_support::RealtimeStatus rt = linux_support::enter_realtime(static_cast<int>(rt_priority));
+    if (rt != linux_support::RealtimeStatus::ok)
+      std::fprintf(stderr, "walkreach-virtual-robot: no real-time set-up (%s)\n", linux_support::name(rt));
   }
   const std::uint64_t started = now_us();
   for (VirtualDrive& d : g_drives) boot(d);  // power-on: boot-up message, pre-operational

@@ -107,6 +107,25 @@ expect "0x390 TELEMETRY zmp_x=not_available zmp_y=not_available tick_period=5000
 expect "vcan0  0x190 TPDO1_HEAD_JOINT1 statusword_16=4663 position_actual_16=0.872956 rad torque_actual_16=-25"
 expect "0x210 GOAL: dlc 4, expected 8"
 expect "6 frames, 0 unreadable lines"
+# --plots: every decoded signal in replay.csv (the same hand-worked values), and the plot
+checks=$((checks + 1))
+"$walkreach" monitor --replay "$dir/replay.log" --plots "$dir/replay_plots" > "$dir/replay.out" 2> "$dir/replay.err"
+rc=$?
+[ $rc -eq 0 ] || fail "replay --plots: exit $rc ($(head -3 "$dir/replay.err"))"
+row() {
+  grep -qxF -- "$1" "$dir/replay_plots/replay.csv" || fail "replay.csv: no row '$1' in: $(cat "$dir/replay_plots/replay.csv")"
+}
+row "0,vcan4,528,GOAL,distance,2.5,"
+row "0.0050000000000000001,vcan4,400,STATUS,state,4,walking"
+row "0.0050000000000000001,vcan4,400,STATUS,step_index,5,"
+row "0.014999999999999999,vcan4,912,TELEMETRY,zmp_x,-3.2768000000000002,not_available"
+grep -q "^0.02,vcan0,400,TPDO1_HEAD_JOINT1,position_actual_16,0.87295" "$dir/replay_plots/replay.csv" ||
+  fail "replay.csv: the drive bus's 0x190 as node 16's TPDO1"
+# 4 GOAL + 11 STATUS + 4 F/T + 4 TELEMETRY + 3 TPDO1 signals; the short GOAL frame has none
+rows=$(grep -vc "^#" "$dir/replay_plots/replay.csv")
+[ "$rows" -eq $((1 + 4 + 11 + 4 + 4 + 3)) ] || fail "replay.csv: $rows lines, expected the header and 26 signals"
+[ -s "$dir/replay_plots/replay.png" ] || fail "replay --plots: no replay.png ($(cat "$dir/replay.out" | tail -1))"
+refused "plots without a replay" "walkreach monitor" "requires --replay" monitor --bus vcan0 --plots "$dir/p"
 echo "(1797600000.0) vcan4 not-a-frame" >> "$dir/replay.log"
 checks=$((checks + 1))
 "$walkreach" monitor --replay "$dir/replay.log" > "$dir/replay.out" 2>&1

@@ -83,7 +83,10 @@ if(walkreach_vcan_sim AND walkreach_vcan_flood AND TARGET walkreach-controller)
                 ${CMAKE_CURRENT_SOURCE_DIR}/can_story.sh ${walkreach_ctrl}
                 ${walkreach_vcan_sim} ${walkreach_host_cli} ${PROJECT_SOURCE_DIR}/sim/robot/hrp2.urdf
                 ${walkreach_vcan_emulator})
-      set_tests_properties(vcan_can_story PROPERTIES LABELS vcan TIMEOUT 480 RESOURCE_LOCK uml)
+      # The run's record stays in the build tree: the candump log, its decoded form and plot
+      # (replay.out, replay.csv, replay.png), the reports and the truth log.
+      set_tests_properties(vcan_can_story PROPERTIES LABELS vcan TIMEOUT 480 RESOURCE_LOCK uml
+                           ENVIRONMENT WALKREACH_STORY_DIR=${CMAKE_CURRENT_BINARY_DIR}/story)
     endif()
   endif()
 endif()

@@ -119,6 +119,15 @@ can_check.judge_frames(sim, [nums], check, emulated)
 for b in sim["buses"]:
     print("bus %s: measured load %.1f %%" % (b["name"], 100 * (b["measured_load"] or 0)))
 check(all((b["measured_load"] or 0) <= 0.60 for b in sim["buses"]), "every drive bus <= 60 % load, sensor nodes included")
-if not emulated and "period_p99" in nums:
-    print("tick period p99 %d us, over 6 ms %d of %d" % (nums["period_p99"], nums["over_6ms"], nums["ticks"]))
+if "period_p99" in nums:
+    # The budget of docs/can.md "Timing in UML" (native: p99 <= 7 ms, <= 1 % of the ticks
+    # late), reported; judged only with WALKREACH_VCAN_STRICT_TIMING=1, since a loaded CI
+    # host stretches UML's periods (timing is a benchmark's to judge, not a test's).
+    late_share = nums["late"] / max(1, nums["ticks"])
+    print("tick period median %d us, p99 %d us, p99.9 %d us, max %.0f us; over 6 ms %d of %d; late ticks (>1 ms) %d "
+          "(%.2f %%), missed deadlines %d%s" % (nums["period_median"], nums["period_p99"], nums["period_p999"],
+                                                nums["period_max"], nums["over_6ms"], nums["ticks"], nums["late"],
+                                                100 * late_share, nums["missed"], " (emulated controller)" if emulated else ""))
+    if os.environ.get("WALKREACH_VCAN_STRICT_TIMING") == "1" and not emulated:
+        check(nums["period_p99"] <= 7000 and late_share <= 0.01, "tick period p99 <= 7 ms and <= 1 % late (strict)")
 sys.exit(1 if errors else 0)
