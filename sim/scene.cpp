@@ -108,41 +108,58 @@ void Simulation::update_grasps() {
   }
 }
 
-bool Simulation::move_scene(double drawer_distance, double lateral_offset, double object_depth) {
+bool Simulation::move_scene(double drawer_distance, double lateral_offset, double object_depth, double yaw) {
   Impl& m = *impl_;
   if (!m.has_scene || m.grasp_joint[0] || m.grasp_joint[1]) return false;
   SceneConfig& sc = m.scene.config;
-  const dReal dx = drawer_distance - sc.drawer_distance, dy = lateral_offset - sc.lateral_offset;
+  // a cabinet point p: p_new = front_new + R(yaw) R(yaw_old)^T (p - front_old)
+  const Eigen::Matrix3d turn_new = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d turn = turn_new * Eigen::AngleAxisd(-sc.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d front_old(sc.drawer_distance, sc.lateral_offset, 0.0), front_new(drawer_distance, lateral_offset, 0.0);
   for (std::size_t i = 0; i < m.geoms.size(); ++i) {
     if (m.geom_info[i].kind != GeomKind::cabinet) continue;
     const dReal* p = dGeomGetPosition(m.geoms[i]);
-    dGeomSetPosition(m.geoms[i], p[0] + dx, p[1] + dy, p[2]);
+    const Eigen::Vector3d q = front_new + turn * (Eigen::Vector3d(p[0], p[1], p[2]) - front_old);
+    dGeomSetPosition(m.geoms[i], q.x(), q.y(), q.z());
+    const dReal* r = dGeomGetRotation(m.geoms[i]);  // 3x4, row-major
+    Eigen::Matrix3d rot;
+    for (int row = 0; row < 3; ++row)
+      for (int col = 0; col < 3; ++col) rot(row, col) = r[4 * row + col];
+    const Eigen::Matrix3d rn = turn * rot;
+    dMatrix3 out;
+    for (int row = 0; row < 3; ++row) {
+      for (int col = 0; col < 3; ++col) out[4 * row + col] = rn(row, col);
+      out[4 * row + 3] = 0.0;
+    }
+    dGeomSetRotation(m.geoms[i], out);
   }
-  // the drawer closed and at rest at its new place, the slide re-anchored there
+  // the drawer closed and at rest at its new place, the slide re-anchored there along the
+  // cabinet's axis
   dJointAttach(m.slide, nullptr, nullptr);
   const dReal* c = dBodyGetPosition(m.drawer);
   const double W = sc.drawer_width, D = sc.drawer_depth, wall = task::kDrawerWall, s = sc.object_size;
-  const Eigen::Vector3d centre(drawer_distance + 0.5 * (D - 0.02), lateral_offset, c[2]);
+  const Eigen::Vector3d centre = front_new + turn_new * Eigen::Vector3d(0.5 * (D - 0.02), 0.0, 0.0) + Eigen::Vector3d(0, 0, c[2]);
   dBodySetPosition(m.drawer, centre.x(), centre.y(), centre.z());
-  dBodySetQuaternion(m.drawer, std::array<dReal, 4>{1, 0, 0, 0}.data());
+  const Eigen::Quaterniond qd(turn_new);
+  dBodySetQuaternion(m.drawer, std::array<dReal, 4>{qd.w(), qd.x(), qd.y(), qd.z()}.data());
   dBodySetLinearVel(m.drawer, 0, 0, 0);
   dBodySetAngularVel(m.drawer, 0, 0, 0);
   dJointAttach(m.slide, m.drawer, nullptr);
-  dJointSetSliderAxis(m.slide, 1, 0, 0);
+  dJointSetSliderAxis(m.slide, std::cos(yaw), std::sin(yaw), 0);
   // the object on the drawer bottom at its new depth
   const double depth = std::clamp(object_depth, 0.5 * s + wall, D - 0.5 * s - wall);
-  const double oy = std::clamp(lateral_offset + sc.object_lateral, lateral_offset - 0.5 * W + wall + 0.5 * s,
-                               lateral_offset + 0.5 * W - wall - 0.5 * s);
+  const double oy = std::clamp(sc.object_lateral, -0.5 * W + wall + 0.5 * s, 0.5 * W - wall - 0.5 * s);
   const dReal* o = dBodyGetPosition(m.object);
-  dBodySetPosition(m.object, drawer_distance + depth, oy, o[2]);
-  dBodySetQuaternion(m.object, std::array<dReal, 4>{1, 0, 0, 0}.data());
+  const Eigen::Vector3d op = front_new + turn_new * Eigen::Vector3d(depth, oy, 0.0) + Eigen::Vector3d(0, 0, o[2]);
+  dBodySetPosition(m.object, op.x(), op.y(), op.z());
+  dBodySetQuaternion(m.object, std::array<dReal, 4>{qd.w(), qd.x(), qd.y(), qd.z()}.data());
   dBodySetLinearVel(m.object, 0, 0, 0);
   dBodySetAngularVel(m.object, 0, 0, 0);
-  sc.drawer_distance = drawer_distance, sc.lateral_offset = lateral_offset, sc.object_depth = object_depth;
+  sc.drawer_distance = drawer_distance, sc.lateral_offset = lateral_offset, sc.object_depth = object_depth, sc.yaw = yaw;
   config_.scene = sc;
   m.scene.handle_position = Eigen::Vector3d(dBodyGetPosition(m.drawer)[0], dBodyGetPosition(m.drawer)[1],
                                             dBodyGetPosition(m.drawer)[2]) + rotation_of(m.drawer) * m.handle_in_drawer;
-  m.scene.object_position = Eigen::Vector3d(o[0], o[1], o[2]);
+  m.scene.object_position = op;
   return true;
 }
 

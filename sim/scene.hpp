@@ -13,6 +13,8 @@ struct SceneConfig {
   bool enabled = false;
   double drawer_distance = 2.0;   // [m] world x of the drawer front (closed) from the robot's start
   double lateral_offset = 0.0;    // [m] world y of the drawer centre (left positive)
+  double yaw = 0.0;               // [rad] the cabinet turned about the vertical (its front faces -x
+                                  // at 0); built at 0, turned by Simulation::move_scene only
   double object_depth = 0.2;      // [m] object centre behind the drawer front, clamped inside the drawer
   // defaults: the task geometry of firmware/common/drawer_task.hpp
   double drawer_top_height = task::kDrawerTopHeight;  // [m] top of the drawer front

@@ -183,12 +183,13 @@ class Simulation {
   const std::vector<Eigen::Isometry3d>& body_poses() const { return body_poses_; }
   Eigen::Isometry3d frame_pose(const std::string& frame) const;
   const Scene& scene() const;
-  // Moves the cabinet (its front to world x = drawer_distance, its centre to y =
-  // lateral_offset), the drawer closed in it and the object to object_depth behind the front,
-  // at rest: the scene of a goal that arrives while the robot stands or walks far from it
-  // (docs/can.md "The virtual robot's scene"). false (nothing moved) without a scene or
-  // while a hand grasps.
-  bool move_scene(double drawer_distance, double lateral_offset, double object_depth);
+  // Moves the cabinet: the middle of its front to world (x, y) = (drawer_distance,
+  // lateral_offset), turned by `yaw` about the vertical (0: the front faces -x, as built),
+  // the drawer closed in it and the object to object_depth behind the front, at rest: the
+  // scene of a goal that arrives while the robot stands or walks far from it, facing the
+  // robot's heading then (docs/can.md "The virtual robot's scene"). false (nothing moved)
+  // without a scene or while a hand grasps.
+  bool move_scene(double drawer_distance, double lateral_offset, double object_depth, double yaw = 0.0);
   // Excluded self-collision pairs (overlapping in the initial posture), body names.
   const std::vector<std::pair<std::string, std::string>>& excluded_pairs() const { return excluded_pairs_; }
   // Joint pairs simulated as one universal joint (SimConfig::compound_joints).

@@ -1,5 +1,6 @@
 #include "hal/linux/arg_list.hpp"
 #include "hal/linux/monotonic_clock.hpp"
+#include "hal/linux/heap_counter.hpp"
 #include "hal/linux/realtime.hpp"
 #include "firmware/app/can_runtime.hpp"
 
@@ -352,6 +353,7 @@ int run_can(const CanRuntimeOptions& options) {
         // The walking controller takes the goal: only with a bound table, no flash in
         // progress, no stop; from the posture controller only standing in half-sitting.
         canopen::RejectReason verdict = canopen::RejectReason::not_ready;
+        std::uint32_t replans_before = 0;
         if (walk_bound && !slots.busy() && fault == canopen::RobotFault::none) {
           if (!walk_owner) {
             double worst = 0.0;
@@ -364,15 +366,18 @@ int run_can(const CanRuntimeOptions& options) {
             }
           }
           if (walk_owner) {
+            replans_before = g_walk.replans;
             const control::GoalRefusal refusal = control::submit_goal(g_walk_model, g_walk, action.goal);
             verdict = reject_reason(refusal, g_walk.last_verdict);  // last_verdict: set by submit_goal
           }
         }
         node.report_verdict(verdict, frame, action.goal.sequence);
+        // the odometry (pelvis, odometry frame: docs/control.md "Frames") the goal is taken from
         if (verdict == canopen::RejectReason::accepted)
-          std::printf("goal %u accepted: distance %.3f m, lateral %.3f m, depth %.3f m%s\n", action.goal.sequence,
-                      action.goal.drawer_distance_m, action.goal.lateral_offset_m, action.goal.object_depth_m,
-                      g_walk.replans > 0 && g_walk.state == control::WalkState::walking ? " (re-plan)" : "");
+          std::printf("goal %u accepted: distance %.3f m, lateral %.3f m, depth %.3f m%s; odometry pelvis %.4f %.4f m, "
+                      "yaw %.4f rad\n", action.goal.sequence, action.goal.drawer_distance_m, action.goal.lateral_offset_m,
+                      action.goal.object_depth_m, g_walk.replans > replans_before ? " (re-plan)" : "",
+                      g_walk.odometry.base_position[0], g_walk.odometry.base_position[1], g_walk.odometry.base_yaw);
         else
           std::printf("goal %u refused: %s\n", action.goal.sequence, canopen::name(verdict));
         std::fflush(stdout);
@@ -523,7 +528,12 @@ int run_can(const CanRuntimeOptions& options) {
     return true;
   };
   auto hooks = control::callable_hooks(before_wait, on_wake, control_tick, on_written);
+  // Heap allocations of the whole process while the tick loop runs (hal/linux heap_counter:
+  // malloc and operator new interposed): the firmware has none, and neither may the runtime
+  // around it (frames, flashing, printing). Counted, printed, and judged by the vcan tests.
+  linux_support::HeapCounter::begin();
   const control::TickLoopResult loop = control::run_ticks(backend, ticks, now_us, sensors, command, hooks);
+  const std::uint64_t loop_allocations = linux_support::HeapCounter::end();
   // read errors are counted by the control hook (a drive fault is a stop, not an error)
   hal_errors += loop.wait_errors + loop.write_errors;
   const double elapsed_s = (monotonic_us() - started) * 1e-6;
@@ -537,6 +547,10 @@ int run_can(const CanRuntimeOptions& options) {
                 g_walk.steps_completed, g_walk.replans, g_walk.refused);
   std::printf("state %s after %u ticks, HAL errors %u, late ticks (>1 ms) %u, missed deadlines %u\n",
               control::name(t.state), t.tick, hal_errors, backend.late_ticks(), backend.missed_deadlines());
+  if (linux_support::HeapCounter::available())
+    std::printf("heap allocations in the tick loop: %llu\n", static_cast<unsigned long long>(loop_allocations));
+  else
+    std::printf("heap allocations in the tick loop: not counted (sanitizer build)\n");
   std::printf("tick compute [us]: median %.0f  p99 %.0f  max %.1f\n", g_compute.percentile(0.5),
               g_compute.percentile(0.99), g_compute.max());
   std::printf("tick period  [us]: median %.0f  p99 %.0f  p999 %.0f  max %.1f  over 6 ms %llu of %llu  (target %u)\n",

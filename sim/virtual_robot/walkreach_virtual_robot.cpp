@@ -168,6 +168,27 @@ struct TaskTruth {
 };
 TaskTruth g_task;
 
+// Each placement and how its task went (the report's "placement_log", for runs of many goals:
+// the soak). A placement's outcome is closed when the next placement is made or the report
+// written. Fixed capacity: placements beyond it are counted, not recorded.
+struct PlacementRecord {
+  int sequence = 0;
+  double sim_time = 0.0;
+  double cabinet[2] = {};     // world x, y
+  double pelvis[3] = {};      // true pelvis x, y, yaw when the goal frame was seen
+  bool grasped = false;
+  double handle_error = -1.0, object_closest = -1.0, drawer_opening = 0.0;
+};
+constexpr int kMaxPlacementRecords = 1024;
+PlacementRecord g_placement_log[kMaxPlacementRecords];
+
+void close_placement(const TaskTruth& t) {
+  if (t.placements == 0 || t.placements > kMaxPlacementRecords) return;
+  PlacementRecord& r = g_placement_log[t.placements - 1];
+  r.grasped = t.grasped, r.handle_error = t.handle_error, r.object_closest = t.object_closest;
+  r.drawer_opening = t.drawer_opening;
+}
+
 void pelvis_pose(const sim::SimSensors& sn, double& x, double& y, double& yaw) {
   const Eigen::Vector3d heading = sn.root_pose.linear().col(0);
   yaw = std::atan2(heading.y(), heading.x());
@@ -223,12 +244,24 @@ void on_node_frame(const CanFrame& f) {
     const double c = std::cos(p.yaw), sy = std::sin(p.yaw);
     const double x = p.x + c * p.goal.drawer_distance_m - sy * p.goal.lateral_offset_m;
     const double y = p.y + sy * p.goal.drawer_distance_m + c * p.goal.lateral_offset_m;
-    if (g_ode->sim->move_scene(x, y, p.goal.object_depth_m)) {
+    // the cabinet faces the robot as it stood when the goal was seen (the goal carries no
+    // orientation: the drawer is ahead of the pelvis, its front square to the heading)
+    if (g_ode->sim->move_scene(x, y, p.goal.object_depth_m, p.yaw)) {
+      close_placement(t);
       p.used = true;
       t.placed_sequence = status.goal_sequence;
       ++t.placements;
       t.cabinet[0] = x, t.cabinet[1] = y, t.cabinet[2] = p.goal.object_depth_m;
       t.object_closest = -1.0;
+      // the task starts again at the new place (the drawer closed there; no hand grasps:
+      // move_scene refuses while one does)
+      t.grasped = false, t.handle_error = -1.0, t.drawer_opening = 0.0;
+      if (t.placements <= kMaxPlacementRecords) {
+        PlacementRecord& r = g_placement_log[t.placements - 1];
+        r = PlacementRecord{};
+        r.sequence = status.goal_sequence, r.sim_time = sn.time, r.cabinet[0] = x, r.cabinet[1] = y;
+        r.pelvis[0] = p.x, r.pelvis[1] = p.y, r.pelvis[2] = p.yaw;
+      }
       std::fprintf(stderr, "walkreach-virtual-robot: goal %u placed the cabinet at x %.3f m, y %.3f m (pelvis %.3f, %.3f at the goal)\n",
                    status.goal_sequence, x, y, p.x, p.y);
     }
@@ -626,6 +659,21 @@ void write_report(const char* path, std::uint64_t started_us) {
                         {"object_closest_m", metres(t.object_closest)},
                         {"drawer_opening_m", number_or_null(t.drawer_opening)},
                         {"fall_time_s", metres(t.fall_time)}};
+      close_placement(t);
+      Json log = Json::array();
+      for (int i = 0; i < std::min(t.placements, kMaxPlacementRecords); ++i) {
+        const PlacementRecord& r = g_placement_log[i];
+        log.push_back({{"goal_sequence", r.sequence},
+                       {"sim_time_s", number_or_null(r.sim_time)},
+                       {"cabinet", {number_or_null(r.cabinet[0]), number_or_null(r.cabinet[1])}},
+                       {"pelvis_at_goal", {number_or_null(r.pelvis[0]), number_or_null(r.pelvis[1]), number_or_null(r.pelvis[2])}},
+                       {"handle_grasped", r.grasped},
+                       {"hand_error_handle_m", metres(r.handle_error)},
+                       {"object_closest_m", metres(r.object_closest)},
+                       {"drawer_opening_m", number_or_null(r.drawer_opening)}});
+      }
+      report["task"]["placement_log"] = log;
+      report["task"]["placements_not_recorded"] = std::max(0, t.placements - kMaxPlacementRecords);
     }
   }
   Json joints = Json::array();

@@ -37,6 +37,41 @@ TEST(SimScene, object_rests_in_the_drawer_at_the_configured_place) {
   EXPECT_FALSE(sim.sensors().grasping[1]);
 }
 
+// move_scene turns the whole cabinet: after settling, the object rests in the drawer and
+// the handle sits where the task geometry (firmware/common/drawer_task.hpp), rotated by the
+// yaw about the front's middle, puts them; the drawer stays closed (the slide turned with
+// it: a slide left along x would let the turned drawer fall out or jam). Moved back to yaw
+// 0 at the first place, everything is where the unturned scene had it.
+TEST(SimScene, a_turned_scene_rests_with_the_task_geometry_rotated) {
+  SimConfig c = hrp2_config();
+  c.scene.enabled = true;
+  c.scene.drawer_distance = 6.0;
+  c.scene.object_depth = 0.25;
+  Simulation sim(c);
+  for (int k = 0; k < 200; ++k) ASSERT_TRUE(sim.step());
+  const Eigen::Vector3d handle0 = sim.scene().handle_position, object0 = sim.scene().object_position;
+  const double yaw = 0.6, x = 3.0, y = -1.0, depth = 0.2;
+  ASSERT_TRUE(sim.move_scene(x, y, depth, yaw));
+  for (int k = 0; k < 1000; ++k) ASSERT_TRUE(sim.step());
+  const Scene& scene = sim.scene();
+  const Eigen::Vector2d along(std::cos(yaw), std::sin(yaw)), left(-std::sin(yaw), std::cos(yaw));
+  const Eigen::Vector2d front(x, y);
+  const Eigen::Vector2d handle = front - c.scene.handle_protrusion * along + c.scene.handle_lateral * left;
+  const Eigen::Vector2d object = front + depth * along + c.scene.object_lateral * left;
+  EXPECT_NEAR(scene.handle_position.x(), handle.x(), 1e-3);
+  EXPECT_NEAR(scene.handle_position.y(), handle.y(), 1e-3);
+  EXPECT_NEAR(scene.handle_position.z(), task::kHandleHeight, 1e-3);
+  EXPECT_NEAR(scene.object_position.x(), object.x(), 2e-3);
+  EXPECT_NEAR(scene.object_position.y(), object.y(), 2e-3);
+  EXPECT_NEAR(scene.object_position.z(), task::kObjectHeight, 1e-3);
+  EXPECT_NEAR(scene.drawer_opening, 0.0, 1e-4);
+  ASSERT_TRUE(sim.move_scene(6.0, 0.0, 0.25, 0.0));
+  for (int k = 0; k < 200; ++k) ASSERT_TRUE(sim.step());
+  EXPECT_LT((sim.scene().handle_position - handle0).norm(), 1e-3);
+  EXPECT_LT((sim.scene().object_position - object0).norm(), 2e-3);
+  EXPECT_FALSE(sim.sensors().fell);
+}
+
 TEST(SimScene, closed_left_hand_at_the_handle_grasps_and_pulls_the_drawer_open) {
   // find where the left hand is in half-sitting, and put the handle there
   Eigen::Vector3d hand;

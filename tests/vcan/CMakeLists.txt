@@ -87,6 +87,18 @@ if(walkreach_vcan_sim AND walkreach_vcan_flood AND TARGET walkreach-controller)
       # (replay.out, replay.csv, replay.png), the reports and the truth log.
       set_tests_properties(vcan_can_story PROPERTIES LABELS vcan TIMEOUT 480 RESOURCE_LOCK uml
                            ENVIRONMENT WALKREACH_STORY_DIR=${CMAKE_CURRENT_BINARY_DIR}/story)
+      # The soak: goal after goal over vcan for WALKREACH_SOAK_MINUTES (30), label bench only
+      # (not in CI: `ctest -L bench -R vcan_can_soak`); its record stays in the build tree.
+      set(WALKREACH_SOAK_MINUTES 30 CACHE STRING "minutes of the vcan soak (vcan_can_soak, label bench)")
+      math(EXPR soak_timeout "${WALKREACH_SOAK_MINUTES} * 60 + 600")
+      add_test(NAME vcan_can_soak
+        COMMAND ${walkreach_vcan_harness} --links 5 --timeout ${soak_timeout} --
+                ${CMAKE_CURRENT_SOURCE_DIR}/can_soak.sh ${walkreach_ctrl}
+                ${walkreach_vcan_sim} ${walkreach_host_cli} ${PROJECT_SOURCE_DIR}/sim/robot/hrp2.urdf
+                ${WALKREACH_SOAK_MINUTES} ${walkreach_vcan_emulator})
+      math(EXPR soak_ctest_timeout "${soak_timeout} + 120")
+      set_tests_properties(vcan_can_soak PROPERTIES LABELS bench TIMEOUT ${soak_ctest_timeout} RESOURCE_LOCK uml
+                           ENVIRONMENT WALKREACH_SOAK_DIR=${CMAKE_CURRENT_BINARY_DIR}/soak)
     endif()
   endif()
 endif()

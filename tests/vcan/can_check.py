@@ -66,6 +66,9 @@ def controller_numbers(text):
     if m:
         nums.update(sync=int(m.group(1)), rpdo_sent=int(m.group(2)), rpdo_send_dropped=int(m.group(3)),
                     tpdo_received=int(m.group(4)))
+    m = re.search(r"heap allocations in the tick loop: (\d+|not counted)", text)
+    # None: no such line (a failure); "not counted": a sanitizer build, which interposes malloc itself
+    nums["allocations"] = None if not m else m.group(1) if m.group(1) == "not counted" else int(m.group(1))
     nums["drained"] = re.search(r"shutdown: every drive heard reported NMT stopped", text) is not None
     nums["loads"] = [(b, float(meas), float(comp)) for b, meas, comp in
                      re.findall(r"bus (\S+): .*measured load ([\d.]+) %, worst-case computed ([\d.]+) %", text)]
@@ -98,6 +101,17 @@ def judge_frames(sim, runs, check, emulated):
         check(sim["tpdo_send_dropped"] == 0 and rpdo_dropped == 0,
               "no frame refused by a full send queue: TPDO %d, RPDO %d" % (sim["tpdo_send_dropped"], rpdo_dropped))
     check(all(b["rx_overflow"] == 0 for b in sim["buses"]), "no kernel receive overflow in the virtual drives")
+
+
+def judge_allocations(runs, check):
+    """No heap allocation in the controller's tick loop, in any run (the controller counts
+    malloc and operator new while the loop runs: hal/linux heap_counter)."""
+    counted = [r["allocations"] for r in runs]
+    if all(a == "not counted" for a in counted):
+        print("heap allocations in the tick loop: not counted (sanitizer build)")
+        return
+    check(all(a == 0 for a in counted), "no heap allocation in the controller's tick loop (%s)" %
+          ", ".join("no summary line" if a is None else str(a) for a in counted))
 
 
 if __name__ == "__main__":

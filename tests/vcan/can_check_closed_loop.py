@@ -167,6 +167,7 @@ except OSError:
     load = "?"
 print("guest load average %s (the host's load is not visible from inside UML)" % load)
 can_check.judge_frames(sim, [nums], check, os.environ.get("WALKREACH_VCAN_EMULATED") == "1")
+can_check.judge_allocations([nums], check)
 for (name, measured, computed), b in zip(nums["loads"], sim["buses"]):
     print("bus %s: %d drives, load measured %.1f %% (controller) / %.1f %% (drives), computed worst case %.1f %%" %
           (name, b["drives"], measured, 100 * b["measured_load"], computed))

@@ -55,4 +55,5 @@ for line in (run1 + run2).splitlines():
     if line.startswith("bus "):
         print("controller " + line)
 can_check.judge_frames(sim, [nums, nums2], check, os.environ.get("WALKREACH_VCAN_EMULATED") == "1")
+can_check.judge_allocations([nums, nums2], check)
 sys.exit(1 if errors else 0)

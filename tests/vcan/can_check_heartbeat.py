@@ -64,6 +64,7 @@ def held(name, sim):
 
 def figures(name, ctrl, sim):
     nums = can_check.controller_numbers(ctrl)
+    can_check.judge_allocations([nums], lambda ok, what: check(ok, "%s: %s" % (name, what)))
     print("%s: tick period median %d us, p99 %d us, max %.0f us; late ticks %d, missed deadlines %d; drives: longest "
           "heartbeat interval %.0f ms (node %d), longest loop gap %.0f ms" %
           (name, nums["period_median"], nums["period_p99"], nums["period_max"], nums["late"], nums["missed"],

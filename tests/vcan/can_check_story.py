@@ -116,6 +116,7 @@ emulated = os.environ.get("WALKREACH_VCAN_EMULATED") == "1"
 if not emulated:
     check(sim.get("sensor_frames_send_dropped", 0) == 0, "no sensor frame refused by a full send queue")
 can_check.judge_frames(sim, [nums], check, emulated)
+can_check.judge_allocations([nums], check)
 for b in sim["buses"]:
     print("bus %s: measured load %.1f %%" % (b["name"], 100 * (b["measured_load"] or 0)))
 check(all((b["measured_load"] or 0) <= 0.60 for b in sim["buses"]), "every drive bus <= 60 % load, sensor nodes included")

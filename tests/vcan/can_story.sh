@@ -14,89 +14,18 @@ set -u
 ctrl=$1 sim=$2 cli=$3 urdf=$4
 shift 4
 emu=("$@")
-if [ ${#emu[@]} -gt 0 ]; then export WALKREACH_VCAN_EMULATED=1; fi
 here=$(cd "$(dirname "$0")" && pwd)
-shm=/dev/shm; [ -w /dev/shm ] || shm=/tmp
-work=$(mktemp -d $shm/can_story.XXXXXX)
-state=$(mktemp -d /tmp/can_story_state.XXXXXX)
-keep=${WALKREACH_STORY_DIR:-}
-cp "$cli" "$work/walkreach" && cli="$work/walkreach"
-. "$here/can_rt_setup.sh"
-dropped_before=$(softnet_dropped)
-# The test bench (this script, candump, walkreach goal) is a separate computer on a real
-# robot. In UML it shares the one CPU with the FIFO controller and virtual robot. candump
-# and the goals' senders run at FIFO 60, above them: starved at normal priority (an
-# emulated controller, or a loaded host), the mid-walk goal went out after the walk had
-# ended. The script itself stays at normal priority and starts each sender with
-# `chrt -f 60`, so that its fork runs at normal priority: a bench at FIFO 60 whose forks and
-# execs ran there held the controller for 0.65-0.74 s at each goal (UML's kernel is not
-# preemptive).
-rt() { chrt -f 60 "$@"; }
-ctrl_pid= sim_pid= dump_pid=
-finish() {
-  if [ -n "$ctrl_pid" ] && kill -TERM "$ctrl_pid" 2>/dev/null; then wait "$ctrl_pid" 2>/dev/null; fi
-  if [ -n "$sim_pid" ] && kill -TERM "$sim_pid" 2>/dev/null; then wait "$sim_pid" 2>/dev/null; fi
-  if [ -n "$dump_pid" ]; then kill "$dump_pid" 2>/dev/null; wait "$dump_pid" 2>/dev/null; fi
-  ctrl_pid= sim_pid= dump_pid=
-  if [ -n "$keep" ]; then mkdir -p "$keep" && cp "$work"/*.out "$work"/*.json "$work"/*.log "$work"/*.csv "$keep"/ 2>/dev/null; fi
-}
-fail() { echo "FAIL: $*"; finish; for f in "$work"/*.out; do echo "--- $f"; cat "$f"; done; exit 1; }
-# Once the controller runs, the bench waits and polls with shell builtins only: it reads each
-# log on from where it was (an open descriptor) and sleeps in `read -t` on a FIFO nobody
-# writes. In UML every fork and exec is kernel work of the one virtual CPU, and UML's kernel
-# is not preemptive: a poll loop of grep and sleep (10 execs a second) made late ticks
-# steadily, and an exec at FIFO 60 held the controller for up to 0.65 s.
-mkfifo "$work/idle" && exec {idle}<> "$work/idle"
-pause() { read -t "$1" -u $idle || true; }
-wait_line() {  # wait_line FD REGEX SECONDS: until a line read from FD from here on matches
-  local line tries=$((20 * $3))
-  while [ $tries -gt 0 ]; do
-    while IFS= read -r -u "$1" line; do [[ $line =~ $2 ]] && return 0; done
-    pause 0.05
-    tries=$((tries - 1))
-  done
-  return 1
-}
-
-# the tables: the model from the URDF, the primitives trained from fresh demonstrations
-"$cli" model build --urdf "$urdf" --out "$work/hrp2.model" > /dev/null || fail "model build"
-"$cli" demos generate --out "$work/demos" > /dev/null || fail "demos"
-"$cli" train --demos "$work/demos" --sources 4+3 --model "$work/hrp2.model" --out "$work/prim.table" > /dev/null \
-  || fail "train"
-"$cli" keygen --out "$work/test" > /dev/null || fail "keygen"
-
-# STATUS, REJECT, TELEMETRY and GOAL frames, line-buffered (the script reads STATUS from it as
-# it runs); the kernel filter keeps the table download's 24,000 SDO frames from waking it
-: > "$work/node.log"; : > "$work/sim.out"; : > "$work/ctrl.out"  # there before their readers open them
-chrt -f 60 stdbuf -oL candump -L vcan4,190:7FF,290:7FF,390:7FF,210:7FF > "$work/node.log" &
-dump_pid=$!
-exec {node_log}< "$work/node.log"
-wait_frame() { wait_line $node_log "$1" "$2"; }  # wait_frame REGEX SECONDS, on the node bus log
-"$sim" --robot ode --scene-from-goals --node-bus vcan4 --rt-priority 40 --report "$work/sim.json" \
-  --truth-log "$work/truth.csv" > "$work/sim.out" 2>&1 &
-sim_pid=$!
-exec {sim_out}< "$work/sim.out"
-wait_line $sim_out "virtual CiA 402 drives.*ODE robot" 10 || fail "walkreach-virtual-robot did not start with the ODE robot"
-# --heartbeat-timeout-ms 5000: the bench's exec of a tool from hostfs (walkreach goal, at
-# FIFO 60 above) can hold UML's CPU from the drives for more than a second.
-"${emu[@]}" "$ctrl" --hal socketcan --rt-priority 50 --heartbeat-timeout-ms 5000 --sdo-timeout-ms 5000 \
-  --state-dir "$state" --public-key "$work/test.pub" --model-table "$work/hrp2.model" \
-  > "$work/ctrl.out" 2>&1 &
-ctrl_pid=$!
-exec {ctrl_out}< "$work/ctrl.out"
-wait_line $ctrl_out "backend socketcan" 15 || fail "controller did not start"
-wait_frame " 190#01" 60 || fail "the controller did not report standing"
-pause 1
+name=can_story keep=${WALKREACH_STORY_DIR:-}
+. "$here/can_bench.sh"
+make_tables
+start_rig --truth-log "$work/truth.csv"
 
 echo "== a goal before any table: refused"
 cansend vcan4 210#280A0000C8000100   # goal 1: 2.600 m, 0 m, 0.200 m
 pause 0.5
 echo "== flash the trained primitive table"
-# at normal priority: a download at FIFO 60 held UML's CPU from the controller
-"$cli" flash --bus vcan4 --key "$work/test.key" --no-progress --timeout 10 "$work/prim.table" > "$work/flash.out" 2>&1 \
-  || fail "flash: $(cat "$work/flash.out")"
-cat "$work/flash.out"
-pause 0.5
+flash_table
+bench_rt
 echo "== goal 2 with cansend: 2.5 m, object 0.15 m deep"
 rt cansend vcan4 210#C409000096000200   # goal 2: 2.500 m (0x09C4), 0 m, 0.150 m (0x0096)
 wait_frame " 190#04" 10 || fail "the robot did not start walking"
