@@ -469,6 +469,15 @@ int run_can(const CanRuntimeOptions& options) {
     // fault is counted in telemetry().sensor_faults.
     if (walk_owner) {
       static_cast<void>(control::tick(g_walk_model, g_walk, sensors, command));
+      if (g_walk.fell && fault == canopen::RobotFault::none) {  // a fall: a controlled stop, reported in STATUS
+        fault = canopen::RobotFault::fell;
+        fault_node = 0;
+        controller.stop();
+        std::printf("controlled stop at tick %llu: fell, node 0 (measured tilt %.3f rad)\n",
+                    static_cast<unsigned long long>(k),
+                    std::hypot(g_walk.odometry.base_tilt[0], g_walk.odometry.base_tilt[1]));
+        std::fflush(stdout);
+      }
       if (g_walk.state != last_walk_state) {
         const control::Odometry& o = g_walk.odometry;
         std::printf("walk: %s -> %s at tick %llu (steps %d, replans %u; odometry pelvis %.3f %.3f m, yaw %.3f rad)\n",

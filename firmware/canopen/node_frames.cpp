@@ -158,6 +158,7 @@ const char* name(RobotFault fault) {
     case RobotFault::stop_commanded: return "stop_commanded";
     case RobotFault::enable_failed: return "enable_failed";
     case RobotFault::io_error: return "io_error";
+    case RobotFault::fell: return "fell";
   }
   return "unknown";
 }

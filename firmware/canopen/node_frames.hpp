@@ -81,6 +81,7 @@ enum class RobotFault : std::uint8_t {
   stop_commanded = 5,
   enable_failed = 6,     // a drive did not reach operation enabled
   io_error = 7,
+  fell = 8,              // the walking controller measured a fall (IMU tilt; docs/control.md "Falls")
 };
 const char* name(RobotFault f);
 

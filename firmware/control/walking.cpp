@@ -416,6 +416,7 @@ Status start(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& sens
   d.produced = d.consumed = 0;
   d.stop_requested = false;
   d.replans = d.refused = 0;
+  d.fell = false;
   d.footstep_plan.count = 0;
   d.steps_completed = 0;
   d.q = m.half_sitting;
@@ -556,6 +557,12 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
   bool sensors_ok = sensors.joint_count == nj;
   for (int j = 0; sensors_ok && j < nj; ++j) sensors_ok = std::isfinite(sensors.q[j]);
   if (sensors_ok) update_odometry(m, d, sensors, false);
+  // A fall: stop (hold the last targets) instead of walking, reaching or taking goals on
+  // (docs/control.md "Falls").
+  if (d.state != WalkState::stopped && std::hypot(d.odometry.base_tilt[0], d.odometry.base_tilt[1]) > m.config.fall_tilt) {
+    d.fell = true;
+    raise(d, WalkEvent::fault);
+  }
   if (d.state == WalkState::stopped) {
     out.enable = false;
     for (int j = 0; j < nj; ++j) out.q_ref[j] = d.q[7 + j];

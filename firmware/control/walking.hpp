@@ -142,6 +142,10 @@ struct WalkingConfig {
   double lift_time = 2.0;          // before it: the right hand back out over the drawer front
   double stow_time = 1.2;          // then the right hand back beside the body, the posture back to the walk's
   double gripper_closed = -0.3;    // [rad] gripper target when closed (sim grasp below 0)
+  // [rad] the measured BODY tilt (IMU, yaw removed) beyond which the robot is falling: the
+  // walk stops (fault, `fell`; docs/control.md "Falls"). Walking tilts it by at most
+  // ~0.05 rad; the simulator calls 0.60 rad a fall (docs/sim.md "Fall detection").
+  double fall_tilt = 0.35;
   HandMode hands = HandMode::ik;
   FootstepSource footsteps = FootstepSource::planner;  // docs/control.md "Footsteps"
   filter::FilterConfig filter;
@@ -219,6 +223,7 @@ struct WalkingData {
   GoalRefusal last_refusal = GoalRefusal::none;
   GoalVerdict last_verdict = GoalVerdict::accepted;
   std::uint32_t refused = 0, replans = 0;
+  bool fell = false;               // the measured tilt passed config.fall_tilt: stopped on it
   // stages
   planner::Plan plan;
   primitives::SynthesisData synthesis;

@@ -133,5 +133,51 @@ TEST(WalkingController, a_replan_lands_on_the_new_footsteps) {
               fp.count, before_count, checked, worst, further);
 }
 
+// Falls (docs/control.md "Falls"): the kinematic walk never reaches fall_tilt, and its
+// largest measured tilt stays far below it; a trunk IMU tilted past it mid-walk stops the
+// walk (stopped, fell) and the commands hold the last targets from then on; a tilt just
+// below it does not. The truth is the IMU orientation the test sets, rotated about a
+// horizontal axis by a known angle.
+TEST(WalkingController, a_measured_fall_stops_the_walk_and_a_lean_does_not) {
+  Fixture& f = fixture();
+  const double limit = f.walking.config.fall_tilt;
+  auto tilted_step = [&f](double angle) {  // one tick with the IMU turned about world (1, 1, 0)
+    const Eigen::Quaterniond lean(Eigen::AngleAxisd(angle, Eigen::Vector3d(1, 1, 0).normalized()));
+    const Eigen::Quaterniond q = lean * Eigen::Quaterniond(f.sensors.imu.orientation_wxyz[0], f.sensors.imu.orientation_wxyz[1],
+                                                           f.sensors.imu.orientation_wxyz[2], f.sensors.imu.orientation_wxyz[3]);
+    f.sensors.imu.orientation_wxyz[0] = q.w(), f.sensors.imu.orientation_wxyz[1] = q.x();
+    f.sensors.imu.orientation_wxyz[2] = q.y(), f.sensors.imu.orientation_wxyz[3] = q.z();
+    return control::tick(f.walking, f.data, f.sensors, f.command);
+  };
+  for (const double angle : {0.9 * limit, 1.1 * limit}) {
+    start(f);
+    double largest = 0.0;
+    for (int k = 0; k < 400; ++k) {  // 2 s into the walk
+      ASSERT_EQ(step(f), Status::ok);
+      largest = std::fmax(largest, std::hypot(f.data.odometry.base_tilt[0], f.data.odometry.base_tilt[1]));
+    }
+    ASSERT_EQ(f.data.state, WalkState::walking);
+    EXPECT_LT(largest, 0.2 * limit) << "the kinematic walk's own tilt";
+    EXPECT_FALSE(f.data.fell);
+    ASSERT_EQ(tilted_step(angle), Status::ok);
+    if (angle < limit) {
+      EXPECT_EQ(f.data.state, WalkState::walking) << angle;
+      EXPECT_FALSE(f.data.fell);
+      continue;
+    }
+    EXPECT_EQ(f.data.state, WalkState::stopped);
+    EXPECT_TRUE(f.data.fell);
+    EXPECT_NEAR(std::hypot(f.data.odometry.base_tilt[0], f.data.odometry.base_tilt[1]), angle, 0.05);
+    hal::JointCommand held = f.command;
+    for (int k = 0; k < 20; ++k) {
+      ASSERT_EQ(control::tick(f.walking, f.data, f.sensors, f.command), Status::ok);
+      for (int j = 0; j < f.robot->n_joints; ++j) ASSERT_EQ(f.command.q_ref[j], held.q_ref[j]) << j;
+    }
+    hal::Goal goal;
+    goal.drawer_distance_m = 2.5, goal.object_depth_m = 0.2, goal.sequence = 2;
+    EXPECT_NE(control::submit_goal(f.walking, f.data, goal), control::GoalRefusal::none) << "a goal after the fall";
+  }
+}
+
 }  // namespace
 }  // namespace walkreach::control::test
