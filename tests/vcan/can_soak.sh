@@ -5,9 +5,11 @@
 # each goal 2.3-2.8 m ahead (object 0.12-0.27 m deep, seeded), sent with cansend while the
 # robot stands; every third goal is followed two steps into its walk by a re-plan to a
 # drawer 0.15 m further. Each waits for walking, reaching, returning and standing again.
-# can_check_soak.py judges and reports from the virtual robot's record of each placement and
-# the controller's summary: falls, reached goals, hand errors, odometry drift against the
-# true pelvis, missed deadlines and late ticks, heap allocations, frames lost, bus load.
+# The soak ends early when the controller stops (a fault: fault 8 fell) or a state does
+# not come. can_check_soak.py judges and reports from the virtual robot's record of each
+# placement and the controller's summary: the whole time run without a fall or stop, goals
+# reached, hand errors, odometry drift against the true pelvis, missed deadlines and late
+# ticks, heap allocations, frames lost, bus load.
 #   can_soak.sh CONTROLLER SIM CLI URDF MINUTES [CONTROLLER EMULATOR ARGS...]
 set -u
 ctrl=$1 sim=$2 cli=$3 urdf=$4 minutes=$5
@@ -45,16 +47,20 @@ while [ $SECONDS -lt $end ]; do
     echo "$seq,$d2,$p,$first" >> "$work/goals.csv"
     rt cansend vcan4 "$(goal_frame $d2 $p $seq)"
   fi
-  wait_frame " 190#05" 120 || fail "goal $seq: the robot did not reach"
-  wait_frame " 190#07" 120 || fail "goal $seq: the robot did not return"
-  wait_frame " 190#01" 120 || fail "goal $seq: the robot did not stand after the return"
+  # each state in turn, or a stop (STATUS state 3: a fault, for example fault 8 fell)
+  for want in 05 07 01; do
+    wait_frame " 190#($want|03)" 120 || { outcome="goal $seq: no STATUS state $want within 120 s"; break 2; }
+    [[ $BASH_REMATCH == " 190#03" ]] && { outcome="goal $seq: the controller stopped (STATUS state 3)"; break 2; }
+  done
   pause 1
 done
-echo "== $goals goals, $replans re-plans in $minutes min"
+outcome=${outcome:-completed}
+echo "== $goals goals, $replans re-plans in $((SECONDS / 60)) of $minutes min: $outcome"
+echo "$outcome" > "$work/outcome.out"
 finish
 cat "$work/ctrl.out"
 tail -n 3 "$work/sim.out"
 echo "network backlog drops during the soak: $(( $(softnet_dropped) - dropped_before ))"
-python3 "$here/can_check_soak.py" "$work" "$minutes" || fail "checks"
+python3 "$here/can_check_soak.py" "$work" "$minutes" "$outcome" || fail "checks"
 if [ -n "$keep" ]; then cp "$work/goals.csv" "$work/soak.json" "$keep"/; fi
 echo "PASS: the soak over CAN"
