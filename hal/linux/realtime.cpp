@@ -40,6 +40,7 @@ __attribute__((noinline)) void touch_stack(std::size_t page) {
   constexpr std::size_t kReserve = 512 * 1024;
   volatile char reserve[kReserve];
   for (std::size_t i = 0; i < kReserve; i += page) reserve[i] = 0;
+  static_cast<void>(reserve[0]);  // a volatile read: the writes are a use
 }
 
 }  // namespace
