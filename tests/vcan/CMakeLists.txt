@@ -60,11 +60,12 @@ if(walkreach_vcan_sim AND walkreach_vcan_flood AND TARGET walkreach-controller)
             ${walkreach_vcan_sim} ${walkreach_vcan_flood} ${walkreach_can_cli} ${walkreach_vcan_emulator})
   set_tests_properties(vcan_can_closed_loop PROPERTIES LABELS vcan TIMEOUT 300 RESOURCE_LOCK uml)
   if(walkreach_host_cli)
+    # with the ODE robot behind the drives an emulated controller's run takes 140 s (2026-12-22)
     add_test(NAME vcan_can_flash
-      COMMAND ${walkreach_vcan_harness} --links 5 --timeout 300 --
+      COMMAND ${walkreach_vcan_harness} --links 5 --timeout 420 --
               ${CMAKE_CURRENT_SOURCE_DIR}/can_flash.sh ${walkreach_ctrl}
               ${walkreach_vcan_sim} ${walkreach_host_cli} ${walkreach_vcan_emulator})
-    set_tests_properties(vcan_can_flash PROPERTIES LABELS vcan TIMEOUT 360 RESOURCE_LOCK uml)
+    set_tests_properties(vcan_can_flash PROPERTIES LABELS vcan TIMEOUT 480 RESOURCE_LOCK uml)
   endif()
   # Three runs of the controller (silent drive, EMCY, stalled controller): under qemu on a
   # loaded host a run takes up to 90 s.
