@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Verdict and figures of tests/vcan/can_soak.sh (see there); writes WORK/soak.json.
 
-    can_check_soak.py WORK MINUTES OUTCOME
+    can_check_soak.py WORK MINUTES OUTCOME SECONDS_RUN
 
 Judged: the soak ran its whole time (OUTCOME "completed": no stop, every state came); no
 fall (the virtual robot's ground truth); every goal sent accepted and placed by the virtual
@@ -21,7 +21,7 @@ sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import can_check  # noqa: E402
 
-work, minutes, outcome = sys.argv[1], float(sys.argv[2]), sys.argv[3]
+work, minutes, outcome, seconds_run = sys.argv[1], float(sys.argv[2]), sys.argv[3], float(sys.argv[4])
 ctrl = open(os.path.join(work, "ctrl.out")).read()
 sim = json.load(open(os.path.join(work, "sim.json")))
 nums = can_check.controller_numbers(ctrl)
@@ -87,7 +87,7 @@ def stats(values):
 
 
 figures = dict(
-    minutes=minutes, outcome=outcome, goals=len(walked_to), replans=len(replaced), reached=len(reached), fell=sim["ode"]["fell"],
+    minutes=minutes, minutes_run=seconds_run / 60, outcome=outcome, goals=len(walked_to), replans=len(replaced), reached=len(reached), fell=sim["ode"]["fell"],
     sim_time_s=sim["ode"]["sim_time"],
     handle_error_m=stats([o["handle_m"] for o in results if o["handle_m"] is not None]),
     object_error_m=stats([o["object_m"] for o in results if o["object_m"] is not None]),
@@ -105,7 +105,8 @@ figures = dict(
     emulated=emulated, per_goal_drift=drift, per_goal=results)
 with open(os.path.join(work, "soak.json"), "w") as f:
     json.dump(figures, f, indent=1)
-print("soak: %(goals)d goals (%(replans)d re-plans), %(reached)d reached, %(minutes).1f min, %(sim_time_s).0f s simulated"
+print("soak: %(goals)d goals (%(replans)d re-plans), %(reached)d reached, %(minutes_run).1f of %(minutes).0f min, "
+      "%(sim_time_s).0f s simulated"
       % figures)
 for k in ("handle_error_m", "object_error_m", "drift_position_m", "drift_yaw_rad"):
     print("%s: %s" % (k, figures[k]))

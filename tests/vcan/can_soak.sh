@@ -61,6 +61,6 @@ finish
 cat "$work/ctrl.out"
 tail -n 3 "$work/sim.out"
 echo "network backlog drops during the soak: $(( $(softnet_dropped) - dropped_before ))"
-python3 "$here/can_check_soak.py" "$work" "$minutes" "$outcome" || fail "checks"
+python3 "$here/can_check_soak.py" "$work" "$minutes" "$outcome" "$SECONDS" || fail "checks"
 if [ -n "$keep" ]; then cp "$work/goals.csv" "$work/soak.json" "$keep"/; fi
 echo "PASS: the soak over CAN"
