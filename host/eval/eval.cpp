@@ -202,8 +202,13 @@ Json eval_results(const std::string& dir) {
         e["reached"] = m.at("reached");
         e["hand_error_m"] = m.at("hand_error_m");
         e["state_sequence"] = m.at("state_sequence");
-        // the controller state the robot fell in (the last one it reached)
-        e["fall_state"] = m.at("fell").get<bool>() && !m.at("state_sequence").empty() ? m.at("state_sequence").back() : Json(nullptr);
+        // the controller state the robot fell in (the last one it reached; before "stopped"
+        // when the controller's fall detection stopped it)
+        e["fell_by"] = m.at("fell_by");
+        const Json& seq = m.at("state_sequence");
+        const bool fall_stop = m.at("fell_by") == "controller" && seq.size() >= 2;
+        e["fall_state"] = m.at("fell").get<bool>() && !seq.empty() ? (fall_stop ? seq[seq.size() - 2] : seq.back())
+                                                                   : Json(nullptr);
         e["steps_m"] = m.at("steps_m");
         e["planned_steps_m"] = m.at("planned_steps_m");
         e["reach_distance_m"] = m.at("reach_distance_m");

@@ -66,8 +66,10 @@ primitives::TrainResult train_from(const std::vector<demos::Trial>& trials, cons
 }  // namespace
 
 bool run_faulted(const Json& m) {
+  // a stop on the controller's own fall detection is a fall, not a fault (docs/eval.md)
+  const bool fall_stop = m.contains("fell_by") && m.at("fell_by") == "controller";
   return m.at("tick_errors").get<std::uint64_t>() > 0 ||
-         (!m.at("state_sequence").empty() && m.at("state_sequence").back() == "stopped");
+         (!m.at("state_sequence").empty() && m.at("state_sequence").back() == "stopped" && !fall_stop);
 }
 
 TrainLoopResult run_train_loop(const TrainLoopOptions& o) {

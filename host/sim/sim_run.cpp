@@ -567,6 +567,7 @@ RunResult run_simulation(const RunConfig& config) {
         return false;
       }
       if (state_now == control::WalkState::stopped) {
+        if (g_walk.fell && result.fell_by.empty()) result.fell_by = "controller", result.fall_time_s = t;
         return false;
       }
     }
@@ -649,8 +650,8 @@ RunResult run_simulation(const RunConfig& config) {
   if (hal.deactivate() != hal::HalStatus::ok) ++result.tick_errors;
 
   const sim::SimSensors& s = simulation.sensors();
-  result.fell = s.fell;
-  if (s.fell) result.fall_time_s = s.time;
+  if (s.fell) result.fell_by = "simulator", result.fall_time_s = s.time;
+  result.fell = !result.fell_by.empty();
   result.ticks = loop.ticks + 1;  // with the start-up tick
   result.simulated_s = s.time;
   result.real_time_factor = result.wall_s > 0.0 ? result.simulated_s / result.wall_s : 0.0;
@@ -751,6 +752,7 @@ void write_metrics(const RunConfig& config, const RunResult& r, const std::strin
   Json m;
   m["fell"] = r.fell;
   m["fall_time_s"] = number_or_null(r.fall_time_s, r.fell);
+  m["fell_by"] = r.fell ? Json(r.fell_by) : Json(nullptr);
   m["reached"] = walk_bool(r.reached);
   m["steps_m"] = walk_list(r.steps_m);
   m["planned_steps_m"] = walk_list(r.planned_steps_m);

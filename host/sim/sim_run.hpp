@@ -75,8 +75,12 @@ struct Statistics {  // fixed-bin percentiles of per-tick compute time
 
 struct RunResult {
   sim::SceneConfig scene;  // the scene as built (walks: the cabinet at the last goal)
-  bool fell = false;
+  bool fell = false;          // the simulator's fall, or the controller's (fell_by)
   double fall_time_s = -1.0;
+  // who saw the fall: "simulator" (docs/sim.md "Fall detection"), "controller" (the walking
+  // controller measured a tilt beyond fall_tilt and stopped, docs/control.md "Falls";
+  // the simulator's criteria may not be met then, the robot held leaning), "" no fall
+  std::string fell_by;
   double simulated_s = 0.0;
   std::uint64_t ticks = 0;
   // Ticks where the HAL refused a read or a write or the controller's tick failed (and a

@@ -78,20 +78,23 @@ def main(d):
         falls, walking, walked, not_run = [0, 0, 0], [0, 0, 0], [0, 0, 0], [0, 0, 0]
         for e, m in main_runs:
             third = goals[e["goal"]]["third"]
-            ran = m["goal_verdict"] == "none" and m["tick_errors"] == 0 and m["state_sequence"][-1] != "stopped"
+            fall_stop = m.get("fell_by") == "controller"  # the controller's fall detection: a fall, not a fault
+            ran = m["goal_verdict"] == "none" and m["tick_errors"] == 0 and (m["state_sequence"][-1] != "stopped"
+                                                                            or fall_stop)
             if not ran:
                 not_run[third] += 1
                 continue
             walked[third] += 1
             falls[third] += 1 if m["fell"] else 0
-            walking[third] += 1 if m["fell"] and m["state_sequence"][-1] == "walking" else 0
+            fall_state = m["state_sequence"][-2] if fall_stop else m["state_sequence"][-1]
+            walking[third] += 1 if m["fell"] and fall_state == "walking" else 0
         check(r["table1"][mode]["falls_while_walking"] == walking, mode + ": Table 1 falls while walking")
         check(r["table1"][mode]["runs"] == walked and r["table1"][mode]["not_run"] == not_run, mode + ": Table 1 runs")
         if mode == "ours":
             check(r["goals_met"]["ours_no_falls"] == (sum(falls) == 0 and sum(not_run) == 0), "goals_met: ours_no_falls")
         check(r["table1"][mode]["falls"] == falls, "%s: Table 1 falls %s, recomputed %s" % (mode, r["table1"][mode]["falls"], falls))
         ok = [(e, m) for e, m in main_runs if m["goal_verdict"] == "none" and m["tick_errors"] == 0
-              and m["state_sequence"][-1] != "stopped"]
+              and (m["state_sequence"][-1] != "stopped" or m.get("fell_by") == "controller")]
         if mode.startswith("naive"):
             check(r["task"][mode] is None, mode + ": no reach to measure")
         else:
