@@ -206,7 +206,7 @@ Json eval_results(const std::string& dir) {
         // when the controller's fall detection stopped it)
         e["fell_by"] = m.at("fell_by");
         const Json& seq = m.at("state_sequence");
-        const bool fall_stop = m.at("fell_by") == "controller" && seq.size() >= 2;
+        const bool fall_stop = fall_stopped(m) && seq.size() >= 2;
         e["fall_state"] = m.at("fell").get<bool>() && !seq.empty() ? (fall_stop ? seq[seq.size() - 2] : seq.back())
                                                                    : Json(nullptr);
         e["steps_m"] = m.at("steps_m");

@@ -65,11 +65,12 @@ primitives::TrainResult train_from(const std::vector<demos::Trial>& trials, cons
 
 }  // namespace
 
+bool fall_stopped(const Json& m) { return m.contains("fell_by") && m.at("fell_by") == "controller"; }
+
 bool run_faulted(const Json& m) {
   // a stop on the controller's own fall detection is a fall, not a fault (docs/eval.md)
-  const bool fall_stop = m.contains("fell_by") && m.at("fell_by") == "controller";
   return m.at("tick_errors").get<std::uint64_t>() > 0 ||
-         (!m.at("state_sequence").empty() && m.at("state_sequence").back() == "stopped" && !fall_stop);
+         (!m.at("state_sequence").empty() && m.at("state_sequence").back() == "stopped" && !fall_stopped(m));
 }
 
 TrainLoopResult run_train_loop(const TrainLoopOptions& o) {

@@ -52,6 +52,9 @@ struct TrainLoopResult {
 // A run the controller ended in a fault (the stopped state) or with failed ticks, from its
 // metrics.json (docs/sim.md): not a walk, for the training loop and the evaluation alike.
 bool run_faulted(const Json& metrics);
+// The run ended in the walking controller's own fall stop (metrics.json fell_by
+// "controller", docs/control.md "Falls"): a fall, not a fault.
+bool fall_stopped(const Json& metrics);
 
 // Runs the loop into out_dir, or returns the cached result when out_dir holds one made
 // from the same inputs (demonstrations, model table, options and walkreach binary). Throws
