@@ -16,6 +16,7 @@
 #include "firmware/app/postures.hpp"
 #include "firmware/app/slot_files.hpp"
 #include "firmware/canopen/sdo_server.hpp"
+#include "firmware/canopen/program_dictionary.hpp"
 #include "firmware/canopen/table_slots.hpp"
 #include "firmware/canopen/bus_load.hpp"
 #include "firmware/canopen/cob_id.hpp"
@@ -59,46 +60,40 @@ std::uint8_t g_slot_b[capacity::kMaxFlashImageBytes];
 int split(char* list, const char** names, int max) { return linux_support::split_list(list, names, max); }
 
 // ---- the walk over CAN (docs/can.md "The walk over CAN") ---------------------------------
-// The model table from a file, the primitive table from the active A/B slot; the walking
-// controller of the simulation (firmware/control/walking.hpp), with walkreach sim's
-// defaults. Static: no heap, nothing on the stack.
-std::uint8_t g_model_image[capacity::kMaxTableBytes];
+// Both tables from the A/B slots: the model table (CiA 302-3 program 2) and the primitive
+// table (program 1); the walking controller of the simulation (firmware/control/walking.hpp),
+// with walkreach sim's defaults. Static: no heap, nothing on the stack.
+std::uint8_t g_model_slot_a[capacity::kMaxFlashImageBytes];
+std::uint8_t g_model_slot_b[capacity::kMaxFlashImageBytes];
 model::Model g_model;
 primitives::PrimitiveModel g_primitives;
 tables::TableView g_primitive_view;
 control::WalkingModel g_walk_model;
 control::WalkingData g_walk;
+// The content checks' scratch: a candidate table is loaded here before it may become active,
+// so that a table the firmware cannot use never replaces one it can.
+model::Model g_model_check;
+primitives::PrimitiveModel g_primitives_check;
+tables::TableView g_primitive_view_check;
 
-// Reads and checks the model table; prints the reason and returns false when refused.
-bool load_model_table(const char* path, std::uint64_t& model_hash) {
-  FILE* f = std::fopen(path, "rb");
-  if (f == nullptr) {
-    std::fprintf(stderr, "walkreach-controller: --model-table %s: cannot open\n", path);
-    return false;
-  }
-  const std::size_t size = std::fread(g_model_image, 1, sizeof g_model_image, f);
-  const bool too_big = size == sizeof g_model_image && std::fgetc(f) != EOF;
-  std::fclose(f);
-  if (too_big) {
-    std::fprintf(stderr, "walkreach-controller: --model-table %s: larger than %zu bytes\n", path, sizeof g_model_image);
-    return false;
-  }
-  tables::TableView view;
-  tables::TableExpectation expected;
-  expected.kind = tables::TableKind::model;
-  const tables::TableStatus ts = view.parse(g_model_image, size, expected);
-  if (ts != tables::TableStatus::ok) {
-    std::fprintf(stderr, "walkreach-controller: --model-table %s: not a valid model table: %s\n", path, tables::name(ts));
-    return false;
-  }
+// The model pair's content check: the table loads into the firmware's Model.
+bool model_loads(const std::uint8_t*, const tables::TableView& table, void*) {
   model::ModelLoadError error;
-  const model::ModelStatus ms = model::load_model(view, g_model, &error);
-  if (ms != model::ModelStatus::ok) {
-    std::fprintf(stderr, "walkreach-controller: --model-table %s: model refused: %s\n", path, model::name(ms));
-    return false;
-  }
-  model_hash = view.header().model_hash;
-  return true;
+  const model::ModelStatus ms = model::load_model(table, g_model_check, &error);
+  if (ms != model::ModelStatus::ok) std::printf("model table refused by the model loader: %s\n", model::name(ms));
+  return ms == model::ModelStatus::ok;
+}
+
+// The primitive pair's content check (when walking): the table binds as primitives of the
+// robot model the pair holds tables for (`context`: that model hash).
+bool primitives_load(const std::uint8_t* image, const tables::TableView& table, void* context) {
+  const std::uint64_t model_hash = *static_cast<const std::uint64_t*>(context);
+  tables::TableStatus ts = tables::TableStatus::ok;
+  const primitives::PrimitiveStatus ps = primitives::load_primitive_table(
+      image, table.header().total_size, model_hash, g_primitive_view_check, g_primitives_check, &ts);
+  if (ps != primitives::PrimitiveStatus::ok)
+    std::printf("primitive table refused by the primitive loader: %s (%s)\n", primitives::name(ps), tables::name(ts));
+  return ps == primitives::PrimitiveStatus::ok;
 }
 
 // The walking controller's configuration: walkreach sim's defaults (host/sim/sim_command.cpp:
@@ -109,18 +104,37 @@ control::WalkingConfig walking_config() {
   return c;
 }
 
-// Binds the walking controller to the model and the active primitive table. Returns false,
-// with the reason printed, when the table is refused.
-bool bind_walking(const canopen::TableSlots& slots, const std::uint8_t* slot_images[2], std::uint64_t model_hash) {
+// Binds the walking controller to the active model and primitive tables. Returns false,
+// with the reason printed, when either is missing or refused.
+bool bind_walking(const canopen::TableSlots& model_slots, const canopen::TableSlots& slots,
+                  const std::uint8_t* slot_images[2]) {
   g_walk_model.valid = false;
+  const tables::TableView* model_table = model_slots.active_table();
+  if (model_table == nullptr) {
+    std::printf("walk: no model table (program 2): goals are refused (not_ready)\n");
+    return false;
+  }
+  model::ModelLoadError error;
+  const model::ModelStatus ms = model::load_model(*model_table, g_model, &error);
+  if (ms != model::ModelStatus::ok) {
+    std::printf("walk: model table refused: %s\n", model::name(ms));
+    return false;
+  }
+  const std::uint64_t model_hash = model_table->header().model_hash;
   const tables::TableView* active = slots.active_table();
-  if (active == nullptr) return false;
+  if (active == nullptr) {
+    std::printf("walk: no primitive table (program 1) for model %016llx: goals are refused (not_ready)\n",
+                static_cast<unsigned long long>(model_hash));
+    return false;
+  }
   const std::uint8_t* image = slot_images[slots.active_slot()];
   tables::TableStatus ts = tables::TableStatus::ok;
   const primitives::PrimitiveStatus ps = primitives::load_primitive_table(image, active->header().total_size, model_hash,
                                                                           g_primitive_view, g_primitives, &ts);
   if (ps != primitives::PrimitiveStatus::ok) {
-    std::printf("walk: primitive table refused: %s (%s)\n", primitives::name(ps), tables::name(ts));
+    std::printf("walk: primitive table of slot %c refused for model %016llx: %s (%s)\n",
+                slots.active_slot() == 0 ? 'A' : 'B', static_cast<unsigned long long>(model_hash),
+                primitives::name(ps), tables::name(ts));
     return false;
   }
   const Status st = control::init_model(walking_config(), g_model, g_primitives, g_walk_model);
@@ -128,7 +142,9 @@ bool bind_walking(const canopen::TableSlots& slots, const std::uint8_t* slot_ima
     std::printf("walk: walking controller refused its model: %s\n", name(st));
     return false;
   }
-  std::printf("walk: bound to the primitive table of slot %c\n", slots.active_slot() == 0 ? 'A' : 'B');
+  std::printf("walk: bound to the model table of slot %c (%d joints, model %016llx) and the primitive table of slot %c\n",
+              model_slots.active_slot() == 0 ? 'A' : 'B', g_model.n_joints, static_cast<unsigned long long>(model_hash),
+              slots.active_slot() == 0 ? 'A' : 'B');
   return true;
 }
 
@@ -230,30 +246,20 @@ int run_can(const CanRuntimeOptions& options) {
               backend.joint_count(), g_config.bus_count, options.buses, options.node_bus);
   std::fflush(stdout);
 
-  // Tables: A/B slots in --state-dir, verified against --public-key and --model-hash.
-  static SlotFiles files;
-  static canopen::TableSlots slots;
+  // Tables: two A/B slot pairs in --state-dir (docs/can.md "Flashing a table"): the model
+  // table (program 2, files model-*) and the primitive table (program 1), verified against
+  // --public-key; one SDO server routes to both by sub-index.
+  static SlotFiles files, model_files;
+  static canopen::TableSlots slots, model_slots;
+  static canopen::ProgramDictionary programs;
   static canopen::SdoServer sdo;
   std::uint8_t key[32] = {};
   const bool flashing = options.state_dir != nullptr;
-  // The walk (docs/can.md "The walk over CAN"): the model table, and its hash for the slots.
-  const bool walking_mode = options.model_table != nullptr;
-  std::uint64_t model_hash = options.model_hash;
-  if (walking_mode) {
-    if (!flashing) {
-      std::fprintf(stderr, "walkreach-controller: --model-table needs --state-dir (the primitive table comes from the slots)\n");
-      return 2;
-    }
-    std::uint64_t table_hash = 0;
-    if (!load_model_table(options.model_table, table_hash)) return 2;
-    if (model_hash != 0 && model_hash != table_hash) {
-      std::fprintf(stderr, "walkreach-controller: --model-hash %016llx is not the model table's %016llx\n",
-                   static_cast<unsigned long long>(model_hash), static_cast<unsigned long long>(table_hash));
-      return 2;
-    }
-    model_hash = table_hash;
-    std::printf("model table %s: %d joints, model hash %016llx\n", options.model_table, g_model.n_joints,
-                static_cast<unsigned long long>(model_hash));
+  // The walk (docs/can.md "The walk over CAN"): both tables from the slots.
+  const bool walking_mode = options.walk;
+  if (walking_mode && !flashing) {
+    std::fprintf(stderr, "walkreach-controller: --walk needs --state-dir (the tables come from the A/B slots)\n");
+    return 2;
   }
   if (flashing) {
     if (options.public_key == nullptr) {
@@ -261,38 +267,59 @@ int run_can(const CanRuntimeOptions& options) {
       return 2;
     }
     if (!load_public_key_or_report(options.public_key, key)) return 2;  // small order, non-canonical, ...
-    if (!files.open(options.state_dir)) {
-      std::fprintf(stderr, "walkreach-controller: %s: %s\n", options.state_dir, files.error());
+    if (!files.open(options.state_dir) || !model_files.open(options.state_dir, "model-")) {
+      std::fprintf(stderr, "walkreach-controller: %s: %s\n", options.state_dir,
+                   *files.error() != '\0' ? files.error() : model_files.error());
       return 1;
     }
   }
+  // The primitive tables must be made for the active model table's robot; with none, for
+  // --model-hash (0: none is accepted until a model table is active).
+  static std::uint64_t primitive_model_hash = options.model_hash;
   const canopen::SlotBuffers buffers{{g_slot_a, g_slot_b}, capacity::kMaxFlashImageBytes};
+  const canopen::SlotBuffers model_buffers{{g_model_slot_a, g_model_slot_b}, capacity::kMaxFlashImageBytes};
+  auto report_active = [](const char* what, const canopen::TableSlots& pair) {
+    if (pair.active_slot() >= 0)
+      std::printf("active %s table: slot %c, generation %u, crc32 %08x, %u bytes, model %016llx\n", what,
+                  pair.active_slot() == 0 ? 'A' : 'B', pair.active_generation(), pair.active_crc(),
+                  pair.active_table()->header().total_size,
+                  static_cast<unsigned long long>(pair.active_table()->header().model_hash));
+    else
+      std::printf("active %s table: none\n", what);
+  };
   if (flashing) {
-    // The slot pair holds the primitive table (docs/can.md "Flashing a table").
-    if (slots.init(buffers, tables::TableKind::primitives, key, model_hash, &files) !=
+    if (model_slots.init(model_buffers, tables::TableKind::model, key, options.model_hash, &model_files) !=
         canopen::FlashStatus::idle) {
-      std::fprintf(stderr, "walkreach-controller: public key refused: %s\n", canopen::name(slots.key_status()));
+      std::fprintf(stderr, "walkreach-controller: public key refused: %s\n", canopen::name(model_slots.key_status()));
       return 2;
     }
-    if (slots.restore(files.load(buffers)) == canopen::FlashStatus::activated)
-      std::printf("active table: slot %c, generation %u, crc32 %08x, %u bytes\n", slots.active_slot() == 0 ? 'A' : 'B',
-                  slots.active_generation(), slots.active_crc(), slots.active_table()->header().total_size);
-    else
-      std::printf("active table: none\n");
-    sdo.init(canopen::kControllerNodeId, &slots, options.sdo_timeout_ms * 1000u);
+    model_slots.set_content_check(&model_loads, nullptr);
+    static_cast<void>(model_slots.restore(model_files.load(model_buffers)));
+    report_active("model", model_slots);
+    if (model_slots.active_table() != nullptr) primitive_model_hash = model_slots.active_table()->header().model_hash;
+    static_cast<void>(slots.init(buffers, tables::TableKind::primitives, key, primitive_model_hash, &files));
+    if (walking_mode) slots.set_content_check(&primitives_load, &primitive_model_hash);
+    static_cast<void>(slots.restore(files.load(buffers)));
+    report_active("primitive", slots);
+    if (!programs.add(&slots) || !programs.add(&model_slots)) return 1;
+    sdo.init(canopen::kControllerNodeId, &programs, options.sdo_timeout_ms * 1000u);
   }
   const std::uint8_t* slot_images[2] = {g_slot_a, g_slot_b};
-  bool walk_bound = walking_mode && bind_walking(slots, slot_images, model_hash);
+  bool walk_bound = walking_mode && bind_walking(model_slots, slots, slot_images);
   bool walk_owner = false;     // the walking controller commands the joints (else the posture controller)
   bool rebind_pending = false; // a table activated mid-walk: bound at the next standing
   control::WalkState last_walk_state = control::WalkState::standing;
-  if (walking_mode && !walk_bound) std::printf("walk: no usable primitive table: goals are refused (not_ready)\n");
   std::fflush(stdout);
-  std::uint32_t flash_events = slots.events();
+  std::uint32_t flash_events = slots.events(), model_events = model_slots.events();
+  const canopen::TableSlots* reported = &slots;  // the pair the FLASH frame reports: the last one to change
   double flash_started = 0.0;
 
   static canopen::ControllerNode node;
-  node.configure(canopen::ControllerNodeConfig{}, now_us);
+  canopen::ControllerNodeConfig node_config;
+  // FLASH alternates between the two programs (each once a second), and goes out at once
+  // for the program of a flash event (docs/can.md "Node bus").
+  if (flashing) node_config.flash_period_us /= 2;
+  node.configure(node_config, now_us);
   canopen::RobotFault fault = canopen::RobotFault::none;
   std::uint8_t fault_node = 0;
   canopen::FlashReport flash{};
@@ -354,7 +381,7 @@ int run_can(const CanRuntimeOptions& options) {
         // progress, no stop; from the posture controller only standing in half-sitting.
         canopen::RejectReason verdict = canopen::RejectReason::not_ready;
         std::uint32_t replans_before = 0;
-        if (walk_bound && !slots.busy() && fault == canopen::RobotFault::none) {
+        if (walk_bound && !programs.busy() && fault == canopen::RobotFault::none) {
           if (!walk_owner) {
             double worst = 0.0;
             for (int j = 0; j < model::kHrp2JointCount; ++j)
@@ -436,27 +463,40 @@ int run_can(const CanRuntimeOptions& options) {
       CanFrame response;
       if (sdo.process(now_us, response) && !node_bus.send(response)) ++node_tx_dropped;  // SDO timeout
       slots.process();  // bounded: one verification step per tick
-      if (slots.events() != flash_events) {
-        flash_events = slots.events();
+      model_slots.process();
+      canopen::TableSlots* changed = nullptr;
+      if (slots.events() != flash_events) changed = &slots;
+      if (model_slots.events() != model_events) changed = &model_slots;
+      flash_events = slots.events();
+      model_events = model_slots.events();
+      if (changed != nullptr) {
+        reported = changed;
         node.flash_event();
         node.status_event();
-        const canopen::FlashStatus fs = slots.status();
+        const canopen::FlashStatus fs = changed->status();
+        const char* what = changed == &model_slots ? "model" : "primitive";
+        if (fs == canopen::FlashStatus::activated && changed == &model_slots) {
+          // A new robot model: primitive tables are flashed for it from now on; the active
+          // one is checked against it when bound.
+          primitive_model_hash = model_slots.active_table()->header().model_hash;
+          slots.set_model_hash(primitive_model_hash);
+        }
         if (fs == canopen::FlashStatus::activated && walking_mode) {
           if (walk_owner && g_walk.state != control::WalkState::standing) {
             rebind_pending = true;
           } else {
             if (walk_owner && controller.start(sensors) == Status::ok) walk_owner = false;
-            walk_bound = !walk_owner && bind_walking(slots, slot_images, model_hash);
+            walk_bound = !walk_owner && bind_walking(model_slots, slots, slot_images);
           }
         }
         if (fs == canopen::FlashStatus::activated) {
-          std::printf("table activated: slot %c, generation %u, crc32 %08x, %u bytes, %.0f ms after the first SDO frame\n",
-                      slots.active_slot() == 0 ? 'A' : 'B', slots.active_generation(), slots.active_crc(),
-                      slots.active_table()->header().total_size, (monotonic_us() - flash_started) * 1e-3);
+          std::printf("%s table activated: slot %c, generation %u, crc32 %08x, %u bytes, %.0f ms after the first SDO frame\n",
+                      what, changed->active_slot() == 0 ? 'A' : 'B', changed->active_generation(), changed->active_crc(),
+                      changed->active_table()->header().total_size, (monotonic_us() - flash_started) * 1e-3);
         } else if (fs != canopen::FlashStatus::receiving && fs != canopen::FlashStatus::received &&
                    fs != canopen::FlashStatus::verifying && fs != canopen::FlashStatus::persisting) {
-          std::printf("flash refused: %s (%s); active table unchanged\n", canopen::name(fs),
-                      tables::name(slots.detail()));
+          std::printf("%s flash refused: %s (%s); active table unchanged\n", what, canopen::name(fs),
+                      tables::name(changed->detail()));
         }
         if (fs != canopen::FlashStatus::receiving && fs != canopen::FlashStatus::received &&
             fs != canopen::FlashStatus::verifying && fs != canopen::FlashStatus::persisting)
@@ -489,12 +529,12 @@ int run_can(const CanRuntimeOptions& options) {
       if (rebind_pending && g_walk.state == control::WalkState::standing) {
         rebind_pending = false;
         if (controller.start(sensors) == Status::ok) walk_owner = false;
-        walk_bound = !walk_owner && bind_walking(slots, slot_images, model_hash);
+        walk_bound = !walk_owner && bind_walking(model_slots, slots, slot_images);
       }
     } else {
       if (rebind_pending) {  // activated during a walk that a stop then ended
         rebind_pending = false;
-        walk_bound = bind_walking(slots, slot_images, model_hash);
+        walk_bound = bind_walking(model_slots, slots, slot_images);
       }
       static_cast<void>(controller.tick(sensors, now_us, dt_us, command));
     }
@@ -514,12 +554,14 @@ int run_can(const CanRuntimeOptions& options) {
                                              (t.state == control::ControllerState::moving ? canopen::kFlagPostureMoving : 0) |
                                              (slots.active_slot() >= 0 ? canopen::kFlagTableActive : 0) |
                                              (slots.active_slot() == 1 ? canopen::kFlagSlotB : 0) |
-                                             (slots.busy() ? canopen::kFlagFlashBusy : 0));
-    flash.status = static_cast<std::uint8_t>(slots.status());
-    flash.detail = static_cast<std::uint8_t>(slots.detail());
-    flash.active_slot = static_cast<std::uint8_t>(slots.active_slot());
-    flash.generation = static_cast<std::uint8_t>(slots.active_generation());
-    flash.active_crc = slots.active_crc();
+                                             (programs.busy() ? canopen::kFlagFlashBusy : 0) |
+                                             (model_slots.active_slot() >= 0 ? canopen::kFlagModelActive : 0));
+    flash.status = static_cast<std::uint8_t>(reported->status());
+    flash.detail = static_cast<std::uint8_t>(reported->detail());
+    flash.active_slot = static_cast<std::uint8_t>(reported->active_slot());
+    flash.generation = static_cast<std::uint8_t>(reported->active_generation());
+    flash.active_crc = reported->active_crc();
+    flash.program = reported->program();
     canopen::NodeTelemetry telemetry;
     telemetry.tick_period_us = static_cast<std::uint16_t>(last_period_us > 65535 ? 65535 : last_period_us);
     telemetry.late_ticks = static_cast<std::uint16_t>(backend.late_ticks() > 65535 ? 65535 : backend.late_ticks());
@@ -531,8 +573,10 @@ int run_can(const CanRuntimeOptions& options) {
     }
     CanFrame out[6];
     const int n_out = node.process(now_us, status, telemetry, flash, out, 6);
-    for (int i = 0; i < n_out; ++i)
+    for (int i = 0; i < n_out; ++i) {
       if (!node_bus.send(out[i])) ++node_tx_dropped;
+      if (out[i].id == canopen::kFlashId && flashing) reported = reported == &slots ? &model_slots : &slots;
+    }
     g_compute.add(monotonic_us() - wake);
     return true;
   };

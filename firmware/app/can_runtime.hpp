@@ -11,11 +11,12 @@ struct CanRuntimeOptions {
   const char* node_bus = "vcan4";                 // the controller node's bus
   const char* state_dir = nullptr;                // A/B table slots; nullptr: no flashing
   const char* public_key = nullptr;               // hex Ed25519 public key or a file holding it
-  std::uint64_t model_hash = 0;                   // tables must be made for this model
-  // The model table (walkreach model build): with it, goals run the walking controller on
-  // the primitive table of the active slot (docs/can.md "The walk over CAN"); the model
-  // hash is then the table's own (--model-hash, if given, must equal it).
-  const char* model_table = nullptr;
+  // Tables must be made for this model; 0: for the active model table's (a model table is
+  // then taken whatever its hash).
+  std::uint64_t model_hash = 0;
+  // --walk: goals run the walking controller on the active model table (program 2) and
+  // primitive table (program 1) of the A/B slots (docs/can.md "The walk over CAN").
+  bool walk = false;
   double seconds = 0.0;                           // 0: until SIGINT/SIGTERM
   int rt_priority = 0;                            // SCHED_FIFO priority of the tick loop; 0: normal
   std::uint32_t heartbeat_timeout_ms = 400;       // drive heartbeat consumer time (4 producer periods)

@@ -3,7 +3,7 @@
 //
 //   walkreach-controller [--hal mock] [--seconds S] [--lockstep]
 //   walkreach-controller --hal socketcan [--buses IF0,IF1,IF2,IF3] [--node-bus IF]
-//                        [--state-dir DIR] [--public-key HEX|FILE] [--model-hash HEX] [--model-table FILE] [--seconds S]
+//                        [--state-dir DIR] [--public-key HEX|FILE] [--model-hash HEX] [--walk] [--seconds S]
 //                        [--rt-priority P] [--heartbeat-timeout-ms MS] [--sdo-timeout-ms MS]
 //
 // Thin by design (a thin app around the pure firmware libraries): argument parsing, backend
@@ -41,7 +41,7 @@ int usage() {
   std::fprintf(stderr,
                "usage: walkreach-controller [--hal mock] [--seconds S] [--lockstep]\n"
                "       walkreach-controller --hal socketcan [--buses IF0,IF1,IF2,IF3] [--node-bus IF]\n"
-               "                            [--state-dir DIR] [--public-key HEX|FILE] [--model-hash HEX] [--model-table FILE]\n"
+               "                            [--state-dir DIR] [--public-key HEX|FILE] [--model-hash HEX] [--walk]\n"
                "                            [--seconds S]\n"
                "                            [--rt-priority P] [--heartbeat-timeout-ms MS] [--sdo-timeout-ms MS]\n");
   return 2;
@@ -58,13 +58,13 @@ int main(int argc, char** argv) {
   static const linux_support::OptionSpec kOptions[] = {
       {"hal", true},        {"seconds", true},   {"lockstep", false},   {"buses", true},
       {"node-bus", true},   {"state-dir", true}, {"public-key", true},  {"model-hash", true},
-      {"rt-priority", true}, {"heartbeat-timeout-ms", true}, {"sdo-timeout-ms", true}, {"model-table", true},
+      {"rt-priority", true}, {"heartbeat-timeout-ms", true}, {"sdo-timeout-ms", true}, {"walk", false},
   };
   linux_support::ArgList args(argc, argv, kOptions, static_cast<int>(sizeof kOptions / sizeof kOptions[0]));
   options.hal = args.value("hal", "mock");
   const bool socketcan = std::strcmp(options.hal, "socketcan") == 0;
   static const char* const kCanOnly[] = {"buses", "node-bus", "state-dir", "public-key", "model-hash", "rt-priority",
-                                         "heartbeat-timeout-ms", "sdo-timeout-ms", "model-table"};
+                                         "heartbeat-timeout-ms", "sdo-timeout-ms", "walk"};
   for (const char* o : kCanOnly) args.refuse_unless(o, socketcan, "applies to --hal socketcan only");
   args.refuse_unless("lockstep", !socketcan, "applies to --hal mock only");
   double seconds = options.seconds;
@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
   can.node_bus = args.value("node-bus", can.node_bus);
   can.state_dir = args.value("state-dir", can.state_dir);
   can.public_key = args.value("public-key", can.public_key);
-  can.model_table = args.value("model-table", can.model_table);
+  can.walk = args.has("walk");
   can.model_hash = model_hash;
   can.rt_priority = static_cast<int>(rt_priority);
   can.heartbeat_timeout_ms = static_cast<std::uint32_t>(heartbeat_ms);

@@ -118,8 +118,13 @@ bool load_public_key_or_report(const char* arg, std::uint8_t key[32]) {
   return false;
 }
 
-bool SlotFiles::open(const char* dir) {
+void SlotFiles::path_of(const char* base, char* out, std::size_t size) const {
+  std::snprintf(out, size, "%s/%s%s", dir_, prefix_, base);
+}
+
+bool SlotFiles::open(const char* dir, const char* prefix) {
   std::snprintf(dir_, sizeof dir_, "%s", dir);
+  std::snprintf(prefix_, sizeof prefix_, "%s", prefix);
   struct stat st {};
   if (::stat(dir_, &st) != 0 || !S_ISDIR(st.st_mode)) {
     error_ = "state directory does not exist";
@@ -144,7 +149,7 @@ bool SlotFiles::open(const char* dir) {
 canopen::SlotState SlotFiles::load(const canopen::SlotBuffers& buffers) {
   canopen::SlotState s;
   char path[256];
-  std::snprintf(path, sizeof path, "%s/ab-state", dir_);
+  path_of("ab-state", path, sizeof path);
   StateFile f{};
   if (!read_all(path, reinterpret_cast<std::uint8_t*>(&f), sizeof f)) return s;
   if (f.magic != kStateMagic || f.version != kStateVersion || f.crc != crc32(&f, offsetof(StateFile, crc))) return s;
@@ -156,16 +161,16 @@ canopen::SlotState SlotFiles::load(const canopen::SlotBuffers& buffers) {
       s.size[i] = 0;
       continue;
     }
-    std::snprintf(path, sizeof path, "%s/%s", dir_, slot_name(i));
+    path_of(slot_name(i), path, sizeof path);
     if (!read_all(path, buffers.image[i], s.size[i])) s.size[i] = 0;
   }
   return s;
 }
 
 bool SlotFiles::write_atomic(const char* name, const std::uint8_t* data, std::size_t size) {
-  char path[256], tmp[256];
-  std::snprintf(path, sizeof path, "%s/%s", dir_, name);
-  std::snprintf(tmp, sizeof tmp, "%s/%s.tmp", dir_, name);
+  char path[256], tmp[260];
+  path_of(name, path, sizeof path);
+  std::snprintf(tmp, sizeof tmp, "%s.tmp", path);
   const int fd = ::open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) return false;
   std::size_t done = 0;

@@ -1,5 +1,6 @@
 // A/B table slots on the Linux target's file system (canopen::SlotStore): slot-a.bin,
-// slot-b.bin and ab-state in one directory. Every file is written as CANopenLinux stores
+// slot-b.bin and ab-state in one directory, each name after a prefix of the slot pair (the
+// primitive table's none, the model table's "model-"). Every file is written as CANopenLinux stores
 // parameters: to NAME.tmp, fsync, rename over NAME, fsync of the directory — a power cut
 // leaves the old file or the new one, never a mix. The slot file is written before the
 // state that names it. Commits run on a worker thread so a slow disk never holds the 5 ms
@@ -41,8 +42,9 @@ PublicKeyStatus load_public_key(const char* arg, std::uint8_t key[32]);
 
 class SlotFiles final : public canopen::SlotStore {
  public:
-  // Starts the worker; `dir` must exist. false with a message on failure.
-  [[nodiscard]] bool open(const char* dir);
+  // Starts the worker; `dir` must exist; `prefix` comes before every file name. false with
+  // a message on failure.
+  [[nodiscard]] bool open(const char* dir, const char* prefix = "");
   // Reads ab-state and the slot files into `buffers`. A missing or damaged state file
   // gives an empty state (no active table).
   canopen::SlotState load(const canopen::SlotBuffers& buffers);
@@ -56,7 +58,10 @@ class SlotFiles final : public canopen::SlotStore {
   [[nodiscard]] bool commit();
   [[nodiscard]] bool write_atomic(const char* name, const std::uint8_t* data, std::size_t size);
 
+  void path_of(const char* base, char* out, std::size_t size) const;  // DIR/PREFIXbase
+
   char dir_[200] = {};
+  char prefix_[32] = {};
   const char* error_ = "";
   pthread_t worker_{};
   sem_t job_{};

@@ -217,7 +217,8 @@ CanFrame encode_flash(const FlashReport& r) {
   f.dlc = 8;
   f.data[0] = r.status;
   f.data[1] = r.detail;
-  f.data[2] = r.active_slot;
+  // byte 2: the slot in the low nibble (0xF none), the program in the high nibble
+  f.data[2] = static_cast<std::uint8_t>(((r.program & 0x0Fu) << 4) | (r.active_slot > 1 ? 0x0Fu : r.active_slot));
   f.data[3] = r.generation;
   put_u32(f.data + 4, r.active_crc);
   return f;
@@ -228,7 +229,10 @@ FrameStatus decode_flash(const CanFrame& f, FlashReport& out) {
   if (s != FrameStatus::ok) return s;
   out.status = f.data[0];
   out.detail = f.data[1];
-  out.active_slot = f.data[2];
+  const std::uint8_t slot = f.data[2] & 0x0Fu;
+  if (slot > 1 && slot != 0x0F) return FrameStatus::bad_value;  // A, B or none
+  out.active_slot = slot == 0x0F ? 0xFF : slot;
+  out.program = static_cast<std::uint8_t>(f.data[2] >> 4);
   out.generation = f.data[3];
   out.active_crc = get_u32(f.data + 4);
   return FrameStatus::ok;

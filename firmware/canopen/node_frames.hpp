@@ -107,6 +107,7 @@ inline constexpr std::uint8_t kFlagTableActive = 1u << 1;
 inline constexpr std::uint8_t kFlagSlotB = 1u << 2;     // active slot is B
 inline constexpr std::uint8_t kFlagFlashBusy = 1u << 3;
 inline constexpr std::uint8_t kFlagPostureMoving = 1u << 4;
+inline constexpr std::uint8_t kFlagModelActive = 1u << 5;  // a model table is active (program 2)
 CanFrame encode_status(const NodeStatus& s);
 FrameStatus decode_status(const CanFrame& frame, NodeStatus& out);
 
@@ -124,9 +125,12 @@ FrameStatus decode_telemetry(const CanFrame& frame, NodeTelemetry& out);
 struct FlashReport {
   std::uint8_t status = 0;       // FlashStatus (table_slots.hpp)
   std::uint8_t detail = 0;       // tables::TableStatus when status is table_invalid
-  std::uint8_t active_slot = 0xFF;  // 0 = A, 1 = B, 0xFF none
+  std::uint8_t active_slot = 0xFF;  // 0 = A, 1 = B, 0xFF none (on the bus: 4 bits, 0xF none)
   std::uint8_t generation = 0;   // of the active slot, low byte
   std::uint32_t active_crc = 0;  // CRC-32 trailer of the active table
+  // The CiA 302-3 program this report is about (4 bits): 1 the primitive table, 2 the model
+  // table (canopen::program_of, firmware/canopen/table_slots.hpp).
+  std::uint8_t program = 1;
 };
 CanFrame encode_flash(const FlashReport& r);
 FrameStatus decode_flash(const CanFrame& frame, FlashReport& out);

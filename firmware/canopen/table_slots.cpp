@@ -22,6 +22,7 @@ const char* name(FlashStatus s) {
     case FlashStatus::nothing_to_activate: return "nothing_to_activate";
     case FlashStatus::kind_mismatch: return "kind_mismatch";
     case FlashStatus::key_refused: return "key_refused";
+    case FlashStatus::content_refused: return "content_refused";
   }
   return "unknown";
 }
@@ -57,7 +58,7 @@ FlashStatus TableSlots::check_image(const std::uint8_t* image, std::size_t size,
   }
   tables::TableExpectation expected;
   expected.kind = kind_;
-  expected.check_model_hash = true;
+  expected.check_model_hash = kind_ != tables::TableKind::model || model_hash_ != 0;
   expected.model_hash = model_hash_;
   detail = candidate_.parse(image, size - kEd25519SignatureBytes, expected);
   // Shorter than the table it declares plus a signature: an unsigned or cut image.
@@ -89,6 +90,7 @@ FlashStatus TableSlots::restore(const SlotState& state) {
     if (check_image(buffers_.image[slot], state.size[slot], detail, table_size) != FlashStatus::verifying) continue;
     verifier_.begin(public_key_, buffers_.image[slot] + table_size, buffers_.image[slot], table_size);
     if (verifier_.run() != VerifyStatus::valid) continue;
+    if (check_ != nullptr && !check_(buffers_.image[slot], candidate_, check_context_)) continue;
     view_ = candidate_;
     state_.active = static_cast<std::int8_t>(slot);
     set(FlashStatus::activated);
@@ -116,6 +118,10 @@ void TableSlots::process() {
       state_.size[inactive()] = 0;
       return set(FlashStatus::signature_invalid);
     }
+    if (check_ != nullptr && !check_(buffers_.image[inactive()], candidate_, check_context_)) {
+      state_.size[inactive()] = 0;
+      return set(FlashStatus::content_refused);
+    }
     // Verified: persist the slot and the new A/B state before switching.
     const int slot = inactive();
     SlotState next = state_;
@@ -141,10 +147,12 @@ void TableSlots::process() {
   }
 }
 
-bool TableSlots::is_domain(std::uint16_t index, std::uint8_t sub) { return index == x1f50_program_data && sub == 1; }
+bool TableSlots::is_domain(std::uint16_t index, std::uint8_t sub) {
+  return index == x1f50_program_data && sub == program() && sub != 0;
+}
 
 SdoAbort TableSlots::domain_begin(std::uint16_t index, std::uint8_t sub, std::uint32_t size) {
-  if (index != x1f50_program_data || sub != 1) return SdoAbort::no_object;
+  if (!is_domain(index, sub)) return SdoAbort::no_object;
   if (status_ == FlashStatus::verifying || status_ == FlashStatus::persisting) {
     set(FlashStatus::busy);
     return SdoAbort::device_state;
@@ -186,7 +194,7 @@ void TableSlots::domain_abort(SdoAbort reason) {
 
 SdoAbort TableSlots::write(std::uint16_t index, std::uint8_t sub, const std::uint8_t* data, std::uint32_t size) {
   if (index == x1f51_program_control) {
-    if (sub != 1) return SdoAbort::no_subindex;
+    if (sub != program() || sub == 0) return SdoAbort::no_subindex;
     if (size != 1) return SdoAbort::length_mismatch;
     if (data[0] == 3) {  // clear the inactive slot
       if (busy()) return SdoAbort::device_state;
@@ -228,13 +236,18 @@ SdoAbort TableSlots::read(std::uint16_t index, std::uint8_t sub, std::uint8_t* d
   std::uint32_t value = 0;
   if (index == 0x1000 && sub == 0) {
     value = 0;  // device type: no CiA device profile
-  } else if (index == x1f51_program_control && sub == 1) {
+  } else if (sub != program() || sub == 0) {
+    if (index == x1f51_program_control || index == x1f56_program_identification || index == x1f57_flash_status ||
+        index == x1f50_program_data)
+      return SdoAbort::no_subindex;
+    return SdoAbort::no_object;
+  } else if (index == x1f51_program_control) {
     data[0] = state_.active >= 0 ? 1 : 0;
     size = 1;
     return SdoAbort::none;
-  } else if (index == x1f56_program_identification && sub == 1) {
+  } else if (index == x1f56_program_identification) {
     value = active_crc();
-  } else if (index == x1f57_flash_status && sub == 1) {
+  } else if (index == x1f57_flash_status) {
     value = static_cast<std::uint32_t>(status_) | (static_cast<std::uint32_t>(detail_) << 8) |
             (static_cast<std::uint32_t>(static_cast<std::uint8_t>(state_.active)) << 16) |
             ((active_generation() & 0xFFu) << 24);

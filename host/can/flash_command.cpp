@@ -1,7 +1,8 @@
 // walkreach flash: signs a table with the host's Ed25519 secret key (libsodium) and
-// downloads it by SDO block transfer into the controller's inactive A/B slot
-// (0x1F50:1), then asks for verification and activation (0x1F51:1 = 1) and waits for the
-// FLASH frame with the verdict (docs/can.md "Flashing a table").
+// downloads it by SDO block transfer into the controller's inactive A/B slot of the
+// table's program (0x1F50:p; p = 1 for a primitive table, 2 for a model table:
+// canopen::program_of), then asks for verification and activation (0x1F51:p = 1) and waits
+// for the FLASH frame of that program with the verdict (docs/can.md "Flashing a table").
 #include <sodium.h>
 
 #include <cerrno>
@@ -54,6 +55,11 @@ int flash(const FlashOptions& o) {
   if (ts != tables::TableStatus::ok)
     throw host::CanToolError(path + ": not a valid table: " + tables::name(ts) + ": " + tables::describe(ts));
   table.resize(view.header().total_size);
+  const tables::TableKind kind = view.header().kind;
+  const std::uint8_t program = canopen::program_of(kind);
+  if (program == 0)
+    throw host::CanToolError(path + ": a table of kind " + tables::name(kind) +
+                             " is not flashed (the controller's programs: 1 primitives, 2 model)");
 
   if (sodium_init() < 0) throw host::CanToolError("libsodium failed to initialise");
   std::vector<std::uint8_t> secret = host::read_hex_file(o.key, crypto_sign_SECRETKEYBYTES);
@@ -75,7 +81,7 @@ int flash(const FlashOptions& o) {
   const double started = host::now_s();
   canopen::SdoBlockDownload client;
   canopen::CanFrame first;
-  client.start(canopen::kControllerNodeId, canopen::x1f50_program_data, 1, image.data(),
+  client.start(canopen::kControllerNodeId, canopen::x1f50_program_data, program, image.data(),
                static_cast<std::uint32_t>(image.size()), first);
   std::vector<canopen::CanFrame> pending = {first};
   long frames_sent = 0;
@@ -114,7 +120,7 @@ int flash(const FlashOptions& o) {
   const double transferred = host::now_s();
   if (show) std::fprintf(stderr, "\n");
 
-  bus.send(canopen::sdo_expedited_write(canopen::kControllerNodeId, canopen::x1f51_program_control, 1, 1, 1));
+  bus.send(canopen::sdo_expedited_write(canopen::kControllerNodeId, canopen::x1f51_program_control, program, 1, 1));
   canopen::CanFrame r;
   const double verdict_timeout = o.verdict_timeout_s;
   const double until = host::now_s() + verdict_timeout;
@@ -131,16 +137,17 @@ int flash(const FlashOptions& o) {
       continue;
     }
     canopen::FlashReport report;
-    if (confirmed && canopen::decode_flash(r, report) == canopen::FrameStatus::ok && final_status(report.status)) {
+    if (confirmed && canopen::decode_flash(r, report) == canopen::FrameStatus::ok && report.program == program &&
+        final_status(report.status)) {
       const auto status = static_cast<canopen::FlashStatus>(report.status);
       if (status != canopen::FlashStatus::activated) {
         std::printf("flash: refused by the controller: %s (table status %s); the previous table stays active\n",
                     canopen::name(status), tables::name(static_cast<tables::TableStatus>(report.detail)));
         return 1;
       }
-      std::printf("flash: activated in slot %c, generation %u, crc32 %08x; image %zu bytes (table %zu + signature "
-                  "64), transfer %.0f ms, total %.0f ms\n",
-                  report.active_slot == 0 ? 'A' : 'B', report.generation, report.active_crc, image.size(),
+      std::printf("flash: %s table activated in slot %c (program %u), generation %u, crc32 %08x; image %zu bytes "
+                  "(table %zu + signature 64), transfer %.0f ms, total %.0f ms\n",
+                  tables::name(kind), report.active_slot == 0 ? 'A' : 'B', program, report.generation, report.active_crc, image.size(),
                   table.size(), (transferred - started) * 1e3, (host::now_s() - started) * 1e3);
       return 0;
     }
@@ -168,6 +175,7 @@ struct TestTableOptions {
   std::uint64_t model_hash = 0;
   std::string out, label = "can test table";
   std::size_t bytes = 20000;
+  std::string kind = "primitives";
 };
 
 int test_table(const TestTableOptions& o) {
@@ -175,7 +183,8 @@ int test_table(const TestTableOptions& o) {
   for (std::size_t i = 0; i < values.size(); ++i) values[i] = 0.001 * static_cast<double>(i);
   host::TableBuilder b;
   b.add_f64(0xCA00, values);  // filler: flashing tests only
-  host::write_file_atomic(o.out, b.finish(tables::TableKind::primitives, 0, o.model_hash, o.label));
+  const tables::TableKind kind = o.kind == "model" ? tables::TableKind::model : tables::TableKind::primitives;
+  host::write_file_atomic(o.out, b.finish(kind, 0, o.model_hash, o.label));
   return 0;
 }
 
@@ -208,5 +217,7 @@ WALKREACH_COMMAND(can_test_table, "can test-table", "write a filler table for fl
   app.add_option("--out", o->out, "the table file to write")->required();
   app.add_option("--bytes", o->bytes, "payload size")->check(CLI::Range(std::size_t{8}, capacity::kMaxTableBytes));
   app.add_option("--label", o->label, "the table's label");
+  app.add_option("--kind", o->kind, "the kind the table claims (a filler model table is refused by the model loader)")
+      ->check(CLI::IsMember({"primitives", "model"}));
   return [o] { return test_table(*o); };
 }

@@ -39,9 +39,9 @@ int monitor(const std::string& bus_name, double seconds, bool plain) {
   host::HostBus bus(bus_name);
   canopen::NodeStatus status{};
   canopen::NodeTelemetry telemetry{};
-  canopen::FlashReport flash{};
+  canopen::FlashReport flash[2]{};  // by program: [0] the primitive table (1), [1] the model table (2)
   canopen::RejectReport reject{};
-  bool have_status = false, have_reject = false, have_telemetry = false, have_flash = false;
+  bool have_status = false, have_reject = false, have_telemetry = false, have_flash[2] = {false, false};
   double last_heartbeat = 0, last_status = 0, last_draw = 0;
   unsigned long frames = 0;
   const double started = host::now_s();
@@ -58,7 +58,10 @@ int monitor(const std::string& bus_name, double seconds, bool plain) {
           std::printf("%8.3f REJECT %s id 0x%03x dlc %u seq %u (total %u)\n", t - started, canopen::name(reject.reason),
                       reject.can_id, reject.dlc, reject.sequence, reject.total);
       } else if (canopen::decode_telemetry(f, telemetry) == canopen::FrameStatus::ok) have_telemetry = true;
-      else if (canopen::decode_flash(f, flash) == canopen::FrameStatus::ok) have_flash = true;
+      else if (canopen::FlashReport r; canopen::decode_flash(f, r) == canopen::FrameStatus::ok) {
+        const int k = r.program == 2 ? 1 : 0;
+        flash[k] = r, have_flash[k] = true;
+      }
       else if (f.id == canopen::kControllerHeartbeat) last_heartbeat = t;
     }
     if (t - last_draw < (plain ? 1.0 : 0.2)) continue;
@@ -80,21 +83,28 @@ int monitor(const std::string& bus_name, double seconds, bool plain) {
                     reject.sequence == 0xFFFF ? "-" : std::to_string(reject.sequence).c_str(), reject.total);
     else
       std::snprintf(line[2], sizeof line[2], "last reject none");
-    if (have_flash)
-      std::snprintf(line[3], sizeof line[3], "table       %s  slot %s  generation %u  crc32 %08x  last flash %s (%s)",
-                    (status.flags & canopen::kFlagTableActive) ? "active" : "none",
-                    flash.active_slot == 0 ? "A" : flash.active_slot == 1 ? "B" : "-", flash.generation,
-                    flash.active_crc, canopen::name(static_cast<canopen::FlashStatus>(flash.status)),
-                    tables::name(static_cast<tables::TableStatus>(flash.detail)));
-    else
-      std::snprintf(line[3], sizeof line[3], "table       (no FLASH frame yet)");
+    // one line per program: the primitive table, and the model table once it is reported
+    static const char* const kTableLabel[2] = {"table      ", "model table"};
+    static const std::uint8_t kActiveFlag[2] = {canopen::kFlagTableActive, canopen::kFlagModelActive};
+    for (int k = 0; k < 2; ++k) {
+      char* out = line[k == 0 ? 3 : 5];
+      if (have_flash[k])
+        std::snprintf(out, sizeof line[0], "%s %s  slot %s  generation %u  crc32 %08x  last flash %s (%s)", kTableLabel[k],
+                      (status.flags & kActiveFlag[k]) ? "active" : "none",
+                      flash[k].active_slot == 0 ? "A" : flash[k].active_slot == 1 ? "B" : "-", flash[k].generation,
+                      flash[k].active_crc, canopen::name(static_cast<canopen::FlashStatus>(flash[k].status)),
+                      tables::name(static_cast<tables::TableStatus>(flash[k].detail)));
+      else
+        std::snprintf(out, sizeof line[0], "%s (no FLASH frame yet)", kTableLabel[k]);
+    }
     std::snprintf(line[4], sizeof line[4], "bus         %s  %lu frames seen  STATUS %.1f s ago", bus_name.c_str(),
                   frames, last_status > 0 ? t - last_status : NAN);
     if (plain) {
       std::printf("%8.3f %s\n%8s %s\n%8s %s\n%8s %s\n", t - started, line[0], "", line[1], "", line[2], "", line[3]);
+      if (have_flash[1]) std::printf("%8s %s\n", "", line[5]);
     } else {
       std::printf("\033[H\033[2J");
-      for (int i = 0; i < 5; ++i) std::printf("%s\n", line[i]);
+      for (int i : {0, 1, 2, 3, 5, 4}) std::printf("%s\n", line[i]);
       std::printf("\n(Ctrl-C to quit)\n");
     }
     std::fflush(stdout);

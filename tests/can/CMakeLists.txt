@@ -15,13 +15,14 @@ walkreach_test(public_key_test unit SOURCES public_key_test.cpp ${PROJECT_SOURCE
 # silently. Cross builds have no libsodium for the target: skipped, said so; there
 # ed25519_vector_test (RFC 8032, FIPS 180-4, the refusals) runs under the emulator.
 if(CMAKE_CROSSCOMPILING)
-  message(STATUS "tests/can: cross build: ed25519_test and table_slots_test (libsodium) skipped; "
+  message(STATUS "tests/can: cross build: ed25519_test, table_slots_test and program_dictionary_test (libsodium) skipped; "
                  "ed25519_vector_test and public_key_test run")
 else()
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
   walkreach_test(ed25519_test unit SOURCES ed25519_test.cpp LIBS wr_canopen PkgConfig::SODIUM)
   walkreach_test(table_slots_test unit SOURCES table_slots_test.cpp LIBS wr_canopen PkgConfig::SODIUM)
+  walkreach_test(program_dictionary_test unit SOURCES program_dictionary_test.cpp LIBS wr_canopen PkgConfig::SODIUM)
 endif()
 walkreach_test(dbc_test unit SOURCES dbc_test.cpp LIBS wr_canopen)
 target_compile_definitions(dbc_test PRIVATE WALKREACH_DBC_DIR="${PROJECT_SOURCE_DIR}/docs")

@@ -96,7 +96,7 @@ TEST(Dbc, node_frames_decode_to_what_the_codecs_encoded) {
   EXPECT_EQ(sig(kCommandId, "argument", c), 1);
 
   const CanFrame s = encode_status(NodeStatus{3, RobotFault::heartbeat_lost, 13, 2, 4242,
-                                              kFlagHasGoal | kFlagSlotB | kFlagFlashBusy, 9});
+                                              kFlagHasGoal | kFlagSlotB | kFlagFlashBusy | kFlagModelActive, 9});
   EXPECT_EQ(sig(kStatusId, "state", s), 3);
   EXPECT_EQ(sig(kStatusId, "fault", s), 1);
   EXPECT_EQ(sig(kStatusId, "fault_node", s), 13);
@@ -106,6 +106,8 @@ TEST(Dbc, node_frames_decode_to_what_the_codecs_encoded) {
   EXPECT_EQ(sig(kStatusId, "table_active", s), 0);
   EXPECT_EQ(sig(kStatusId, "slot_b", s), 1);
   EXPECT_EQ(sig(kStatusId, "flash_busy", s), 1);
+  EXPECT_EQ(sig(kStatusId, "posture_moving", s), 0);
+  EXPECT_EQ(sig(kStatusId, "model_active", s), 1);
   EXPECT_EQ(sig(kStatusId, "counter", s), 9);
 
   const CanFrame r = encode_reject(RejectReport{RejectReason::rate_limited, 8, 0x210, 500, 12345});
@@ -124,7 +126,12 @@ TEST(Dbc, node_frames_decode_to_what_the_codecs_encoded) {
   const CanFrame fl = encode_flash(FlashReport{5, 0, 1, 2, 0xA1DC3809u});
   EXPECT_EQ(sig(kFlashId, "flash_status", fl), 5);
   EXPECT_EQ(sig(kFlashId, "active_slot", fl), 1);
+  EXPECT_EQ(sig(kFlashId, "program", fl), 1);
   EXPECT_EQ(sig(kFlashId, "generation", fl), 2);
+  const CanFrame fm = encode_flash(FlashReport{16, 0, 0xFF, 0, 0, 2});
+  EXPECT_EQ(sig(kFlashId, "flash_status", fm), 16);
+  EXPECT_EQ(sig(kFlashId, "active_slot", fm), 15);  // none
+  EXPECT_EQ(sig(kFlashId, "program", fm), 2);
   EXPECT_EQ(sig(kFlashId, "active_crc", fl), static_cast<double>(0xA1DC3809u));
 }
 

@@ -223,6 +223,19 @@ TEST(NodeFrames, status_reject_telemetry_flash_round_trip) {
   ASSERT_EQ(decode_flash(encode_flash(f), f2), FrameStatus::ok);
   EXPECT_EQ(f2.active_crc, 0xDEADBEEFu);
   EXPECT_EQ(f2.active_slot, 1);
+  EXPECT_EQ(f2.program, 1);
+  // the model table's program, with no active slot (0xF on the bus, 0xFF decoded)
+  FlashReport m{9, 0, 0xFF, 0, 0, 2};
+  const CanFrame mf = encode_flash(m);
+  EXPECT_EQ(mf.data[2], 0x2F);
+  ASSERT_EQ(decode_flash(mf, f2), FrameStatus::ok);
+  EXPECT_EQ(f2.program, 2);
+  EXPECT_EQ(f2.active_slot, 0xFF);
+  EXPECT_EQ(f2.status, 9);
+  // a slot nibble other than A, B or none is no FLASH frame of ours
+  CanFrame bad = mf;
+  bad.data[2] = 0x12;
+  EXPECT_EQ(decode_flash(bad, f2), FrameStatus::bad_value);
 }
 
 TEST(CommandFrame, posture_stop_resume_and_bad_values) {

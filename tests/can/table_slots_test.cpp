@@ -13,6 +13,7 @@
 #include "firmware/canopen/sdo_client.hpp"
 #include "firmware/canopen/table_slots.hpp"
 #include "firmware/common/checksum.hpp"
+#include "tests/can/slot_fixture.hpp"
 
 namespace walkreach::canopen {
 namespace {
@@ -20,44 +21,9 @@ namespace {
 constexpr std::uint64_t kModel = 0x1122334455667788ull;
 constexpr std::uint8_t kNode = 0x10;
 
-struct MemoryStore final : SlotStore {
-  std::vector<std::uint8_t> slot[2];
-  SlotState state;
-  int commits = 0;
-  bool fail = false;
-  bool begin_commit(int s, const std::uint8_t* image, std::size_t size, const SlotState& next) override {
-    if (fail) return false;
-    slot[s].assign(image, image + size);
-    state = next;
-    ++commits;
-    return true;
-  }
-  Result poll_commit() override { return Result::done; }
-};
-
-// A table whose section 1 starts with `value`; `filler` more f64 in section 2.
-std::vector<std::uint8_t> make_table(std::uint64_t model_hash, double value,
-                                     tables::TableKind kind = tables::TableKind::primitives, int filler = 0) {
-  std::vector<std::uint8_t> buffer(4096 + 8 * static_cast<std::size_t>(filler));
-  tables::TableWriter w(buffer.data(), buffer.size());
-  const double values[4] = {value, 2.0, 3.0, 4.0};
-  EXPECT_EQ(w.add_f64(1, values, 4), tables::TableStatus::ok);
-  if (filler > 0) {
-    const std::vector<double> more(static_cast<std::size_t>(filler), 0.5);
-    EXPECT_EQ(w.add_f64(2, more.data(), static_cast<std::uint32_t>(filler)), tables::TableStatus::ok);
-  }
-  std::size_t size = 0;
-  EXPECT_EQ(w.finish(kind, 1, model_hash, "test", size), tables::TableStatus::ok);
-  buffer.resize(size);
-  return buffer;
-}
-
-std::vector<std::uint8_t> sign(std::vector<std::uint8_t> table, const std::uint8_t* sk) {
-  std::uint8_t sig[64];
-  crypto_sign_detached(sig, nullptr, table.data(), table.size(), sk);
-  table.insert(table.end(), sig, sig + 64);
-  return table;
-}
+using test::make_table;
+using test::MemoryStore;
+using test::sign;
 
 struct Slots : ::testing::Test {
   std::vector<std::uint8_t> a = std::vector<std::uint8_t>(capacity::kMaxFlashImageBytes);
@@ -77,43 +43,10 @@ struct Slots : ::testing::Test {
 
   // Block download into 0x1F50:1, stopping after `cut_after` frames if >= 0.
   SdoBlockDownload::State download(const std::vector<std::uint8_t>& image, int cut_after = -1) {
-    SdoBlockDownload client;
-    CanFrame first;
-    client.start(kNode, x1f50_program_data, 1, image.data(), static_cast<std::uint32_t>(image.size()), first);
-    std::vector<CanFrame> to_server = {first};
-    int sent = 0;
-    while (!to_server.empty()) {
-      std::vector<CanFrame> replies;
-      for (const CanFrame& f : to_server) {
-        if (cut_after >= 0 && sent++ >= cut_after) return client.state();  // cable pulled
-        CanFrame r;
-        if (server.on_request(f, 0, r)) replies.push_back(r);
-      }
-      to_server.clear();
-      for (const CanFrame& r : replies) {
-        CanFrame out[128];
-        const int n = client.on_response(r, out, 128);
-        to_server.insert(to_server.end(), out, out + n);
-      }
-    }
-    return client.state();
+    return test::sdo_download(server, kNode, 1, image, cut_after);
   }
-
-  SdoAbort command(std::uint8_t value) {
-    CanFrame r;
-    EXPECT_TRUE(server.on_request(sdo_expedited_write(kNode, x1f51_program_control, 1, value, 1), 0, r));
-    std::uint32_t v;
-    SdoAbort abort;
-    const bool confirmed = sdo_decode_response(r, v, abort);
-    EXPECT_EQ(confirmed, abort == SdoAbort::none);
-    return abort;
-  }
-
-  void finish_verification() {
-    for (int i = 0; i < 1000 && (slots.status() == FlashStatus::verifying || slots.status() == FlashStatus::persisting);
-         ++i)
-      slots.process();
-  }
+  SdoAbort command(std::uint8_t value) { return test::sdo_program_control(server, kNode, 1, value); }
+  void finish_verification() { test::finish_verification(slots); }
 
   double active_value() const {
     tables::TableSection s;
@@ -247,10 +180,19 @@ TEST_F(Slots, slot_pair_without_a_kind_holds_nothing) {
   TableSlots any;
   ASSERT_EQ(any.init(SlotBuffers{{a.data(), b.data()}, a.size()}, tables::TableKind::any, pk, kModel, &store),
             FlashStatus::idle);
+  EXPECT_EQ(any.program(), 0);  // no program: no sub-index of 0x1F50 takes a download
   server.init(kNode, &any);
-  ASSERT_EQ(download(sign(make_table(kModel, 7.0), sk)), SdoBlockDownload::State::done);
-  EXPECT_EQ(command(1), SdoAbort::none);
-  EXPECT_EQ(any.status(), FlashStatus::kind_mismatch);
+  EXPECT_EQ(download(sign(make_table(kModel, 7.0), sk)), SdoBlockDownload::State::aborted);
+  EXPECT_EQ(any.status(), FlashStatus::idle);
+  EXPECT_EQ(any.active_table(), nullptr);
+  // and a stored table is not restored into it
+  const auto image = sign(make_table(kModel, 7.0), sk);
+  std::memcpy(a.data(), image.data(), image.size());
+  SlotState state;
+  state.active = 0;
+  state.generation[0] = 1;
+  state.size[0] = static_cast<std::uint32_t>(image.size());
+  EXPECT_EQ(any.restore(state), FlashStatus::idle);
   EXPECT_EQ(any.active_table(), nullptr);
 }
 

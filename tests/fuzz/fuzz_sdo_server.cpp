@@ -1,13 +1,15 @@
-// libFuzzer target: the SDO server with the controller's A/B table slots behind it (the
-// object dictionary that receives flashed tables) must survive any request sequence: no
-// crash, no write outside the slot buffers (ASan), and never an active table that did not
-// pass verification (nothing may ever become active: the fuzzer cannot sign).
+// libFuzzer target: the SDO server with the controller's two A/B slot pairs behind it (the
+// primitive table, program 1, and the model table, program 2, routed by ProgramDictionary)
+// must survive any request sequence: no crash, no write outside the slot buffers (ASan),
+// and never an active table that did not pass verification (nothing may ever become
+// active: the fuzzer cannot sign).
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 
 #include "firmware/canopen/cob_id.hpp"
+#include "firmware/canopen/program_dictionary.hpp"
 #include "firmware/canopen/sdo_server.hpp"
 #include "firmware/canopen/table_slots.hpp"
 
@@ -21,11 +23,14 @@ struct NullStore final : SlotStore {
 };
 std::uint8_t g_a[capacity::kMaxFlashImageBytes];
 std::uint8_t g_b[capacity::kMaxFlashImageBytes];
+std::uint8_t g_model_a[capacity::kMaxFlashImageBytes];
+std::uint8_t g_model_b[capacity::kMaxFlashImageBytes];
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static NullStore store;
-  static TableSlots slots;
+  static TableSlots slots, model_slots;
+  static ProgramDictionary programs;
   static SdoServer server;
   // RFC 8032 7.1 TEST 1's public key: a valid point of large order, accepted by
   // check_public_key, so flashed images run the whole verification. Its secret is public,
@@ -35,12 +40,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                                        0xd3, 0xc9, 0x64, 0x07, 0x3a, 0x0e, 0xe1, 0x72, 0xf3, 0xda, 0xa6,
                                        0x23, 0x25, 0xaf, 0x02, 0x1a, 0x68, 0xf7, 0x07, 0x51, 0x1a};
   // init() checks the key (field exponentiations): once; each input starts from a copy.
-  static TableSlots fresh;
+  static TableSlots fresh, fresh_model;
   static const bool ready =
-      fresh.init(SlotBuffers{{g_a, g_b}, sizeof g_a}, tables::TableKind::primitives, key, 0, &store) == FlashStatus::idle;
+      fresh.init(SlotBuffers{{g_a, g_b}, sizeof g_a}, tables::TableKind::primitives, key, 0, &store) == FlashStatus::idle &&
+      fresh_model.init(SlotBuffers{{g_model_a, g_model_b}, sizeof g_model_a}, tables::TableKind::model, key, 0, &store) ==
+          FlashStatus::idle;
   if (!ready) std::abort();
   slots = fresh;
-  server.init(kControllerNodeId, &slots, 1000000);
+  model_slots = fresh_model;
+  programs = ProgramDictionary{};
+  if (!programs.add(&slots) || !programs.add(&model_slots)) std::abort();
+  server.init(kControllerNodeId, &programs, 1000000);
   std::uint64_t now = 0;
   // Each 10 bytes: time step (1), dlc (1), data (8). Block segments are generated when the
   // first byte is 0xFE, to reach deep into block transfers.
@@ -57,8 +67,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (server.on_request(f, now, response) && (response.id != kControllerSdoTx || response.dlc != 8)) std::abort();
     }
     if (server.process(now, response) && response.data[0] != 0x80) std::abort();
-    for (int k = 0; k < 40; ++k) slots.process();
-    if (slots.active_table() != nullptr) std::abort();
+    for (int k = 0; k < 40; ++k) slots.process(), model_slots.process();
+    if (slots.active_table() != nullptr || model_slots.active_table() != nullptr) std::abort();
   }
   return 0;
 }

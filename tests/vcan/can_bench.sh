@@ -2,8 +2,9 @@
 # test bench inside User-Mode Linux. Expects ctrl, sim, cli, urdf, emu (array), here, name
 # (the work folder's prefix) and keep (a folder to copy the run's record to, or empty).
 # Gives: work, state, the tables (make_tables), the rig (start_rig: candump on the node
-# bus, the virtual robot with the scene from the goals, the controller with the model
-# table), pause, wait_line, wait_frame, rt, bench_rt, flash_table, finish and fail.
+# bus, the virtual robot with the scene from the goals, the controller walking on the
+# tables of its A/B slots), pause, wait_line, wait_frame, rt, bench_rt, flash_table (TABLE),
+# flash_tables (the model, then the primitives), finish and fail.
 if [ ${#emu[@]} -gt 0 ]; then export WALKREACH_VCAN_EMULATED=1; fi
 shm=/dev/shm; [ -w /dev/shm ] || shm=/tmp
 work=$(mktemp -d $shm/$name.XXXXXX)
@@ -75,7 +76,7 @@ start_rig() {  # start_rig [VIRTUAL ROBOT OPTIONS...]: until the controller repo
   # --heartbeat-timeout-ms 5000: the bench's exec of a tool from hostfs can hold UML's CPU
   # from the drives for more than a second.
   "${emu[@]}" "$ctrl" --hal socketcan --rt-priority 50 --heartbeat-timeout-ms 5000 --sdo-timeout-ms 5000 \
-    --state-dir "$state" --public-key "$work/test.pub" --model-table "$work/hrp2.model" \
+    --state-dir "$state" --public-key "$work/test.pub" --walk \
     > "$work/ctrl.out" 2>&1 &
   ctrl_pid=$!
   exec {ctrl_out}< "$work/ctrl.out"
@@ -85,9 +86,13 @@ start_rig() {  # start_rig [VIRTUAL ROBOT OPTIONS...]: until the controller repo
 }
 wait_frame() { wait_line $node_log "$1" "$2"; }  # wait_frame REGEX SECONDS, on the node bus log
 
-flash_table() {  # the trained primitive table, at normal priority (a download at FIFO 60 held UML's CPU)
-  "$cli" flash --bus vcan4 --key "$work/test.key" --no-progress --timeout 10 "$work/prim.table" > "$work/flash.out" 2>&1 \
-    || fail "flash: $(cat "$work/flash.out")"
+flash_table() {  # flash_table FILE: at normal priority (a download at FIFO 60 held UML's CPU)
+  "$cli" flash --bus vcan4 --key "$work/test.key" --no-progress --timeout 10 "$1" > "$work/flash.out" 2>&1 \
+    || fail "flash $1: $(cat "$work/flash.out")"
   cat "$work/flash.out"
   pause 0.5
+}
+flash_tables() {  # the model table (program 2), then the primitive table trained for it (program 1)
+  flash_table "$work/hrp2.model"
+  flash_table "$work/prim.table"
 }

@@ -23,12 +23,15 @@ def check(cond, what):
 
 v2 = open(os.path.join(work, "v2.tbl"), "rb").read()
 (v2_crc,) = struct.unpack("<I", v2[-4:])
-check("active table: none" in run1, "first start: no table")
-check(re.search(r"table activated: slot A, generation 1", run1) is not None, "v1 activated in slot A")
-check(re.search(r"table activated: slot B, generation 2, crc32 %08x" % v2_crc, run1) is not None, "v2 activated in slot B")
+check("active primitive table: none" in run1, "first start: no table")
+check(re.search(r"primitive table activated: slot A, generation 1", run1) is not None, "v1 activated in slot A")
+check(re.search(r"primitive table activated: slot B, generation 2, crc32 %08x" % v2_crc, run1) is not None, "v2 activated in slot B")
 for reason in ("transfer_aborted", "table_invalid (crc_mismatch)", "signature_invalid", "model_mismatch"):
-    check("flash refused: " + reason in run1, "refusal reported: " + reason)
-check(("active table: slot B, generation 2, crc32 %08x, %d bytes" % (v2_crc, len(v2))) in run2,
+    check("primitive flash refused: " + reason in run1, "refusal reported: " + reason)
+check("model flash refused: content_refused" in run1 and "model table refused by the model loader" in run1,
+      "the unloadable model table refused by the model loader, before its swap")
+check("active model table: none" in run2, "after restart: no model table (none was activated)")
+check(("active primitive table: slot B, generation 2, crc32 %08x, %d bytes" % (v2_crc, len(v2))) in run2,
       "after restart: v2 active from slot B")
 status = can_check.status_frames(os.path.join(work, "node.log"))
 check(status and all(s["state"] in (1, 2) for s in status), "robot kept standing while flashing")
@@ -47,7 +50,7 @@ if os.environ.get("WALKREACH_VCAN_EMULATED") == "1":
 else:
     check(4500 <= nums["period_median"] <= 5500, "median period 5 ms +- 0.5 ms while flashing")
 for line in run1.splitlines():
-    if line.startswith("table activated"):
+    if line.startswith("primitive table activated"):
         print("measured: " + line)
 sim = json.load(open(os.path.join(work, "sim.json")))
 nums2 = can_check.controller_numbers(run2)

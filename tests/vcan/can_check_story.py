@@ -69,7 +69,10 @@ check(after_bad and all(STATES.get(s["state"]) == "standing" and s["seq"] == 3 f
       "after the bad goal the robot keeps standing on goal 3 (%d STATUS frames)" % len(after_bad))
 m = re.search(r"walk: state (\w+), (\d+) steps, (\d+) replans", ctrl)
 check(m is not None and int(m.group(3)) == 1, "the controller re-planned once (%s)" % (m.group(0) if m else "no summary"))
-check("table activated" in ctrl, "the flashed table activated")
+check("primitive flash refused: model_mismatch" in ctrl, "the primitive table before its model refused: model_mismatch")
+check("model table activated" in ctrl and "primitive table activated" in ctrl, "the flashed model and primitive tables activated")
+check(re.search(r"walk: bound to the model table of slot A \(30 joints, model [0-9a-f]{16}\) and the primitive table of slot A", ctrl)
+      is not None, "the walking controller bound to both flashed tables")
 
 # ZMP from the CAN sensor nodes (TELEMETRY, pelvis frame) against the simulation's own
 tel = []

@@ -3,7 +3,8 @@
 # (controller + walkreach-virtual-robot), `walkreach flash` downloads signed tables by SDO block
 # transfer into the inactive A/B slot. Checks: two good tables become active (A then B);
 # a flash cut off halfway, a flipped byte, a wrong signature and a table for another model
-# are refused with the reason while the old table stays active; after a restart the last
+# are refused with the reason while the old table stays active; a model table (program 2)
+# the firmware's model loader refuses is refused before its swap; after a restart the last
 # activated table is active again; the robot never stopped and no frame was lost.
 # Throwaway keys are generated here (walkreach keygen); nothing secret is committed.
 #   can_flash.sh CONTROLLER SIM CLI [CONTROLLER EMULATOR ARGS...]
@@ -39,6 +40,7 @@ fail() {
 "$cli" can test-table --model-hash $model --bytes 20000 --label v1 --out "$work/v1.tbl" || fail "table"
 "$cli" can test-table --model-hash $model --bytes 100000 --label v2 --out "$work/v2.tbl" || fail "table"
 "$cli" can test-table --model-hash 0123456789abcdef --bytes 20000 --label other-model --out "$work/other.tbl" || fail "table"
+"$cli" can test-table --model-hash $model --bytes 20000 --kind model --label filler-model --out "$work/model.tbl" || fail "table"
 
 # SDO timeouts: the host tool (normal priority) shares UML's one CPU with the FIFO
 # controller and drives, which on a loaded host can fill that CPU: the tool was starved past
@@ -87,6 +89,9 @@ cat "$work/flash.out"
 grep -q "signature_invalid" "$work/flash.out" || fail "wrong signature not reported"
 flash 1 "$work/other.tbl"
 grep -q "model_mismatch" "$work/flash.out" || fail "other model not reported"
+# a model table (program 2) whose content the model loader refuses: refused before the swap
+flash 1 "$work/model.tbl"
+grep -q "refused by the controller: content_refused" "$work/flash.out" || fail "unloadable model table not refused"
 # The monitor shows the table frames it sees in its window; on a loaded host under UML a
 # window can pass before the next status frame arrives, so it looks again (up to 5 windows):
 # the check is what the monitor shows, not how fast the emulation runs.

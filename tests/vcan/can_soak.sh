@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The soak over CAN, inside User-Mode Linux (--links 5; docs/can.md "Soak"): the rig of the
-# story (can_bench.sh: the virtual robot with the ODE HRP-2, the controller with the model
-# table and a freshly trained, flashed primitive table), then goal after goal for MINUTES:
+# story (can_bench.sh: the virtual robot with the ODE HRP-2, the controller walking on the
+# flashed model table and a freshly trained, flashed primitive table), then goal after goal for MINUTES:
 # each goal 2.3-2.8 m ahead (object 0.12-0.27 m deep, seeded), sent with cansend while the
 # robot stands; every third goal is followed two steps into its walk by a re-plan to a
 # drawer 0.15 m further. Each waits for walking, reaching, returning and standing again.
@@ -20,7 +20,7 @@ name=can_soak keep=${WALKREACH_SOAK_DIR:-}
 . "$here/can_bench.sh"
 make_tables
 start_rig
-flash_table
+flash_tables
 bench_rt
 
 le16() { local v=$(( ($1 + 65536) % 65536 )); printf "%02X%02X" $((v & 255)) $((v >> 8)); }

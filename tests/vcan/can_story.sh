@@ -2,8 +2,10 @@
 # The user's story over CAN, inside User-Mode Linux (--links 5; docs/can.md "The walk over
 # CAN"): the virtual robot (walkreach-virtual-robot --robot ode: the ODE HRP-2 behind the 30 CiA 402
 # drives and the F/T and IMU sensor nodes, the cabinet placed where each accepted goal says)
-# and the controller with the model table (--model-table) start; a goal before any table is
-# refused (not_ready); a freshly trained primitive table is flashed and activates; a goal
+# and the controller (--walk: both tables from its A/B slots) start with empty slots; a goal
+# before any table is refused (not_ready); the primitive table before its model table is
+# refused (model_mismatch); the model table built from the URDF (program 2) and then the
+# freshly trained primitive table (program 1) are flashed and activate; a goal
 # sent with cansend walks the robot to the drawer; a new goal sent mid-walk with
 # `walkreach goal` re-plans; after the reach and the return a bad goal (distance not a
 # number) is refused with its reason while the robot keeps standing. The run is judged on
@@ -23,8 +25,15 @@ start_rig --truth-log "$work/truth.csv"
 echo "== a goal before any table: refused"
 cansend vcan4 210#280A0000C8000100   # goal 1: 2.600 m, 0 m, 0.200 m
 pause 0.5
-echo "== flash the trained primitive table"
-flash_table
+echo "== the primitive table before its model table: refused (model_mismatch)"
+"$cli" flash --bus vcan4 --key "$work/test.key" --no-progress --timeout 10 "$work/prim.table" > "$work/flash.out" 2>&1
+rc=$?
+cat "$work/flash.out"
+[ $rc -eq 1 ] && grep -q "refused by the controller: model_mismatch" "$work/flash.out" ||
+  fail "a primitive table was not refused before its model table (exit $rc)"
+pause 0.5
+echo "== flash the model table, then the trained primitive table"
+flash_tables
 bench_rt
 echo "== goal 2 with cansend: 2.5 m, object 0.15 m deep"
 rt cansend vcan4 210#C409000096000200   # goal 2: 2.500 m (0x09C4), 0 m, 0.150 m (0x0096)
