@@ -216,6 +216,10 @@ void reach_posture(const WalkingModel& m, WalkingData& d, double w) {
   }
 }
 
+void hold_grasp_posture(const WalkingModel& m, WalkingData& d) {
+  for (int k = 0; k < ik::kArmTaskJoints; ++k) d.upper_now.posture[m.ik.arm[ik::kLeft].joint[k]] = d.grasp_arm[k];
+}
+
 void reach_targets(const WalkingModel& m, WalkingData& d) {
   const WalkingConfig& c = m.config;
   const double t = d.state_tick * kDt;
@@ -234,8 +238,16 @@ void reach_targets(const WalkingModel& m, WalkingData& d) {
   // pull moves the anchor along the drawer axis.
   if (t >= t1 && !d.grasp_anchored) {
     measured_hand_position(m, d, L, d.grasp_anchor);
+    for (int k = 0; k < ik::kArmTaskJoints; ++k) d.grasp_arm[k] = d.q[7 + m.ik.arm[L].joint[k]];
     d.grasp_anchored = true;
   }
+  // Held by the handle, the left arm keeps the configuration it grasped in: its posture
+  // (priority 3, the hand task's null space) is the grasp's, not the walk's. Toward the
+  // walk's, the null space turned the arm about the hand once the IK converged again after
+  // the right hand's fast start (a 0.1 rad shoulder-roll swing in 25 ms); the rigid grasp
+  // resisted the hand's rotation, and the handle's reaction lifted the left foot (0 N for
+  // 0.5 s) and slipped the right one in yaw (8 mrad per reach; docs/control.md "Reach").
+  if (d.grasp_anchored && c.hands == HandMode::ik) hold_grasp_posture(m, d);
   for (int i = 0; i < 3; ++i)
     d.hand_target[L][i] = d.grasp_anchored ? d.grasp_anchor[i]
                                            : d.reach_start_hand[L][i] + u * (d.handle[i] - d.reach_start_hand[L][i]);
@@ -263,9 +275,32 @@ void reach_targets(const WalkingModel& m, WalkingData& d) {
     d.pull_measured = true;
   }
   const double v = t < t3 ? min_jerk(t / t3) : min_jerk((t - t3) / c.reach_time);
+  // The guarded reach: on the way down, the right hand measured away from where it is
+  // commanded by more than reach_contact_distance has met the object, the drawer's bottom or
+  // a side; from then on it stays where it is measured, and the reach ends there (pressing
+  // on, the stiff arm servos set the robot against the drawer: the feet slipped 12 mrad in
+  // yaw and the hand was pushed 3 cm aside; docs/control.md "Reach").
+  // Armed for the second half of the way down, and while the IK meets the hand task: before,
+  // the arm's lag behind a fast or unconverged commanded motion (velocity limits, the way
+  // in's start) is as large as a contact.
+  if (t >= t3 && v >= 0.5 && d.ik_status == ik::IkStatus::ok && !d.reach_contact && c.hands == HandMode::ik) {
+    double measured[3], commanded[3];
+    measured_hand_position(m, d, R, measured);
+    hand_position(m, d, R, commanded);
+    const double deviation =
+        std::sqrt((measured[0] - commanded[0]) * (measured[0] - commanded[0]) +
+                  (measured[1] - commanded[1]) * (measured[1] - commanded[1]) +
+                  (measured[2] - commanded[2]) * (measured[2] - commanded[2]));
+    d.reach_contact_deviation = std::fmax(d.reach_contact_deviation, deviation);
+    if (deviation > c.reach_contact_distance) {
+      d.reach_contact = true;
+      for (int i = 0; i < 3; ++i) d.reach_end[i] = measured[i];
+    }
+  }
   for (int i = 0; i < 3; ++i)
-    d.hand_target[R][i] = t < t3 ? d.reach_start_hand[R][i] + v * (d.via[i] - d.reach_start_hand[R][i])
-                                 : d.via[i] + v * (d.reach_end[i] - d.via[i]);
+    d.hand_target[R][i] = t < t3         ? d.reach_start_hand[R][i] + v * (d.via[i] - d.reach_start_hand[R][i])
+                          : d.reach_contact ? d.reach_end[i]
+                                            : d.via[i] + v * (d.reach_end[i] - d.via[i]);
   // the pointing axis: the way in's from the reach's start. Known: switched on at once, it
   // moves the wrist target by 4-7 cm in one tick (the IK then moves the arm at its velocity
   // limits for a few ticks); blending it in from reach_axis_start with the hand's progress
@@ -650,7 +685,10 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
     }
   } else {
     for (int j = 0; j < nj; ++j) up.posture[j] = d.upper_last[j];
-    if (d.state == WalkState::holding && m.config.hands == HandMode::ik) reach_posture(m, d, 1.0);
+    if (d.state == WalkState::holding && m.config.hands == HandMode::ik) {
+      reach_posture(m, d, 1.0);
+      if (d.grasp_anchored) hold_grasp_posture(m, d);
+    }
   }
 
   // 2. WPG
@@ -699,6 +737,8 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
       for (int i = 0; i < 3; ++i) d.reach_axis_start[i] = n0 > 1e-9 ? lever[i] / n0 : d.reach_axis[i];
       d.grasp_anchored = false;
       d.pull_measured = false;
+      d.reach_contact = false;
+      d.reach_contact_deviation = 0.0;
     }
   }
   if (d.state == WalkState::reaching) reach_targets(m, d);

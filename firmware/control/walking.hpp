@@ -117,6 +117,10 @@ struct WalkingConfig {
   double via_inset = 0.05;                             // [m] the via point behind the pulled drawer's front
   double via_max_back = 0.15;                          // [m] ... and at most this far back from the reach end (deep objects)
   double max_pull_correction = 0.05;                   // [m] largest move of the reach end by the measured pull
+  // [m] a guarded reach: the right hand measured this far from where it is commanded (its
+  // arm's and the chest's measured joints against the commanded ones) on its way down to
+  // the object is a contact; the hand then stays where it is measured (docs/control.md "Reach")
+  double reach_contact_distance = 0.005;
   double exit_clearance = 0.10;                        // [m] in front of the drawer front, where the right hand leaves to
   // With the hand tasks, the right hand points along its way down into the drawer (via
   // point to object) from the reach's start until it is back up at the via point, so that
@@ -253,6 +257,8 @@ struct WalkingData {
   double hand_axis[2][3] = {{0.0, 0.0, -1.0}, {0.0, 0.0, -1.0}};  // this tick's pointing axes (plan frame, unit)
   bool grasp_anchored = false;         // the left hand task anchored at the grasp
   bool pull_measured = false;          // the reach end corrected by the measured pull
+  bool reach_contact = false;          // the right hand met something on its way down (guarded reach)
+  double reach_contact_deviation = 0.0;  // [m] largest measured-to-commanded distance of the right hand on its way down
   double via[3] = {};                  // [m] plan frame: above the drawer front, the right hand's way in and out
   double way_out[3] = {};              // [m] plan frame: in front of the drawer front, where the right hand leaves to
   double left_release[3] = {}, left_exit[3] = {};  // [m] plan frame: the left hand at the release, and where it backs off to
@@ -260,6 +266,9 @@ struct WalkingData {
   bool return_started = false;         // returning: the joint-space return began (after the lift)
   std::uint32_t return_start_tick = 0; // state tick at which it began
   double grasp_anchor[3] = {};         // [m] plan frame: the measured left hand when the gripper closed
+  // [rad] the left arm's commanded joints when the gripper closed: its priority-3 posture
+  // while it holds the handle (docs/control.md "Reach")
+  double grasp_arm[ik::kArmTaskJoints] = {};
   double hand_target[2][3] = {};
   double gripper_target[2] = {0.0, 0.0};
   double gripper_open[2] = {0.0, 0.0};  // [rad] gripper angles at start

@@ -683,6 +683,8 @@ RunResult run_simulation(const RunConfig& config) {
   if (walk.enabled) {
     const control::WalkingData& w = g_walk;
     result.replans = static_cast<int>(w.replans);
+    result.reach_contact = w.reach_contact;
+    result.reach_contact_deviation_mm = 1e3 * w.reach_contact_deviation;
     if (mb_count > 0)
       for (int a = 0; a < 2; ++a) result.zmp_multibody_error_rms_mm[a] = 1e3 * std::sqrt(mb_err_sq[a] / static_cast<double>(mb_count));
     for (int a = 0; a < 2; ++a) {
@@ -778,6 +780,8 @@ void write_metrics(const RunConfig& config, const RunResult& r, const std::strin
   m["goal_verdict"] = r.goal_verdict;
   m["tick_errors"] = r.tick_errors;
   m["replans"] = r.replans;
+  m["reach_contact"] = r.reach_contact;
+  m["reach_contact_deviation_mm"] = r.reach_contact_deviation_mm;
   m["state_sequence"] = r.state_sequence;
   m["zmp_error_rms_mm"] = {{"x", r.zmp_error_rms_mm[0]}, {"y", r.zmp_error_rms_mm[1]}};
   m["zmp_reference"] = r.walk && !config.walk.naive ? "wpg" : "com_ground_projection";

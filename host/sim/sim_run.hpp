@@ -121,6 +121,10 @@ struct RunResult {
   bool walk = false;
   std::string goal_verdict = "none";      // of the last goal (control::GoalRefusal name)
   int replans = 0;
+  // the controller's guarded reach (docs/control.md "Reach"): whether the right hand's way
+  // down stopped at a contact, and the largest measured-to-commanded distance while armed
+  bool reach_contact = false;
+  double reach_contact_deviation_mm = 0.0;
   std::vector<std::string> state_sequence;
   bool reached = false;                   // right hand within 2 cm of the object at the end of the reach
   bool handle_grasped = false;

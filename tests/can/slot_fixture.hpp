@@ -103,6 +103,15 @@ inline SdoAbort sdo_read_u32(SdoServer& server, std::uint8_t node, std::uint16_t
   return abort;
 }
 
+// The stored state of one image of `size` bytes in slot A, generation 1, active.
+inline SlotState slot_a_state(std::size_t size) {
+  SlotState state;
+  state.active = 0;
+  state.generation[0] = 1;
+  state.size[0] = static_cast<std::uint32_t>(size);
+  return state;
+}
+
 // Runs verification and persistence of `slots` to their end.
 inline void finish_verification(TableSlots& slots) {
   for (int i = 0; i < 1000 && (slots.status() == FlashStatus::verifying || slots.status() == FlashStatus::persisting); ++i)

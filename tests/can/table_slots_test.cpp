@@ -162,10 +162,7 @@ TEST_F(Slots, table_of_another_kind_is_refused_and_the_old_table_stays) {
   TableSlots model_slots;
   ASSERT_EQ(model_slots.init(SlotBuffers{{a2.data(), b2.data()}, a2.size()}, tables::TableKind::model, pk, kModel, &store),
             FlashStatus::idle);
-  SlotState state;
-  state.active = 0;
-  state.generation[0] = 1;
-  state.size[0] = static_cast<std::uint32_t>(image.size());
+  const SlotState state = test::slot_a_state(image.size());
   EXPECT_EQ(model_slots.restore(state), FlashStatus::activated);
   // ... and restore() into the primitive pair refuses it (nothing active).
   TableSlots primitive_slots;
@@ -188,10 +185,7 @@ TEST_F(Slots, slot_pair_without_a_kind_holds_nothing) {
   // and a stored table is not restored into it
   const auto image = sign(make_table(kModel, 7.0), sk);
   std::memcpy(a.data(), image.data(), image.size());
-  SlotState state;
-  state.active = 0;
-  state.generation[0] = 1;
-  state.size[0] = static_cast<std::uint32_t>(image.size());
+  const SlotState state = test::slot_a_state(image.size());
   EXPECT_EQ(any.restore(state), FlashStatus::idle);
   EXPECT_EQ(any.active_table(), nullptr);
 }
@@ -218,10 +212,7 @@ TEST_F(Slots, small_order_key_is_refused_at_init_and_nothing_activates) {
   // restore() with a stored, correctly signed table: refused too.
   const auto image = sign(make_table(kModel, 7.0), sk);
   std::memcpy(a.data(), image.data(), image.size());
-  SlotState state;
-  state.active = 0;
-  state.generation[0] = 1;
-  state.size[0] = static_cast<std::uint32_t>(image.size());
+  const SlotState state = test::slot_a_state(image.size());
   TableSlots good;
   ASSERT_EQ(good.init(SlotBuffers{{a.data(), b.data()}, a.size()}, tables::TableKind::primitives, pk, kModel, &store),
             FlashStatus::idle);

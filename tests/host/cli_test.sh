@@ -121,9 +121,9 @@ row "0.0050000000000000001,vcan4,400,STATUS,step_index,5,"
 row "0.014999999999999999,vcan4,912,TELEMETRY,zmp_x,-3.2768000000000002,not_available"
 grep -q "^0.02,vcan0,400,TPDO1_HEAD_JOINT1,position_actual_16,0.87295" "$dir/replay_plots/replay.csv" ||
   fail "replay.csv: the drive bus's 0x190 as node 16's TPDO1"
-# 4 GOAL + 11 STATUS + 4 F/T + 4 TELEMETRY + 3 TPDO1 signals; the short GOAL frame has none
+# 4 GOAL + 12 STATUS + 4 F/T + 4 TELEMETRY + 3 TPDO1 signals; the short GOAL frame has none
 rows=$(grep -vc "^#" "$dir/replay_plots/replay.csv")
-[ "$rows" -eq $((1 + 4 + 11 + 4 + 4 + 3)) ] || fail "replay.csv: $rows lines, expected the header and 26 signals"
+[ "$rows" -eq $((1 + 4 + 12 + 4 + 4 + 3)) ] || fail "replay.csv: $rows lines, expected the header and 27 signals"
 [ -s "$dir/replay_plots/replay.png" ] || fail "replay --plots: no replay.png ($(cat "$dir/replay.out" | tail -1))"
 refused "plots without a replay" "walkreach monitor" "requires --replay" monitor --bus vcan0 --plots "$dir/p"
 echo "(1797600000.0) vcan4 not-a-frame" >> "$dir/replay.log"
