@@ -309,6 +309,7 @@ int run_can(const CanRuntimeOptions& options) {
   bool walk_owner = false;     // the walking controller commands the joints (else the posture controller)
   bool rebind_pending = false; // a table activated mid-walk: bound at the next standing
   control::WalkState last_walk_state = control::WalkState::standing;
+  bool reach_contact_reported = false;
   std::fflush(stdout);
   std::uint32_t flash_events = slots.events(), model_events = model_slots.events();
   const canopen::TableSlots* reported = &slots;  // the pair the FLASH frame reports: the last one to change
@@ -518,6 +519,12 @@ int run_can(const CanRuntimeOptions& options) {
                     std::hypot(g_walk.odometry.base_tilt[0], g_walk.odometry.base_tilt[1]));
         std::fflush(stdout);
       }
+      if (g_walk.reach_contact && !reach_contact_reported) {  // the guarded reach stopped (docs/control.md "Reach")
+        std::printf("walk: the reach stopped at a contact (the right hand %.1f mm from where it is commanded)\n",
+                    1e3 * g_walk.reach_contact_deviation);
+        std::fflush(stdout);
+      }
+      reach_contact_reported = g_walk.reach_contact;
       if (g_walk.state != last_walk_state) {
         const control::Odometry& o = g_walk.odometry;
         std::printf("walk: %s -> %s at tick %llu (steps %d, replans %u; odometry pelvis %.3f %.3f m, yaw %.3f rad)\n",

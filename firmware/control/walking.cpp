@@ -283,14 +283,25 @@ void reach_targets(const WalkingModel& m, WalkingData& d) {
   // Armed for the second half of the way down, and while the IK meets the hand task: before,
   // the arm's lag behind a fast or unconverged commanded motion (velocity limits, the way
   // in's start) is as large as a contact.
-  if (t >= t3 && v >= 0.5 && d.ik_status == ik::IkStatus::ok && !d.reach_contact && c.hands == HandMode::ik) {
-    double measured[3], commanded[3];
-    measured_hand_position(m, d, R, measured);
+  // The measured joints may be a few ticks old (over CAN the drives answer the SYNC before
+  // the command they were sent takes effect): the deviation is the distance to the nearest
+  // of the last kReachRecent commanded hand positions.
+  if (t >= t3 && c.hands == HandMode::ik) {
+    double commanded[3];
     hand_position(m, d, R, commanded);
-    const double deviation =
-        std::sqrt((measured[0] - commanded[0]) * (measured[0] - commanded[0]) +
-                  (measured[1] - commanded[1]) * (measured[1] - commanded[1]) +
-                  (measured[2] - commanded[2]) * (measured[2] - commanded[2]));
+    for (int k = WalkingData::kReachRecent - 1; k > 0; --k)
+      for (int i = 0; i < 3; ++i) d.reach_recent[k][i] = d.reach_recent[k - 1][i];
+    for (int i = 0; i < 3; ++i) d.reach_recent[0][i] = commanded[i];
+    if (d.reach_recent_count < WalkingData::kReachRecent) ++d.reach_recent_count;
+  }
+  if (t >= t3 && v >= 0.5 && d.ik_status == ik::IkStatus::ok && !d.reach_contact && c.hands == HandMode::ik) {
+    double measured[3];
+    measured_hand_position(m, d, R, measured);
+    double deviation = 1e9;
+    for (int k = 0; k < d.reach_recent_count; ++k)
+      deviation = std::fmin(deviation, std::sqrt((measured[0] - d.reach_recent[k][0]) * (measured[0] - d.reach_recent[k][0]) +
+                                                 (measured[1] - d.reach_recent[k][1]) * (measured[1] - d.reach_recent[k][1]) +
+                                                 (measured[2] - d.reach_recent[k][2]) * (measured[2] - d.reach_recent[k][2])));
     d.reach_contact_deviation = std::fmax(d.reach_contact_deviation, deviation);
     if (deviation > c.reach_contact_distance) {
       d.reach_contact = true;
@@ -739,6 +750,7 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
       d.pull_measured = false;
       d.reach_contact = false;
       d.reach_contact_deviation = 0.0;
+      d.reach_recent_count = 0;
     }
   }
   if (d.state == WalkState::reaching) reach_targets(m, d);

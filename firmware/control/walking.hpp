@@ -259,6 +259,12 @@ struct WalkingData {
   bool pull_measured = false;          // the reach end corrected by the measured pull
   bool reach_contact = false;          // the right hand met something on its way down (guarded reach)
   double reach_contact_deviation = 0.0;  // [m] largest measured-to-commanded distance of the right hand on its way down
+  // [m] plan frame: the right hand as commanded in the last kReachRecent ticks, newest
+  // first (the guard compares the measured hand with each: feedback a few ticks old, as
+  // over CAN, is no contact)
+  static constexpr int kReachRecent = 4;
+  double reach_recent[kReachRecent][3] = {};
+  int reach_recent_count = 0;
   double via[3] = {};                  // [m] plan frame: above the drawer front, the right hand's way in and out
   double way_out[3] = {};              // [m] plan frame: in front of the drawer front, where the right hand leaves to
   double left_release[3] = {}, left_exit[3] = {};  // [m] plan frame: the left hand at the release, and where it backs off to

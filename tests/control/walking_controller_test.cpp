@@ -138,6 +138,99 @@ TEST(WalkingController, a_replan_lands_on_the_new_footsteps) {
 // walk (stopped, fell) and the commands hold the last targets from then on; a tilt just
 // below it does not. The truth is the IMU orientation the test sets, rotated about a
 // horizontal axis by a known angle.
+// The reach's schedule on the kinematic robot: ticks until the reach's state clock passes `t`.
+void reach_until(Fixture& f, double t) {
+  for (int k = 0; k < 4000 && f.data.state == WalkState::reaching && f.data.state_tick * 0.005 < t; ++k)
+    ASSERT_EQ(step(f), Status::ok);
+}
+
+// Held by the handle, the left arm keeps the configuration it grasped in (docs/control.md
+// "Reach", item 4): its posture target (priority 3, the null space of its position task)
+// is, from the grasp through the pull and the hold, the commanded arm at the grasp, not the
+// walk's posture. (The arm's joints themselves move: the chest turns under the anchored
+// hand. The physical consequence, both feet loaded through the reach, is walk_goals_test's.)
+TEST(WalkingController, the_left_arm_holds_its_grasp_configuration) {
+  Fixture& f = fixture();
+  start(f);
+  walk_to_reach(f);
+  ASSERT_EQ(f.data.state, WalkState::reaching);
+  const WalkingConfig& c = f.walking.config;
+  ASSERT_EQ(c.hands, HandMode::ik);
+  const ik::ArmChain& arm = f.walking.ik.arm[ik::kLeft];
+  reach_until(f, c.approach_time - 0.01);
+  ASSERT_FALSE(f.data.grasp_anchored);
+  double walk_posture_distance = 0.0;  // the walk's posture target against the arm: what it was pulled to
+  for (int k = 0; k < ik::kArmTaskJoints; ++k)
+    walk_posture_distance = std::fmax(walk_posture_distance,
+                                      std::fabs(f.data.upper_now.posture[arm.joint[k]] - f.command.q_ref[arm.joint[k]]));
+  double before[ik::kArmTaskJoints];
+  for (int k = 0; k < ik::kArmTaskJoints; ++k) before[k] = f.command.q_ref[arm.joint[k]];
+  ASSERT_EQ(step(f), Status::ok);
+  reach_until(f, c.approach_time + 0.006);
+  ASSERT_TRUE(f.data.grasp_anchored);
+  for (int k = 0; k < ik::kArmTaskJoints; ++k)
+    EXPECT_NEAR(f.data.grasp_arm[k], before[k], 0.02) << "the grasp configuration is the arm's at the grasp, joint " << k;
+  int ticks = 0;
+  while (f.data.state == WalkState::reaching || f.data.state == WalkState::holding) {
+    ASSERT_EQ(step(f), Status::ok);
+    if (f.data.state != WalkState::reaching && f.data.state != WalkState::holding) break;
+    for (int k = 0; k < ik::kArmTaskJoints; ++k)
+      ASSERT_EQ(f.data.upper_now.posture[arm.joint[k]], f.data.grasp_arm[k]) << "posture target, joint " << k << ", tick " << ticks;
+    ++ticks;
+  }
+  EXPECT_GT(ticks, 400);  // grasp, pull, reach and hold: 4.0 s of 5 ms ticks
+  EXPECT_GT(walk_posture_distance, 0.05) << "the walk's posture is not the grasp's: the check could not tell them apart";
+}
+
+// The guarded reach (docs/control.md "Reach", item 5): in the second half of the way down,
+// the right hand measured more than reach_contact_distance from its commanded place (here:
+// the measured shoulder joint held back, as by a contact) ends the reach where it is
+// measured; the same deviation before the guard is armed, or none, does not. Truth: the
+// forward kinematics of the measured joints, computed here with the model.
+TEST(WalkingController, the_guarded_reach_stops_where_the_hand_meets_something) {
+  Fixture& f = fixture();
+  const WalkingConfig& c = f.walking.config;
+  const double t3 = c.approach_time + c.grasp_time + c.pull_time;
+  const int shoulder = f.walking.ik.arm[ik::kRight].joint[0];
+  // no contact: the whole reach, the kinematic arm follows exactly
+  start(f);
+  walk_to_reach(f);
+  ASSERT_EQ(f.data.state, WalkState::reaching);
+  reach_until(f, t3 + c.reach_time + 1.0);
+  EXPECT_FALSE(f.data.reach_contact);
+  EXPECT_LT(f.data.reach_contact_deviation, 1e-6);
+  // a deviation before the guard is armed (the way down's first tenth) is no contact
+  start(f);
+  walk_to_reach(f);
+  reach_until(f, t3 + 0.1 * c.reach_time);
+  f.sensors.q[shoulder] -= 0.05;
+  ASSERT_EQ(step(f), Status::ok);
+  EXPECT_FALSE(f.data.reach_contact);
+  // the same in the second half: the reach ends where the hand is measured
+  start(f);
+  walk_to_reach(f);
+  reach_until(f, t3 + 0.6 * c.reach_time);
+  ASSERT_EQ(f.data.state, WalkState::reaching);
+  ASSERT_FALSE(f.data.reach_contact);
+  f.sensors.q[shoulder] -= 0.05;
+  // the measured hand: FK of the measured joints on the commanded base
+  model::ConfigVector q = f.data.q;
+  for (int j = 0; j < f.robot->n_joints; ++j) q[7 + j] = f.sensors.q[j];
+  model::Data measured;
+  model::forward_kinematics(*f.robot, measured, q);
+  model::update_frame_placements(*f.robot, measured);
+  const Eigen::Vector3d hand = measured.opf[f.walking.hand_frame[ik::kRight]];
+  ASSERT_EQ(step(f), Status::ok);
+  ASSERT_TRUE(f.data.reach_contact);
+  EXPECT_GT(f.data.reach_contact_deviation, c.reach_contact_distance);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(f.data.reach_end[i], hand[i], 1e-6) << i;
+  // from then on the hand's target stays there, through the rest of the reach and the hold
+  for (int k = 0; k < 300 && f.data.state != WalkState::returning; ++k) {
+    ASSERT_EQ(step(f), Status::ok);
+    for (int i = 0; i < 3; ++i) ASSERT_NEAR(f.data.hand_target[ik::kRight][i], hand[i], 1e-6) << "tick " << k;
+  }
+}
+
 TEST(WalkingController, a_measured_fall_stops_the_walk_and_a_lean_does_not) {
   Fixture& f = fixture();
   const double limit = f.walking.config.fall_tilt;

@@ -114,6 +114,17 @@ for state, peaks in m["peaks_by_state"].items():
 need(max(p["grf_peak_N"] for p in m["peaks_by_state"].values()) <= m["grf_peak_N"], "a state's GRF peak above the run's")
 need(max(p["ankle_pitch_torque_peak_Nm"] for p in m["peaks_by_state"].values()) == m["ankle_pitch_torque_peak_Nm"],
      "ankle peak not the largest per state")
+# The reach and the hold stand on both feet: neither foot unloaded (below 50 N, the
+# simulator's contact forces) for 0.1 s or more at a stretch. Before the left arm kept
+# its grasp configuration, the handle's reaction lifted the left foot for 0.28 s on the
+# 2.5 m goal (docs/control.md "Reach", item 4); the goal set's longest span is 0.065 s.
+unloaded = longest = 0
+for r in log:
+    if r["state"] in ("2", "3"):
+        unloaded = unloaded + 1 if min(float(r["grf_l.fz"]), float(r["grf_r.fz"])) < 50.0 else 0
+        longest = max(longest, unloaded)
+need(longest * m["control_period_s"] < 0.1, "a foot unloaded (< 50 N) for %.3f s in the reach or the hold" % (
+    longest * m["control_period_s"]))
 walk_peaks = m["peaks_by_state"].get("walking", {})
 print("%-12s %s | odometry %.1f mm | steps %s | hand errors %s | drawer %.3f m | ankle pitch peak %.0f N m, GRF peak %.0f N"
       " (walking: %.0f N m, %.0f N)" % (
