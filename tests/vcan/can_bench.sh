@@ -62,10 +62,10 @@ make_tables() {  # the model from the URDF, the primitives trained from fresh de
 }
 
 start_rig() {  # start_rig [VIRTUAL ROBOT OPTIONS...]: until the controller reports standing
-  # STATUS, REJECT, TELEMETRY and GOAL frames, line-buffered (the bench reads STATUS from it
-  # as it runs); the kernel filter keeps the table download's SDO frames from waking it
+  # STATUS, REJECT, TELEMETRY, GOAL and FLASH frames, line-buffered (the bench reads STATUS
+  # from it as it runs); the kernel filter keeps the table download's SDO frames from waking it
   : > "$work/node.log"; : > "$work/sim.out"; : > "$work/ctrl.out"  # there before their readers open them
-  chrt -f 60 stdbuf -oL candump -L vcan4,190:7FF,290:7FF,390:7FF,210:7FF > "$work/node.log" &
+  chrt -f 60 stdbuf -oL candump -L vcan4,190:7FF,290:7FF,390:7FF,210:7FF,490:7FF > "$work/node.log" &
   dump_pid=$!
   exec {node_log}< "$work/node.log"
   "$sim" --robot ode --scene-from-goals --node-bus vcan4 --rt-priority 40 --report "$work/sim.json" "$@" \

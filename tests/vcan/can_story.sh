@@ -78,6 +78,10 @@ for s in walking reaching holding returning; do
   grep -m1 "STATUS state=$s" "$work/replay.out" || fail "the decoded log has no STATUS state=$s"
 done
 grep "REJECT" "$work/replay.out" | head -n 2
+# the flash verdicts of both programs, as the FLASH frames reported them
+grep -m1 "FLASH flash_status=activated .*program=model" "$work/replay.out" || fail "the decoded log has no model table activated"
+grep -m1 "FLASH flash_status=activated .*program=primitives" "$work/replay.out" ||
+  fail "the decoded log has no primitive table activated"
 grep -q "REJECT reason=not_ready .*rejected_sequence=1 " "$work/replay.out" || fail "the decoded log lacks goal 1's not_ready"
 grep -q "REJECT reason=non_finite .*rejected_sequence=4 " "$work/replay.out" || fail "the decoded log lacks goal 4's non_finite"
 ! grep -qE "unknown id|: dlc " "$work/replay.out" || fail "the decoded log has frames the DBC does not describe"
