@@ -245,8 +245,9 @@ void reach_targets(const WalkingModel& m, WalkingData& d) {
   // (priority 3, the hand task's null space) is the grasp's, not the walk's. Toward the
   // walk's, the null space turned the arm about the hand once the IK converged again after
   // the right hand's fast start (a 0.1 rad shoulder-roll swing in 25 ms); the rigid grasp
-  // resisted the hand's rotation, and the handle's reaction lifted the left foot (0 N for
-  // 0.5 s) and slipped the right one in yaw (8 mrad per reach; docs/control.md "Reach").
+  // resisted the hand's rotation, and the handle's reaction lifted the left foot (0 N, on
+  // and off over 0.7 s, 0.275 s at a stretch under 50 N) and slipped the feet in yaw (8 mrad
+  // per reach; docs/control.md "Reach").
   if (d.grasp_anchored && c.hands == HandMode::ik) hold_grasp_posture(m, d);
   for (int i = 0; i < 3; ++i)
     d.hand_target[L][i] = d.grasp_anchored ? d.grasp_anchor[i]
