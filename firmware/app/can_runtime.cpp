@@ -463,20 +463,22 @@ int run_can(const CanRuntimeOptions& options) {
     if (flashing) {
       CanFrame response;
       if (sdo.process(now_us, response) && !node_bus.send(response)) ++node_tx_dropped;  // SDO timeout
-      slots.process();  // bounded: one verification step per tick
-      model_slots.process();
-      canopen::TableSlots* changed = nullptr;
-      if (slots.events() != flash_events) changed = &slots;
-      if (model_slots.events() != model_events) changed = &model_slots;
-      flash_events = slots.events();
-      model_events = model_slots.events();
-      if (changed != nullptr) {
-        reported = changed;
+      // Each pair: bounded work per tick (one verification step), then its event, if any
+      // (both pairs can change in one tick: a download into one while the other verifies).
+      canopen::TableSlots* const pairs[2] = {&slots, &model_slots};
+      std::uint32_t* const seen[2] = {&flash_events, &model_events};
+      for (int p = 0; p < 2; ++p) {
+        canopen::TableSlots& pair = *pairs[p];
+        pair.process();
+        if (pair.events() == *seen[p]) continue;
+        *seen[p] = pair.events();
+        reported = &pair;
         node.flash_event();
         node.status_event();
-        const canopen::FlashStatus fs = changed->status();
-        const char* what = changed == &model_slots ? "model" : "primitive";
-        if (fs == canopen::FlashStatus::activated && changed == &model_slots) {
+        const canopen::FlashStatus fs = pair.status();
+        const bool model_pair = &pair == &model_slots;
+        const char* what = model_pair ? "model" : "primitive";
+        if (fs == canopen::FlashStatus::activated && model_pair) {
           // A new robot model: primitive tables are flashed for it from now on; the active
           // one is checked against it when bound.
           primitive_model_hash = model_slots.active_table()->header().model_hash;
@@ -490,18 +492,16 @@ int run_can(const CanRuntimeOptions& options) {
             walk_bound = !walk_owner && bind_walking(model_slots, slots, slot_images);
           }
         }
+        const bool in_progress = pair.busy() || fs == canopen::FlashStatus::received;
         if (fs == canopen::FlashStatus::activated) {
           std::printf("%s table activated: slot %c, generation %u, crc32 %08x, %u bytes, %.0f ms after the first SDO frame\n",
-                      what, changed->active_slot() == 0 ? 'A' : 'B', changed->active_generation(), changed->active_crc(),
-                      changed->active_table()->header().total_size, (monotonic_us() - flash_started) * 1e-3);
-        } else if (fs != canopen::FlashStatus::receiving && fs != canopen::FlashStatus::received &&
-                   fs != canopen::FlashStatus::verifying && fs != canopen::FlashStatus::persisting) {
+                      what, pair.active_slot() == 0 ? 'A' : 'B', pair.active_generation(), pair.active_crc(),
+                      pair.active_table()->header().total_size, (monotonic_us() - flash_started) * 1e-3);
+        } else if (!in_progress) {
           std::printf("%s flash refused: %s (%s); active table unchanged\n", what, canopen::name(fs),
-                      tables::name(changed->detail()));
+                      tables::name(pair.detail()));
         }
-        if (fs != canopen::FlashStatus::receiving && fs != canopen::FlashStatus::received &&
-            fs != canopen::FlashStatus::verifying && fs != canopen::FlashStatus::persisting)
-          flash_started = 0.0;
+        if (!in_progress) flash_started = 0.0;
         std::fflush(stdout);
       }
     }

@@ -1,15 +1,6 @@
 #include "firmware/canopen/program_dictionary.hpp"
 
 namespace walkreach::canopen {
-namespace {
-
-bool is_program_object(std::uint16_t index) {
-  return index == x1f50_program_data || index == x1f51_program_control || index == x1f56_program_identification ||
-         index == x1f57_flash_status;
-}
-
-}  // namespace
-
 bool ProgramDictionary::add(TableSlots* slots) {
   if (slots == nullptr || count_ == kMaxPrograms || slots->program() == 0 || program(slots->program()) != nullptr)
     return false;

@@ -237,10 +237,7 @@ SdoAbort TableSlots::read(std::uint16_t index, std::uint8_t sub, std::uint8_t* d
   if (index == 0x1000 && sub == 0) {
     value = 0;  // device type: no CiA device profile
   } else if (sub != program() || sub == 0) {
-    if (index == x1f51_program_control || index == x1f56_program_identification || index == x1f57_flash_status ||
-        index == x1f50_program_data)
-      return SdoAbort::no_subindex;
-    return SdoAbort::no_object;
+    return is_program_object(index) ? SdoAbort::no_subindex : SdoAbort::no_object;
   } else if (index == x1f51_program_control) {
     data[0] = state_.active >= 0 ? 1 : 0;
     size = 1;

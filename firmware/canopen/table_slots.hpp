@@ -32,6 +32,11 @@ inline constexpr std::uint16_t x1f50_program_data = 0x1F50;
 inline constexpr std::uint16_t x1f51_program_control = 0x1F51;
 inline constexpr std::uint16_t x1f56_program_identification = 0x1F56;
 inline constexpr std::uint16_t x1f57_flash_status = 0x1F57;
+// One of the four objects above (their sub-index is the program).
+constexpr bool is_program_object(std::uint16_t index) {
+  return index == x1f50_program_data || index == x1f51_program_control || index == x1f56_program_identification ||
+         index == x1f57_flash_status;
+}
 
 enum class [[nodiscard]] FlashStatus : std::uint8_t {
   idle = 0,

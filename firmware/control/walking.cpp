@@ -298,11 +298,10 @@ void reach_targets(const WalkingModel& m, WalkingData& d) {
   if (t >= t3 && v >= 0.5 && d.ik_status == ik::IkStatus::ok && !d.reach_contact && c.hands == HandMode::ik) {
     double measured[3];
     measured_hand_position(m, d, R, measured);
+    const Eigen::Map<const Eigen::Vector3d> at(measured);
     double deviation = 1e9;
     for (int k = 0; k < d.reach_recent_count; ++k)
-      deviation = std::fmin(deviation, std::sqrt((measured[0] - d.reach_recent[k][0]) * (measured[0] - d.reach_recent[k][0]) +
-                                                 (measured[1] - d.reach_recent[k][1]) * (measured[1] - d.reach_recent[k][1]) +
-                                                 (measured[2] - d.reach_recent[k][2]) * (measured[2] - d.reach_recent[k][2])));
+      deviation = std::fmin(deviation, (at - Eigen::Map<const Eigen::Vector3d>(d.reach_recent[k])).norm());
     d.reach_contact_deviation = std::fmax(d.reach_contact_deviation, deviation);
     if (deviation > c.reach_contact_distance) {
       d.reach_contact = true;
