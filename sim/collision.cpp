@@ -95,6 +95,8 @@ void Simulation::Impl::collide(dGeomID o1, dGeomID o2) {
       dJointSetFeedback(j, &contact_fb[static_cast<std::size_t>(contact_count)]);
       ContactRecord& rec = contact_rec[static_cast<std::size_t>(contact_count)];
       rec.ground = ground;
+      rec.self = r1 && r2;
+      rec.other_body = rec.self ? i2->body : -1;
       rec.robot_body = r1 ? i1->body : (r2 ? i2->body : -1);
       rec.robot_is_first = r1;
       rec.point = v3(cg[k].pos);

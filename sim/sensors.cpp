@@ -104,11 +104,30 @@ void Simulation::read_sensors() {
   for (int k = 0; k < 2; ++k)
     if (m.foot_body[k] >= 0) sole_pre[k] = (m.pre_pose[static_cast<std::size_t>(m.foot_body[k])] * m.sole_in_body[k]).translation();
   double fz_sum = 0.0, px = 0.0, py = 0.0;
+  sensors_.scene_contact_force.setZero();
+  sensors_.scene_contact_body = -1;
+  sensors_.scene_contact_point.setZero();
+  sensors_.self_contact_force = 0.0;
+  sensors_.self_contact_point.setZero();
+  sensors_.self_contact_bodies = {-1, -1};
+  double scene_largest = 0.0;
   for (int c = 0; c < m.contact_count; ++c) {
     const ContactRecord& rec = m.contact_rec[static_cast<std::size_t>(c)];
-    if (!rec.ground || rec.robot_body < 0) continue;
+    if (rec.robot_body < 0) continue;
     const dJointFeedback& fb = m.contact_fb[static_cast<std::size_t>(c)];
     const Eigen::Vector3d f = rec.robot_is_first ? v3(fb.f1) : v3(fb.f2);
+    if (rec.self) {  // one robot body against another: the largest of these contacts
+      if (f.norm() > sensors_.self_contact_force)
+        sensors_.self_contact_force = f.norm(), sensors_.self_contact_point = rec.point,
+        sensors_.self_contact_bodies = {rec.robot_body, rec.other_body};
+      continue;
+    }
+    if (!rec.ground) {  // the robot against the cabinet, the drawer, the handle or the object
+      sensors_.scene_contact_force += f;
+      if (f.norm() > scene_largest)
+        scene_largest = f.norm(), sensors_.scene_contact_body = rec.robot_body, sensors_.scene_contact_point = rec.point;
+      continue;
+    }
     fz_sum += f.z();
     px += rec.point.x() * f.z();
     py += rec.point.y() * f.z();

@@ -131,6 +131,17 @@ struct SimSensors {
   Eigen::Vector2d zmp_measured = Eigen::Vector2d::Zero();  // [m] world, from the F/T readings (foot weight compensated)
   Eigen::Vector2d cop_contact = Eigen::Vector2d::Zero();   // [m] world, centre of pressure of the ground contacts
   double vertical_force = 0.0;           // [N] sum of the ground contact normal forces on the robot
+  // [N] world: contact force of the scene (cabinet, drawer, handle, object) on the robot, the
+  // grasps' joints not included; the robot body (robot().bodies index) that takes most of it, or
+  // -1, and that contact's point [m] world
+  Eigen::Vector3d scene_contact_force = Eigen::Vector3d::Zero();
+  int scene_contact_body = -1;
+  Eigen::Vector3d scene_contact_point = Eigen::Vector3d::Zero();
+  // [N] the largest self-collision contact force (one robot body against another), its point
+  // [m] world and its two bodies (robot().bodies indices, -1 for none)
+  double self_contact_force = 0.0;
+  Eigen::Vector3d self_contact_point = Eigen::Vector3d::Zero();
+  std::array<int, 2> self_contact_bodies = {-1, -1};
   Eigen::Vector3d com = Eigen::Vector3d::Zero();  // [m] world, whole robot
   Eigen::Isometry3d root_pose = Eigen::Isometry3d::Identity();  // root link frame in the world
   Eigen::Vector3d root_linear_velocity = Eigen::Vector3d::Zero();   // [m/s] of the root link origin, world

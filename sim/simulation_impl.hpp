@@ -37,6 +37,8 @@ struct ContactRecord {
   int robot_body = -1;       // robot body touched (-1: none)
   bool robot_is_first = true;
   bool ground = false;       // the other side is the ground plane
+  bool self = false;         // the other side is a robot body too (self-collision)
+  int other_body = -1;       // that robot body
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
 };
 

@@ -165,7 +165,12 @@ struct WalkingConfig {
     c.step_x_max = 0.30;
     return c;
   }();
-  ik::IkConfig ik;
+  // the shoulder rolls kept off the chest (docs/control.md "Reach")
+  ik::IkConfig ik = [] {
+    ik::IkConfig c;
+    c.shoulder_roll_inward = 0.1;
+    return c;
+  }();
 };
 
 inline constexpr int kAheadTicks = filter::kMaxWindowTicks + 8;  // synthesis run-ahead ring

@@ -105,7 +105,7 @@ bool config_ok(const IkConfig& c) {
          c.max_com_iterations <= kMaxIterationsBound && positive(c.com_tolerance) && positive(c.hand_tolerance) &&
          non_negative(c.arm_step_tolerance) && non_negative(c.damping) && positive(c.max_arm_step) &&
          c.posture_iterations >= 0 && c.posture_iterations <= kMaxIterationsBound &&
-         non_negative(c.max_posture_step) && non_negative(c.leg_damping);
+         non_negative(c.max_posture_step) && non_negative(c.leg_damping) && !std::isnan(c.shoulder_roll_inward);
 }
 
 // Leg structure and geometry (docs/ik.md Sec. 2). False if the closed form does not apply.
@@ -174,11 +174,11 @@ bool init_arm(const model::Model& model, int side, const bool* is_leg, ArmChain&
 }
 
 // Clamps joint j into this tick's box; records which limit held it.
-double clamp_joint(const model::Model& model, IkData& d, int j, double value) {
+double clamp_joint(const IkModel& m, IkData& d, int j, double value) {
   const double v = std::fmin(std::fmax(value, d.lower[j]), d.upper[j]);
   if (v != value) {
     const std::uint32_t bit = std::uint32_t{1} << j;
-    if (v == model.lower_limit[j] || v == model.upper_limit[j]) {
+    if (v == m.lower_limit[j] || v == m.upper_limit[j]) {
       d.position_clamped |= bit;
     } else {
       d.velocity_clamped |= bit;
@@ -257,7 +257,7 @@ void evaluate(const IkModel& m, IkData& d, const IkTargets& t, const Matrix3& wa
       const std::uint32_t bit = std::uint32_t{1} << j;
       d.position_clamped &= ~bit;  // only the last evaluation counts for the legs
       d.velocity_clamped &= ~bit;
-      d.q[7 + j] = clamp_joint(model, d, j, q_leg[k]);
+      d.q[7 + j] = clamp_joint(m, d, j, q_leg[k]);
     }
   }
   if (jacobian) {
@@ -476,7 +476,7 @@ HandStep hand_step(const IkModel& m, IkData& d, const IkTargets& t, const Eigen:
       const int c = kArmTaskJoints * side + k;
       const int j = m.arm[side].joint[k];
       const double before = d.q[7 + j];
-      const double after = clamp_joint(model, d, j, before + fixed[c] + step[c] + null_step[c]);
+      const double after = clamp_joint(m, d, j, before + fixed[c] + step[c] + null_step[c]);
       d.q[7 + j] = after;
       applied[c] = after - before;
     }
@@ -527,6 +527,12 @@ IkStatus init_model(const model::Model& model, const IkConfig& config, IkModel& 
   }
   for (int side = 0; side < 2; ++side)
     if (!init_arm(model, side, out.is_leg_joint, out.arm[side])) return IkStatus::invalid_model;
+  for (int j = 0; j < model.n_joints; ++j) out.lower_limit[j] = model.lower_limit[j], out.upper_limit[j] = model.upper_limit[j];
+  const int roll_left = model::find_joint(model, "LARM_JOINT1"), roll_right = model::find_joint(model, "RARM_JOINT1");
+  if (roll_left >= 0) out.lower_limit[roll_left] = std::fmax(out.lower_limit[roll_left], -config.shoulder_roll_inward);
+  if (roll_right >= 0) out.upper_limit[roll_right] = std::fmin(out.upper_limit[roll_right], config.shoulder_roll_inward);
+  for (int j = 0; j < model.n_joints; ++j)
+    if (!(out.lower_limit[j] <= out.upper_limit[j])) return IkStatus::invalid_model;  // an inward limit beyond the outer one
   out.chest[0] = model::find_joint(model, "CHEST_JOINT0");
   out.chest[1] = model::find_joint(model, "CHEST_JOINT1");
   out.head[0] = model::find_joint(model, "HEAD_JOINT0");
@@ -622,12 +628,12 @@ IkStatus solve(const IkModel& m, IkData& d, const IkTargets& t, const model::Con
   // This tick's box and posture objective.
   for (int j = 0; j < model.n_joints; ++j) {
     const double q0 = d.q_seed[7 + j];
-    double lo = model.lower_limit[j], hi = model.upper_limit[j];
+    double lo = m.lower_limit[j], hi = m.upper_limit[j];
     if (dt > 0.0) {
       const double reach = model.velocity_limit[j] * dt;
       lo = std::fmax(lo, q0 - reach);
       hi = std::fmin(hi, q0 + reach);
-      if (lo > hi) lo = hi = q0 > model.upper_limit[j] ? model.upper_limit[j] : model.lower_limit[j];  // position wins
+      if (lo > hi) lo = hi = q0 > m.upper_limit[j] ? m.upper_limit[j] : m.lower_limit[j];  // position wins
     }
     d.lower[j] = lo;
     d.upper[j] = hi;
@@ -648,7 +654,7 @@ IkStatus solve(const IkModel& m, IkData& d, const IkTargets& t, const model::Con
   // the seed (inside the box).
   for (int j = 0; j < model.n_joints; ++j) {
     if (m.is_leg_joint[j]) continue;
-    d.q[7 + j] = clamp_joint(model, d, j, d.posture[j]);
+    d.q[7 + j] = clamp_joint(m, d, j, d.posture[j]);
   }
   const bool hands = t.left_hand_active || t.right_hand_active;
   for (int side = 0; side < 2; ++side) {
@@ -658,7 +664,7 @@ IkStatus solve(const IkModel& m, IkData& d, const IkTargets& t, const model::Con
       const std::uint32_t bit = std::uint32_t{1} << j;
       d.position_clamped &= ~bit;
       d.velocity_clamped &= ~bit;
-      d.q[7 + j] = clamp_joint(model, d, j, d.q_seed[7 + j]);
+      d.q[7 + j] = clamp_joint(m, d, j, d.q_seed[7 + j]);
     }
   }
 
@@ -822,7 +828,7 @@ IkStatus solve(const IkModel& m, IkData& d, const IkTargets& t, const model::Con
       d.position_clamped &= ~bit;
       d.velocity_clamped &= ~bit;
       const double qj = d.q[7 + j];
-      if (qj == model.lower_limit[j] || qj == model.upper_limit[j]) {
+      if (qj == m.lower_limit[j] || qj == m.upper_limit[j]) {
         d.position_clamped |= bit;
       } else if (dt > 0.0 && (qj == d.lower[j] || qj == d.upper[j])) {
         d.velocity_clamped |= bit;

@@ -23,7 +23,8 @@
 //     hand task, as a secondary objective in the exact null space of the hand tasks
 //     (IkConfig::posture_iterations steps per solve; over ticks it converges to the
 //     posture-nearest arm configuration that meets the hands).
-//   Limits: every output joint is inside [lower, upper] of the model, and with dt > 0
+//   Limits: every output joint is inside [lower, upper] of the model (the shoulder rolls'
+//     inward limits tightened by IkConfig::shoulder_roll_inward), and with dt > 0
 //     within vmax dt of q_prev (position limits win over velocity limits if q_prev is
 //     outside them). A clamp on a leg joint makes priority 1 inexact and is reported.
 //
@@ -37,6 +38,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 
 #include "firmware/common/foot.hpp"
 #include "firmware/model/model.hpp"
@@ -80,6 +82,10 @@ struct IkConfig {
   double max_arm_step = 0.3;     // [rad] largest task step of an arm joint per iteration
   double max_posture_step = 0.1; // [rad] largest posture step of an arm joint per iteration
   double leg_damping = 1e-10;    // [m^2] regularization of the leg Jacobian in the CoM loop's Jacobian
+  // [rad] the shoulder roll's furthest angle toward the body (LARM_JOINT1 >= -this, RARM_JOINT1
+  // <= this), inside the model's limits: the range in which the upper arm stays off the chest
+  // (docs/ik.md "Limits"); infinity: the model's limits
+  double shoulder_roll_inward = std::numeric_limits<double>::infinity();
 };
 
 // One leg, for the closed form (docs/ik.md Sec. 2). Everything in [m].
@@ -112,6 +118,10 @@ struct IkModel {
   int chest[2] = {-1, -1};              // CHEST_JOINT0-1 (posture; -1 if the model has none)
   int head[2] = {-1, -1};               // HEAD_JOINT0-1
   bool is_leg_joint[model::kMaxJoints] = {};
+  // [rad] the position limits the IK keeps: the model's, the shoulder rolls' inward ones
+  // tightened to IkConfig::shoulder_roll_inward
+  double lower_limit[model::kMaxJoints] = {};
+  double upper_limit[model::kMaxJoints] = {};
   IkConfig config;
   bool valid = false;
 };

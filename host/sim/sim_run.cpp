@@ -257,7 +257,10 @@ RunResult run_simulation(const RunConfig& config) {
           "hand_target_r.x", "hand_target_r.y", "hand_target_r.z", "hand_target_l.x", "hand_target_l.y",
           "hand_target_l.z", "hand_r.x", "hand_r.y", "hand_r.z", "hand_l.x", "hand_l.y", "hand_l.z", "drawer_opening",
           "object.x", "object.y", "object.z", "base_tilt_est.x", "base_tilt_est.y", "odometry_base.x",
-          "odometry_base.y", "odometry_base.yaw", "base.x", "base.y"})
+          "odometry_base.y", "odometry_base.yaw", "base.x", "base.y", "base.yaw", "scene_contact.fx",
+          "scene_contact.fy", "scene_contact.fz", "scene_contact_body", "scene_contact.x", "scene_contact.y",
+          "scene_contact.z", "self_contact.f", "self_contact.x", "self_contact.y", "self_contact.z",
+          "self_contact_body_a", "self_contact_body_b"})
       columns.push_back(c);
     log = std::make_unique<CsvWriter>(result.log_path, columns);
     std::string names = "names", parents = "parents";
@@ -624,6 +627,14 @@ RunResult run_simulation(const RunConfig& config) {
       // the odometry's pelvis (odometry frame = world shifted by the start offset) and the true one
       f.cells({ox + w.odometry.base_position[0], oy + w.odometry.base_position[1], w.odometry.base_yaw,
                s.root_pose.translation().x(), s.root_pose.translation().y()});
+      const Eigen::Vector3d heading = s.root_pose.linear().col(0);
+      f.cells({std::atan2(heading.y(), heading.x()), s.scene_contact_force.x(), s.scene_contact_force.y(),
+               s.scene_contact_force.z()});
+      f.cell(s.scene_contact_body);
+      f.cells({s.scene_contact_point.x(), s.scene_contact_point.y(), s.scene_contact_point.z(), s.self_contact_force,
+               s.self_contact_point.x(), s.self_contact_point.y(), s.self_contact_point.z()});
+      f.cell(s.self_contact_bodies[0]);
+      f.cell(s.self_contact_bodies[1]);
       f.end_row();
     }
     if (frames && tt.index % static_cast<std::uint64_t>(std::max(1, config.frames_every_ticks)) == 0) {

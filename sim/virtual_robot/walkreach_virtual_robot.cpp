@@ -164,7 +164,8 @@ struct TaskTruth {
   double object_closest = -1.0; // smallest right hand to object distance after the placement [m]
   double drawer_opening = 0.0;
   double fall_time = -1.0;
-  FILE* log = nullptr;  // per period: wall time, sim time, measured ZMP in the pelvis frame, the true pelvis
+  FILE* log = nullptr;  // per period: wall time, sim time, measured ZMP in the pelvis frame, the true pelvis,
+                        // both hands in the pelvis frame (z above the ground), the grasps, the drawer opening
 };
 TaskTruth g_task;
 
@@ -205,10 +206,20 @@ void task_after_period() {
     clock_gettime(CLOCK_REALTIME, &now);
     double x, y, yaw;
     pelvis_pose(sn, x, y, yaw);
-    const double rx = sn.zmp_measured.x() - x, ry = sn.zmp_measured.y() - y;
-    std::fprintf(t.log, "%.6f,%.3f,%.5f,%.5f,%.1f,%.5f,%.5f,%.5f\n",
-                 static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec), sn.time,
-                 std::cos(yaw) * rx + std::sin(yaw) * ry, -std::sin(yaw) * rx + std::cos(yaw) * ry, sn.vertical_force, x, y, yaw);
+    const double c = std::cos(yaw), sy = std::sin(yaw);
+    const auto in_pelvis = [&](const Eigen::Vector3d& p, double out[3]) {
+      const double rx = p.x() - x, ry = p.y() - y;
+      out[0] = c * rx + sy * ry, out[1] = -sy * rx + c * ry, out[2] = p.z();
+    };
+    double zmp[3], hand_r[3], hand_l[3];
+    in_pelvis(Eigen::Vector3d(sn.zmp_measured.x(), sn.zmp_measured.y(), 0.0), zmp);
+    const sim::SimConfig& sc = s.config();
+    in_pelvis(s.frame_pose(sc.hand_frames[0]).translation(), hand_r);
+    in_pelvis(s.frame_pose(sc.hand_frames[1]).translation(), hand_l);
+    std::fprintf(t.log, "%.6f,%.3f,%.5f,%.5f,%.1f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d,%.4f\n",
+                 static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec), sn.time, zmp[0], zmp[1],
+                 sn.vertical_force, x, y, yaw, hand_r[0], hand_r[1], hand_r[2], hand_l[0], hand_l[1], hand_l[2],
+                 sn.grasping[0] ? 1 : 0, sn.grasping[1] ? 1 : 0, s.scene().drawer_opening);
     std::fflush(t.log);  // read while the run goes on (a test's goal from the true pelvis)
   }
   if (!t.enabled || t.placements == 0) return;
@@ -807,7 +818,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "walkreach-virtual-robot: cannot write %s\n", args.value("truth-log"));
         return 1;
       }
-      std::fprintf(g_task.log, "wall_time_s,sim_time_s,zmp_pelvis_x_m,zmp_pelvis_y_m,vertical_force_N,pelvis_x_m,pelvis_y_m,pelvis_yaw_rad\n");
+      std::fprintf(g_task.log, "wall_time_s,sim_time_s,zmp_pelvis_x_m,zmp_pelvis_y_m,vertical_force_N,pelvis_x_m,pelvis_y_m,pelvis_yaw_rad,"
+                   "hand_r_x_m,hand_r_y_m,hand_r_z_m,hand_l_x_m,hand_l_y_m,hand_l_z_m,grasp_r,grasp_l,drawer_opening_m\n");
     }
   }
   const hal::CanFilter filters[] = {
@@ -844,6 +856,15 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
+  // the node bus's GOAL and STATUS frames, as many as are queued (non-blocking)
+  const auto read_node_bus = []() {
+    CanFrame frames[hal::CanSocket::kBatch];
+    int n = 0;
+    while ((n = node_socket.receive_batch(frames, hal::CanSocket::kBatch)) > 0) {
+      for (int i = 0; i < n; ++i) on_node_frame(frames[i]);
+      if (n < hal::CanSocket::kBatch) break;
+    }
+  };
   pollfd fds[5];
   for (int b = 0; b < g_bus_count; ++b) fds[b] = pollfd{g_buses[b].socket.fd(), POLLIN, 0};
   const int n_fds = g_bus_count + (observe_node ? 1 : 0);
@@ -873,14 +894,7 @@ int main(int argc, char** argv) {
     flush_all();
     const int ready = poll(fds, static_cast<nfds_t>(n_fds), 2);
     if (ready <= 0) continue;
-    if (observe_node && (fds[g_bus_count].revents & POLLIN)) {
-      CanFrame frames[hal::CanSocket::kBatch];
-      int n = 0;
-      while ((n = node_socket.receive_batch(frames, hal::CanSocket::kBatch)) > 0) {
-        for (int i = 0; i < n; ++i) on_node_frame(frames[i]);
-        if (n < hal::CanSocket::kBatch) break;
-      }
-    }
+    if (observe_node && (fds[g_bus_count].revents & POLLIN)) read_node_bus();
     // Every bus's frames read first, then handled period by period across the buses: bus
     // b's frames up to and including its next SYNC, then the next bus's. With a backlog of
     // several SYNCs (the drives starved while the controller overran), handling one bus's
@@ -910,6 +924,12 @@ int main(int argc, char** argv) {
       }
       // A backlog of SYNCs costs an ODE period each: the heartbeats must not wait for it.
       send_heartbeats(now_us());
+      // Nor the node bus: a goal is placed from the true pelvis of the period simulated when
+      // it came, the period whose TPDOs the controller's odometry had then. Read once per
+      // backlog (up to 100 periods of drive frames), a goal sent during a burst was placed
+      // from the pelvis tens of periods later than the controller took it (docs/can.md
+      // "Virtual drives: walkreach-virtual-robot").
+      if (observe_node) read_node_bus();
     }
     flush_all();
   }

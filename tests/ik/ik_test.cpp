@@ -438,6 +438,55 @@ TEST(IkSolve, position_limits_always_hold_and_output_stays_finite) {
     if (statuses[s]) std::printf("%-20s %d\n", name(static_cast<IkStatus>(s)), statuses[s]);
 }
 
+// The shoulder rolls' inward limit (IkConfig::shoulder_roll_inward): hand targets across the
+// body, which the model's limits meet with the upper arm turned in (a shoulder roll toward
+// the body), are met within the tighter range; the other limits stay the model's; a NaN or
+// a limit beyond the outer one is refused.
+TEST(IkSolve, shoulder_roll_inward_limit_holds_where_the_model_limit_would_turn_the_arm_in) {
+  const Model& m = hrp2();
+  IkConfig tight;
+  tight.shoulder_roll_inward = 0.0;
+  auto ik = std::make_unique<IkModel>();
+  ASSERT_EQ(init_model(m, tight, *ik), IkStatus::ok);
+  const int roll_l = model::find_joint(m, "LARM_JOINT1"), roll_r = model::find_joint(m, "RARM_JOINT1");
+  for (int j = 0; j < m.n_joints; ++j) {
+    EXPECT_EQ(ik->lower_limit[j], j == roll_l ? 0.0 : m.lower_limit[j]) << j;
+    EXPECT_EQ(ik->upper_limit[j], j == roll_r ? 0.0 : m.upper_limit[j]) << j;
+  }
+  auto d = std::make_unique<IkData>();
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int turned_in_by_the_model_limits = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    IkTargets t;
+    t.right_sole = {Eigen::Vector3d(0.0, -0.095, 0.0), Eigen::Matrix3d::Identity()};
+    t.left_sole = {Eigen::Vector3d(0.0, 0.095, 0.0), Eigen::Matrix3d::Identity()};
+    t.waist_z = 0.62;
+    // each hand in front of the chest, toward the other side
+    t.left_hand_active = t.right_hand_active = true;
+    t.left_hand = Eigen::Vector3d(0.30 + 0.1 * u(rng), 0.05 + 0.1 * u(rng), 0.85 + 0.1 * u(rng));
+    t.right_hand = Eigen::Vector3d(0.30 + 0.1 * u(rng), -0.05 + 0.1 * u(rng), 0.85 + 0.1 * u(rng));
+    ConfigVector q_model, q_tight;
+    (void)solve(hrp2_ik(), *d, t, seed_at(0.0, 0.0), 0.0, q_model);
+    if (q_model[7 + roll_l] < 0.0 || q_model[7 + roll_r] > 0.0) ++turned_in_by_the_model_limits;
+    const IkStatus st = solve(*ik, *d, t, seed_at(0.0, 0.0), 0.0, q_tight);
+    ASSERT_NE(st, IkStatus::invalid_input);
+    ASSERT_TRUE(q_tight.allFinite());
+    EXPECT_GE(q_tight[7 + roll_l], 0.0) << trial;
+    EXPECT_LE(q_tight[7 + roll_r], 0.0) << trial;
+    for (int j = 0; j < m.n_joints; ++j) {
+      ASSERT_GE(q_tight[7 + j], m.lower_limit[j]) << trial << " joint " << j;
+      ASSERT_LE(q_tight[7 + j], m.upper_limit[j]) << trial << " joint " << j;
+    }
+  }
+  EXPECT_GT(turned_in_by_the_model_limits, 30) << "the targets must need the inward range for the test to bite";
+  IkConfig bad = tight;
+  bad.shoulder_roll_inward = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(init_model(m, bad, *ik), IkStatus::invalid_model);
+  bad.shoulder_roll_inward = -2.0;  // the left roll's lower limit above its upper one (1.658 rad)
+  EXPECT_EQ(init_model(m, bad, *ik), IkStatus::invalid_model);
+}
+
 // With dt > 0 every joint moves by at most vmax dt per call; a distant target is then
 // reached over several ticks, after which the status is ok and the targets are met.
 TEST(IkSolve, velocity_limits_hold_and_a_distant_target_is_reached_over_ticks) {

@@ -44,6 +44,20 @@ check(task.get("handle_grasped") is True and he is not None and he <= 0.02,
 check((task.get("drawer_opening_m") or 0) >= 0.10, "the drawer opened %.3f m (>= 0.10)" % (task.get("drawer_opening_m") or 0))
 check(oe is not None and oe <= 0.02, "the object reached: right hand within %s mm of it (<= 20)" %
       (None if oe is None else round(1e3 * oe, 1)))
+# The goal's frame, as the world and the controller took it: the true pelvis when the virtual
+# robot saw the goal against the controller's odometry when it accepted it. A goal is relative
+# to the pelvis at the moment it arrives; a world that took it at another moment (a backlog of
+# drive frames handled before the node bus) puts the cabinet elsewhere than the plan does.
+accepted = {int(g): (float(x), float(y)) for g, x, y in
+            re.findall(r"goal (\d+) accepted: .*?odometry pelvis ([-0-9.]+) ([-0-9.]+) m", ctrl)}
+for r in task.get("placement_log", []):
+    g, (px, py) = r["goal_sequence"], r["pelvis_at_goal"][:2]
+    if g in accepted:
+        gap = ((accepted[g][0] - px) ** 2 + (accepted[g][1] - py) ** 2) ** 0.5
+        check(gap <= 0.02, "goal %d: the world placed it from the pelvis %.1f mm from where the controller's odometry "
+              "had it (<= 20)" % (g, 1e3 * gap))
+    else:
+        check(False, "goal %d placed the cabinet but the controller did not report accepting it" % g)
 for s in sim.get("sensor_nodes", []):
     print("sensor node %(name)s (node %(node)d, bus %(bus)d): %(samples_sent)d samples sent, %(samples_refused)d refused" % s)
 
