@@ -726,6 +726,7 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
       // via_max_back back from the reach end)
       const double ax = -c, ay = -s;  // along the drawer axis, toward the robot
       for (int i = 0; i < 3; ++i) d.reach_end[i] = d.object[i];
+      d.reach_end[2] = std::fmax(d.reach_end[2], k.drawer_bottom_height + k.reach_end_above_bottom);
       d.reach_end[0] += ax * k.pull_distance;
       d.reach_end[1] += ay * k.pull_distance;
       const double back = std::fmin(d.goal_depth - k.via_inset, k.via_max_back);

@@ -117,6 +117,11 @@ struct WalkingConfig {
   double via_inset = 0.05;                             // [m] the via point behind the pulled drawer's front
   double via_max_back = 0.15;                          // [m] ... and at most this far back from the reach end (deep objects)
   double max_pull_correction = 0.05;                   // [m] largest move of the reach end by the measured pull
+  double drawer_bottom_height = task::kObjectHeight - 0.5 * task::kObjectSize;  // the object rests on it
+  // [m] the right hand's reach end at least this high above the drawer's bottom: the wrist
+  // link reaches 34 mm below the hand frame, and sent to the object's centre (30 mm above
+  // the bottom) the hand pressed the bottom with 90-400 N (docs/control.md "Reach" item 7)
+  double reach_end_above_bottom = 0.038;
   // [m] a guarded reach: the right hand measured this far from where it is commanded (its
   // arm's and the chest's measured joints against the commanded ones) on its way down to
   // the object is a contact; the hand then stays where it is measured (docs/control.md "Reach")
