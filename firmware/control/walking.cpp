@@ -176,6 +176,14 @@ Eigen::Vector3d odometry_to_plan(const WalkingData& d, const Eigen::Vector3d& p)
   return sw + yaw_rotation(yaw_plan - yaw_odo) * (p - so);
 }
 
+// A heading [rad] of the odometry frame in the plan frame: turned as odometry_to_plan turns
+// positions (by the heading the feet slipped on the ground since the controller started).
+double odometry_to_plan_yaw(const WalkingData& d, double yaw) {
+  const Odometry& o = d.odometry;
+  const wpg::FootPose& f = o.stance == ik::kLeft ? d.wpg_out.left : d.wpg_out.right;
+  return yaw + f.yaw - (o.base_yaw - (d.wpg_out.trunk_yaw - f.yaw));
+}
+
 // The hand as measured (the measured arm and chest joints), placed on the commanded base:
 // where the hand is relative to the body the IK commands (plan frame).
 void measured_hand_position(const WalkingModel& m, const WalkingData& d, int side, double out[3]) {
@@ -228,8 +236,9 @@ void reach_targets(const WalkingModel& m, WalkingData& d) {
   const double pull = c.pull_distance * min_jerk((t - t2) / c.pull_time);
   // while the left hand approaches, grasps and pulls, the upper body goes to the reach posture
   if (c.hands == HandMode::ik) reach_posture(m, d, min_jerk(t / t3));
-  // along the drawer axis, toward the robot: the goal's walking direction reversed
-  const double ax = -std::cos(d.goal_yaw), ay = -std::sin(d.goal_yaw);
+  // along the drawer axis, toward the robot: the goal's walking direction reversed, in the
+  // plan frame of the hand targets
+  const double ax = -std::cos(d.drawer_yaw), ay = -std::sin(d.drawer_yaw);
   const double u = min_jerk(t / t1);
   d.hand_active[L] = c.hands == HandMode::ik;
   // Once the gripper closes, the hand is held by the handle: its task is anchored where the
@@ -724,7 +733,13 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
       // the right hand's way (docs/control.md "Reach"): the object where the pull puts it,
       // and the via point above the pulled drawer's front, via_inset behind it (at most
       // via_max_back back from the reach end)
-      const double ax = -c, ay = -s;  // along the drawer axis, toward the robot
+      // along the drawer axis, toward the robot, in the plan frame of reach_end, via and
+      // way_out (the goal's axis turned as odometry_to_plan turns positions: in the goal's
+      // odometry-frame direction the pull ran askew of the drawer's slide by the heading the
+      // feet had slipped, 0.13 rad after 16 goals of the soak, and the slide pushed the hand
+      // and the robot aside: docs/control.md "Reach" item 8)
+      d.drawer_yaw = odometry_to_plan_yaw(d, d.goal_yaw);
+      const double ax = -std::cos(d.drawer_yaw), ay = -std::sin(d.drawer_yaw);
       for (int i = 0; i < 3; ++i) d.reach_end[i] = d.object[i];
       d.reach_end[2] = std::fmax(d.reach_end[2], k.drawer_bottom_height + k.reach_end_above_bottom);
       d.reach_end[0] += ax * k.pull_distance;
@@ -763,7 +778,7 @@ Status tick(const WalkingModel& m, WalkingData& d, const hal::SensorFrame& senso
       // left one backs off the released handle along the drawer axis (a joint-space return
       // from the handle hooked the bar with the wrist and dragged the drawer out)
       d.hand_active[ik::kLeft] = m.config.hands == HandMode::ik;
-      const double ax = -std::cos(d.goal_yaw), ay = -std::sin(d.goal_yaw);  // toward the robot
+      const double ax = -std::cos(d.drawer_yaw), ay = -std::sin(d.drawer_yaw);  // toward the robot, plan frame
       for (int i = 0; i < 3; ++i) d.left_release[i] = d.left_exit[i] = d.hand_target[ik::kLeft][i];
       d.left_exit[0] += ax * m.config.exit_clearance, d.left_exit[1] += ay * m.config.exit_clearance;
       d.return_started = false;

@@ -228,6 +228,7 @@ struct WalkingData {
   hal::Goal goal{};                // as received (pelvis frame)
   double goal_drawer_x = 0.0, goal_drawer_y = 0.0, goal_depth = 0.0;  // [m] odometry frame
   double goal_yaw = 0.0;           // [rad] the goal frame's x axis (pelvis yaw at arrival)
+  double drawer_yaw = 0.0;         // [rad] that axis in the plan frame, fixed at the reach's start
   double plan_origin_x = 0.0, plan_origin_y = 0.0;  // [m] pelvis when the plan started
   double plan_yaw = 0.0;           // [rad] the plan's x axis (the goal frame's when the plan started)
   int walk_start_step = 0;         // the WPG's step when the walk started (footstep n supports step + 1 + n)

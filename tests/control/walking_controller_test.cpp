@@ -182,6 +182,45 @@ TEST(WalkingController, the_left_arm_holds_its_grasp_configuration) {
   EXPECT_GT(walk_posture_distance, 0.05) << "the walk's posture is not the grasp's: the check could not tell them apart";
 }
 
+// The drawer's axis in the plan frame (docs/control.md "Reach", item 8). The robot's heading
+// slips on the ground (here: the trunk IMU turned by alpha about the vertical from the walk's
+// start on; the WPG's plan does not turn): the odometry maps the goal's points into the plan
+// frame turned by -alpha, and the drawer's axis must turn with them. The left hand's pull
+// (its target's displacement over the pull) and the right hand's way (via point to reach
+// end, seen from above) then run along the drawer axis at pi - alpha in the plan frame;
+// along the goal's odometry-frame direction (pi) they ran askew of the drawer's slide by
+// alpha. Truth: the rotation the odometry applies, alpha, set by the test.
+TEST(WalkingController, the_pull_and_the_reach_run_along_the_drawer_when_the_heading_slipped) {
+  Fixture& f = fixture();
+  const WalkingConfig& c = f.walking.config;
+  const double t2 = c.approach_time + c.grasp_time, t3 = t2 + c.pull_time;
+  for (const double alpha : {0.0, 0.1, -0.08}) {
+    start(f);
+    const Eigen::Quaterniond slip(Eigen::AngleAxisd(alpha, Eigen::Vector3d::UnitZ()));
+    const auto slipped_step = [&]() {
+      const Status st = step(f);
+      const Eigen::Quaterniond q = slip * Eigen::Quaterniond(f.sensors.imu.orientation_wxyz[0], f.sensors.imu.orientation_wxyz[1],
+                                                             f.sensors.imu.orientation_wxyz[2], f.sensors.imu.orientation_wxyz[3]);
+      f.sensors.imu.orientation_wxyz[0] = q.w(), f.sensors.imu.orientation_wxyz[1] = q.x();
+      f.sensors.imu.orientation_wxyz[2] = q.y(), f.sensors.imu.orientation_wxyz[3] = q.z();
+      return st;
+    };
+    for (int k = 0; k < 6000 && f.data.state != WalkState::reaching; ++k) ASSERT_EQ(slipped_step(), Status::ok);
+    ASSERT_EQ(f.data.state, WalkState::reaching) << alpha;
+    EXPECT_NEAR(f.data.odometry.base_yaw - f.data.wpg_out.trunk_yaw, alpha, 2e-3) << "the odometry sees the slip";
+    // the right hand's way in, from above
+    const double way = std::atan2(f.data.via[1] - f.data.reach_end[1], f.data.via[0] - f.data.reach_end[0]);
+    EXPECT_NEAR(std::remainder(way - (M_PI - alpha), 2 * M_PI), 0.0, 2e-3) << "via point from the reach end, alpha " << alpha;
+    // the left hand's pull
+    for (int k = 0; k < 4000 && f.data.state_tick * 0.005 < t2 + 0.05; ++k) ASSERT_EQ(slipped_step(), Status::ok);
+    const double x0 = f.data.hand_target[ik::kLeft][0], y0 = f.data.hand_target[ik::kLeft][1];
+    for (int k = 0; k < 4000 && f.data.state_tick * 0.005 < t3 - 0.05; ++k) ASSERT_EQ(slipped_step(), Status::ok);
+    const double dx = f.data.hand_target[ik::kLeft][0] - x0, dy = f.data.hand_target[ik::kLeft][1] - y0;
+    ASSERT_GT(std::hypot(dx, dy), 0.1) << "the pull moved the hand";
+    EXPECT_NEAR(std::remainder(std::atan2(dy, dx) - (M_PI - alpha), 2 * M_PI), 0.0, 2e-3) << "pull direction, alpha " << alpha;
+  }
+}
+
 // The guarded reach (docs/control.md "Reach", item 5): in the second half of the way down,
 // the right hand measured more than reach_contact_distance from its commanded place (here:
 // the measured shoulder joint held back, as by a contact) ends the reach where it is
