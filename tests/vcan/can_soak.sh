@@ -19,7 +19,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 name=can_soak keep=${WALKREACH_SOAK_DIR:-}
 . "$here/can_bench.sh"
 make_tables
-start_rig
+start_rig --truth-log "$work/truth.csv"  # the true pelvis, hands, grasps and drawer per period: the record of a stop
 flash_tables
 bench_rt
 
