@@ -68,7 +68,10 @@ run_case() {  # name controller-seconds drive-bus-candump-filter sim-args...
 }
 run_case silent 20 vcan0,70D:7FF --silence-node 13 --silence-at 3    # evidence: node 13's heartbeat
 run_case emcy 20 vcan2,094:7FF --fault-node 20 --fault-at 3         # node 20's EMCY
-run_case stall 6 vcan0,701:7FF                                 # node 1's heartbeat
+# 12 s: behind an emulator the FIFO controller takes nearly all of UML's CPU and the bench
+# waits its turn; with 6 s the bench's stop came after the run had ended once (aarch64 CI,
+# 2026-12-25: the longest STATUS gap 115 ms, nothing stopped)
+run_case stall 12 vcan0,701:7FF                                # node 1's heartbeat
 echo "network backlog drops during the test: $(( $(softnet_dropped) - dropped_before ))"
 python3 "$here/can_check_heartbeat.py" "$work" $timeout_ms "$(cd "$here/../.." && pwd)" || fail "checks"
 echo "PASS: CAN heartbeat loss, EMCY and a stalled controller"
