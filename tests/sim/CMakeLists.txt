@@ -29,7 +29,9 @@ if(WALKREACH_HOST_TOOLS)
   if(NOT WALKREACH_SANITIZE)
     add_test(NAME walk_goals_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/walk_goals_test.sh $<TARGET_FILE:walkreach>
              ${PROJECT_SOURCE_DIR}/sim/robot/hrp2.urdf ${CMAKE_CURRENT_BINARY_DIR}/walk_goals_test)
-    set_tests_properties(walk_goals_test PROPERTIES LABELS sim TIMEOUT 900)
+    # it runs two simulations at once: PROCESSORS 2 keeps ctest -j2 from running another test
+    # beside it (beside it vcan_can_flash's UML starved and its download timed out, 2026-12-25)
+    set_tests_properties(walk_goals_test PROPERTIES LABELS sim TIMEOUT 900 PROCESSORS 2)
   endif()
 
   if(TARGET wr_host_model)
