@@ -113,8 +113,10 @@ reject_max = max([r["total"] for r in rejects] or [0])
 m = re.search(r"node bus: (\d+) frames received, (\d+) rejected, (\d+) goals accepted", ctrl)
 if m:
     received, rejected, accepted = (int(g) for g in m.groups())
-    check(reject_max == rejected, "the REJECT total on the bus (%d) is the controller's count of refused frames (%d)" %
-          (reject_max, rejected))
+    # the REJECT frame's total saturates at 0xFFFF (firmware/canopen/controller_node.cpp); a
+    # fast flood got 81,905 refusals on a quiet 2-core host (2026-12-25)
+    check(reject_max == min(rejected, 0xFFFF), "the REJECT total on the bus (%d) is the controller's count of refused "
+          "frames (%d), saturated at 65535" % (reject_max, rejected))
     check(received - rejected - accepted <= 8, "every received node-bus frame got a verdict: %d received, %d rejected, "
           "%d goals accepted (the rest: accepted commands)" % (received, rejected, accepted))
 else:
@@ -139,9 +141,18 @@ if len(rejects) > 1:
     span = rejects[-1]["t"] - rejects[0]["t"]
     check(len(rejects) <= span / 0.005 + 10, "REJECT frames at most one per tick (%d in %.1f s)" % (len(rejects), span))
 check(all(s["state"] in (1, 2) for s in status), "never stopped or faulted (states %s)" % sorted({s["state"] for s in status}))
-counters = [s["counter"] for s in status]
-gaps = sum(1 for a, b in zip(counters, counters[1:]) if (b - a) % 256 != 1)
-check(gaps == 0, "no STATUS frame lost on the node bus (counter gaps %d)" % gaps)
+# STATUS continuity, outside the floods: at 10,000 frames/s the logging candump in UML can
+# miss frames itself (3 STATUS frames once, with the controller's 0 tx dropped: the sender's
+# side, checked below from its summary), so a gap inside a flood does not tell a lost frame
+# from the logger's.
+flood_windows = [(f["first_at"] - 0.5, f["last_at"] + 0.5) for f in (goal_flood, random_flood) if f.get("first_at")]
+in_flood = lambda t: any(a <= t <= b for a, b in flood_windows)
+gaps = sum(1 for a, b in zip(status, status[1:])
+           if (b["counter"] - a["counter"]) % 256 != 1 and not (in_flood(a["t"]) or in_flood(b["t"])))
+check(gaps == 0, "no STATUS frame lost on the node bus outside the floods (counter gaps %d)" % gaps)
+m = re.search(r"node bus: \d+ frames received, \d+ rejected, \d+ goals accepted, (\d+) tx dropped", ctrl)
+check(m is not None and int(m.group(1)) == 0, "the controller dropped no node-bus frame it sent (%s)" %
+      (m.group(1) if m else "no summary"))
 
 # Period kept (percentiles, late ticks counted), frames lost = 0, bus load.
 print("tick period: median %(period_median)d us, p99 %(period_p99)d us, p99.9 %(period_p999)d us, max %(period_max).0f us, "
