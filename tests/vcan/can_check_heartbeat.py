@@ -121,7 +121,7 @@ check(not stops, "stall: no stop after the controller was stopped for %d ms, twi
       "time (stops: %s)" % (2 * timeout_ms, timeout_ms, ["%s node %s" % s[1:] for s in stops]))
 check(len(status) > 0 and all(s["state"] != STOPPED and s["fault"] == 0 for s in status),
       "stall: every STATUS frame without a fault (%s)" % sorted({(s["state"], s["fault"], s["node"]) for s in status}))
-check(re.search(r"state standing after 4000 ticks", ctrl) is not None,  # --seconds 20: 4000 ticks of 5 ms
+check(re.search(r"state standing after 2400 ticks", ctrl) is not None,  # --seconds 12: 2400 ticks of 5 ms
       "stall: the controller ran all its ticks after SIGCONT, standing")
 # The stop shows as the longest gap between STATUS frames (10 Hz); node 1's heartbeats on
 # vcan0 (0x701) inside it are the frames that waited in the controller's queue.

@@ -66,16 +66,12 @@ run_case() {  # name controller-seconds drive-bus-candump-filter sim-args...
   kill $dump_pid $drives_pid 2>/dev/null; wait $dump_pid $drives_pid 2>/dev/null
   echo "--- $name"; cat "$work/$name.sim.out" "$work/$name.ctrl.out"
 }
-# 30 s runs: the bench's poll (grep and sleep, at normal priority beside the FIFO controller
-# and drives) saw the stop 15.7-16.9 s after it in a loaded clean-clone run (2026-12-25), and
-# the resume of a 20 s run then came after the controller's end
-run_case silent 30 vcan0,70D:7FF --silence-node 13 --silence-at 3    # evidence: node 13's heartbeat
-run_case emcy 30 vcan2,094:7FF --fault-node 20 --fault-at 3         # node 20's EMCY
-# 20 s: behind an emulator, or on a loaded host, the FIFO controller and drives take nearly
-# all of UML's CPU and the bench waits its turn; with 6 s the bench's stop came after the run
-# had ended once (aarch64 CI, 2026-12-25: the longest STATUS gap 115 ms, nothing stopped),
-# with 12 s its wait for the first STATUS frame did on a loaded host
-run_case stall 20 vcan0,701:7FF                                # node 1's heartbeat
+run_case silent 20 vcan0,70D:7FF --silence-node 13 --silence-at 3    # evidence: node 13's heartbeat
+run_case emcy 20 vcan2,094:7FF --fault-node 20 --fault-at 3         # node 20's EMCY
+# 12 s: behind an emulator the FIFO controller takes nearly all of UML's CPU and the bench
+# waits its turn; with 6 s the bench's stop came after the run had ended once (aarch64 CI,
+# 2026-12-25: the longest STATUS gap 115 ms, nothing stopped)
+run_case stall 12 vcan0,701:7FF                                # node 1's heartbeat
 echo "network backlog drops during the test: $(( $(softnet_dropped) - dropped_before ))"
 python3 "$here/can_check_heartbeat.py" "$work" $timeout_ms "$(cd "$here/../.." && pwd)" || fail "checks"
 echo "PASS: CAN heartbeat loss, EMCY and a stalled controller"
