@@ -116,16 +116,17 @@ void Simulation::read_sensors() {
     if (rec.robot_body < 0) continue;
     const dJointFeedback& fb = m.contact_fb[static_cast<std::size_t>(c)];
     const Eigen::Vector3d f = rec.robot_is_first ? v3(fb.f1) : v3(fb.f2);
+    const double f_norm = f.norm();
     if (rec.self) {  // one robot body against another: the largest of these contacts
-      if (f.norm() > sensors_.self_contact_force)
-        sensors_.self_contact_force = f.norm(), sensors_.self_contact_point = rec.point,
+      if (f_norm > sensors_.self_contact_force)
+        sensors_.self_contact_force = f_norm, sensors_.self_contact_point = rec.point,
         sensors_.self_contact_bodies = {rec.robot_body, rec.other_body};
       continue;
     }
     if (!rec.ground) {  // the robot against the cabinet, the drawer, the handle or the object
       sensors_.scene_contact_force += f;
-      if (f.norm() > scene_largest)
-        scene_largest = f.norm(), sensors_.scene_contact_body = rec.robot_body, sensors_.scene_contact_point = rec.point;
+      if (f_norm > scene_largest)
+        scene_largest = f_norm, sensors_.scene_contact_body = rec.robot_body, sensors_.scene_contact_point = rec.point;
       continue;
     }
     fz_sum += f.z();

@@ -166,22 +166,22 @@ void update_odometry(const WalkingModel& m, WalkingData& d, const hal::SensorFra
 
 // Odometry frame -> the WPG's frame: the stance foot as the WPG has it, composed with the
 // inverse of the stance foot as the odometry has it (drift since start).
-Eigen::Vector3d odometry_to_plan(const WalkingData& d, const Eigen::Vector3d& p) {
-  const Odometry& o = d.odometry;
-  const wpg::FootPose& f = o.stance == ik::kLeft ? d.wpg_out.left : d.wpg_out.right;
-  const double yaw_plan = f.yaw;
-  const double yaw_odo = o.base_yaw - (d.wpg_out.trunk_yaw - f.yaw);  // foot yaw seen by odometry
-  const Eigen::Vector3d so(o.stance_position[0], o.stance_position[1], 0.0);
-  const Eigen::Vector3d sw(f.x, f.y, 0.0);
-  return sw + yaw_rotation(yaw_plan - yaw_odo) * (p - so);
-}
-
-// A heading [rad] of the odometry frame in the plan frame: turned as odometry_to_plan turns
-// positions (by the heading the feet slipped on the ground since the controller started).
+// A heading [rad] of the odometry frame in the plan frame: turned by the stance foot's plan
+// yaw against the foot yaw the odometry sees (the heading the feet slipped on the ground
+// since the controller started), as odometry_to_plan turns positions.
 double odometry_to_plan_yaw(const WalkingData& d, double yaw) {
   const Odometry& o = d.odometry;
   const wpg::FootPose& f = o.stance == ik::kLeft ? d.wpg_out.left : d.wpg_out.right;
-  return yaw + f.yaw - (o.base_yaw - (d.wpg_out.trunk_yaw - f.yaw));
+  const double yaw_odo = o.base_yaw - (d.wpg_out.trunk_yaw - f.yaw);  // foot yaw seen by odometry
+  return yaw + f.yaw - yaw_odo;
+}
+
+Eigen::Vector3d odometry_to_plan(const WalkingData& d, const Eigen::Vector3d& p) {
+  const Odometry& o = d.odometry;
+  const wpg::FootPose& f = o.stance == ik::kLeft ? d.wpg_out.left : d.wpg_out.right;
+  const Eigen::Vector3d so(o.stance_position[0], o.stance_position[1], 0.0);
+  const Eigen::Vector3d sw(f.x, f.y, 0.0);
+  return sw + yaw_rotation(odometry_to_plan_yaw(d, 0.0)) * (p - so);
 }
 
 // The hand as measured (the measured arm and chest joints), placed on the commanded base:
