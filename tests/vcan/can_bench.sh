@@ -6,6 +6,12 @@
 # tables of its A/B slots), pause, wait_line, wait_frame, rt, bench_rt, flash_table (TABLE),
 # flash_tables (the model, then the primitives), finish and fail.
 if [ ${#emu[@]} -gt 0 ]; then export WALKREACH_VCAN_EMULATED=1; fi
+# SDO timeouts: the controller's server (--sdo-timeout-ms) and the flash tool's (--timeout,
+# seconds). Behind an emulator the normal-priority flash tool gets the CPU the controller
+# and the virtual robot leave, and one table download stalled for more than 5 s
+# (2026-12-25): there the timeouts are 30 s / 40 s, a bench allowance, not the robot's.
+sdo_timeout_ms=5000 flash_timeout_s=10
+if [ -n "${WALKREACH_VCAN_EMULATED:-}" ]; then sdo_timeout_ms=30000 flash_timeout_s=40; fi
 shm=/dev/shm; [ -w /dev/shm ] || shm=/tmp
 work=$(mktemp -d $shm/$name.XXXXXX)
 state=$(mktemp -d /tmp/${name}_state.XXXXXX)  # on hostfs: real fsync and rename
@@ -75,7 +81,7 @@ start_rig() {  # start_rig [VIRTUAL ROBOT OPTIONS...]: until the controller repo
   wait_line $sim_out "virtual CiA 402 drives.*ODE robot" 10 || fail "walkreach-virtual-robot did not start with the ODE robot"
   # --heartbeat-timeout-ms 5000: the bench's exec of a tool from hostfs can hold UML's CPU
   # from the drives for more than a second.
-  "${emu[@]}" "$ctrl" --hal socketcan --rt-priority 50 --heartbeat-timeout-ms 5000 --sdo-timeout-ms 5000 \
+  "${emu[@]}" "$ctrl" --hal socketcan --rt-priority 50 --heartbeat-timeout-ms 5000 --sdo-timeout-ms "$sdo_timeout_ms" \
     --state-dir "$state" --public-key "$work/test.pub" --walk \
     > "$work/ctrl.out" 2>&1 &
   ctrl_pid=$!
@@ -87,7 +93,7 @@ start_rig() {  # start_rig [VIRTUAL ROBOT OPTIONS...]: until the controller repo
 wait_frame() { wait_line $node_log "$1" "$2"; }  # wait_frame REGEX SECONDS, on the node bus log
 
 flash_table() {  # flash_table FILE: at normal priority (a download at FIFO 60 held UML's CPU)
-  "$cli" flash --bus vcan4 --key "$work/test.key" --no-progress --timeout 10 "$1" > "$work/flash.out" 2>&1 \
+  "$cli" flash --bus vcan4 --key "$work/test.key" --no-progress --timeout "$flash_timeout_s" "$1" > "$work/flash.out" 2>&1 \
     || fail "flash $1: $(cat "$work/flash.out")"
   cat "$work/flash.out"
   pause 0.5
