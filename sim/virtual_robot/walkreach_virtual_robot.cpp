@@ -851,8 +851,14 @@ int main(int argc, char** argv) {
   }
   const hal::CanFilter filters[] = {
       {canopen::kNmtId, 0x7FF}, {canopen::kSyncId, 0x7FF}, {canopen::kRpdo1Base, 0x780}, {canopen::kSdoRxBase, 0x780}};
+  // The drives' queues hold several seconds of the controller's frames: a real drive has
+  // its own CPU, this one shares UML's with the controller and the bench, and behind qemu
+  // it was starved for 2.85 s at a re-plan (an exec of the bench at FIFO 60, then the
+  // controller's 0.7 s planning tick at FIFO 50); the 4 MB queues overflowed by 5,600
+  // frames and the lockstep lost its targets (2026-12-25).
+  constexpr int kDriveQueueBytes = 64 * 1024 * 1024;
   for (int b = 0; b < g_bus_count; ++b) {
-    if (!g_buses[b].socket.open(names[b], filters, 4)) {
+    if (!g_buses[b].socket.open(names[b], filters, 4, kDriveQueueBytes)) {
       std::fprintf(stderr, "walkreach-virtual-robot: cannot open %s: %s\n", names[b], std::strerror(errno));
       return 1;
     }

@@ -10,8 +10,17 @@ if [ ${#emu[@]} -gt 0 ]; then export WALKREACH_VCAN_EMULATED=1; fi
 # seconds). Behind an emulator the normal-priority flash tool gets the CPU the controller
 # and the virtual robot leave, and one table download stalled for more than 5 s
 # (2026-12-25): there the timeouts are 30 s / 40 s, a bench allowance, not the robot's.
-sdo_timeout_ms=5000 flash_timeout_s=10
-if [ -n "${WALKREACH_VCAN_EMULATED:-}" ]; then sdo_timeout_ms=30000 flash_timeout_s=40; fi
+# Behind an emulator the controller and the virtual robot, both FIFO, take nearly all of the
+# one CPU once the virtual robot answers each SYNC at once (it simulates ahead): a flash
+# tool at normal priority then stalled past even 30 s. There it runs at FIFO 45, between
+# the controller (50) and the virtual robot (40): it waits on the controller's answers most
+# of the time, and the virtual robot, in lockstep, only slows down while the robot stands.
+# The activation's verdict (signature and CRC over the whole image, then the slot written)
+# came 33 s after the primitive table's first SDO frame there: the tool waits 120 s for it.
+sdo_timeout_ms=5000 flash_rt=() flash_args=(--timeout 10)
+if [ -n "${WALKREACH_VCAN_EMULATED:-}" ]; then
+  sdo_timeout_ms=30000 flash_rt=(chrt -f 45) flash_args=(--timeout 40 --verdict-timeout 120)
+fi
 shm=/dev/shm; [ -w /dev/shm ] || shm=/tmp
 work=$(mktemp -d $shm/$name.XXXXXX)
 state=$(mktemp -d /tmp/${name}_state.XXXXXX)  # on hostfs: real fsync and rename
@@ -92,8 +101,8 @@ start_rig() {  # start_rig [VIRTUAL ROBOT OPTIONS...]: until the controller repo
 }
 wait_frame() { wait_line $node_log "$1" "$2"; }  # wait_frame REGEX SECONDS, on the node bus log
 
-flash_table() {  # flash_table FILE: at normal priority (a download at FIFO 60 held UML's CPU)
-  "$cli" flash --bus vcan4 --key "$work/test.key" --no-progress --timeout "$flash_timeout_s" "$1" > "$work/flash.out" 2>&1 \
+flash_table() {  # flash_table FILE: natively at normal priority (a download at FIFO 60 held UML's CPU)
+  "${flash_rt[@]}" "$cli" flash --bus vcan4 --key "$work/test.key" --no-progress "${flash_args[@]}" "$1" > "$work/flash.out" 2>&1 \
     || fail "flash $1: $(cat "$work/flash.out")"
   cat "$work/flash.out"
   pause 0.5
