@@ -584,12 +584,16 @@ GoalRefusal submit_goal(const WalkingModel& m, WalkingData& d, const hal::Goal& 
           d.stop_requested = false;
         }
       }
-      // side steps: the lateral offset spread over the planned walk (docs/control.md "Lateral")
+      // side steps: the lateral offset spread over the planned walk (docs/control.md "Lateral").
+      // Lateral to the plan's axis, the trunk's frame in which the WPG takes it: not the
+      // odometry frame's y, which is the plan's lateral only at heading 0 (at heading h a
+      // drawer straight ahead was D sin h to the side, and the WPG was asked to side-step it).
       const std::uint32_t walk_ticks = d.synthesis.plan.count > 1
                                            ? d.synthesis.plan.actions[d.synthesis.plan.count - 1].start_tick
                                            : d.synthesis.plan.total_ticks;
       const double remaining = (walk_ticks > d.consumed ? walk_ticks - d.consumed : 1) * kDt;
-      d.lateral_velocity = (dy - o.base_position[1]) / remaining;
+      const double lateral = -std::sin(d.plan_yaw) * (dx - o.base_position[0]) + std::cos(d.plan_yaw) * (dy - o.base_position[1]);
+      d.lateral_velocity = lateral / remaining;
     }
   }
   d.last_refusal = refusal;

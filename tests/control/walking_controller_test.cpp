@@ -221,6 +221,63 @@ TEST(WalkingController, the_pull_and_the_reach_run_along_the_drawer_when_the_hea
   }
 }
 
+// A goal's walk does not depend on the heading the odometry has when it arrives (the
+// heading the robot turned, or slipped, since the controller started; in a soak it grows
+// goal after goal). The same goal, relative to the pelvis, arriving at odometry headings 0,
+// 0.2 and -0.3 rad: the same plan, the same lateral reference for the WPG, and the planned
+// footsteps the same relative to the pelvis. Truth: the rotational symmetry of the task,
+// the heading set by the test. Until 2026-12-25 the lateral reference was the drawer's
+// odometry-frame y, D sin(heading) at a heading: for a drawer 2.6 m straight ahead at 0.2 rad
+// the WPG was asked to side-step 0.52 m while the footsteps went straight.
+TEST(WalkingController, a_goal_walks_the_same_at_every_odometry_heading) {
+  Fixture& f = fixture();
+  struct Seen {
+    double lateral_velocity = 0.0;
+    int footsteps = 0;
+    double step_x[planner::kMaxFootsteps] = {}, step_y[planner::kMaxFootsteps] = {};
+  };
+  const auto goal_at_heading = [&](double heading, double lateral) {
+    f.sensors = hal::SensorFrame{};
+    f.sensors.joint_count = f.robot->n_joints;
+    for (int j = 0; j < f.robot->n_joints; ++j) f.sensors.q[j] = f.walking.half_sitting[7 + j];
+    f.sensors.imu.orientation_wxyz[0] = 1.0;
+    f.sensors.foot_wrench[0].force[2] = f.sensors.foot_wrench[1].force[2] = 280.0;
+    f.data = control::WalkingData{};
+    EXPECT_EQ(control::start(f.walking, f.data, f.sensors), Status::ok);
+    // standing, the IMU now reads the robot turned by `heading` since the start
+    const Eigen::Quaterniond turned(Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()));
+    f.sensors.imu.orientation_wxyz[0] = turned.w(), f.sensors.imu.orientation_wxyz[3] = turned.z();
+    hal::JointCommand command;
+    EXPECT_EQ(control::tick(f.walking, f.data, f.sensors, command), Status::ok);
+    EXPECT_NEAR(f.data.odometry.base_yaw, heading, 1e-9);
+    hal::Goal goal;
+    goal.drawer_distance_m = 2.6, goal.object_depth_m = 0.2, goal.lateral_offset_m = lateral, goal.sequence = 1;
+    EXPECT_EQ(control::submit_goal(f.walking, f.data, goal), control::GoalRefusal::none);
+    Seen seen;
+    seen.lateral_velocity = f.data.lateral_velocity;
+    seen.footsteps = f.data.plan.footstep_count;
+    for (int i = 0; i < seen.footsteps; ++i) seen.step_x[i] = f.data.plan.footsteps[i].x, seen.step_y[i] = f.data.plan.footsteps[i].y;
+    return seen;
+  };
+  for (const double lateral : {0.0, 0.1}) {
+    const Seen ref = goal_at_heading(0.0, lateral);
+    ASSERT_GT(ref.footsteps, 4);
+    if (lateral == 0.0) EXPECT_EQ(ref.lateral_velocity, 0.0);
+    else EXPECT_GT(ref.lateral_velocity, 0.0) << "a drawer to the left: a lateral reference to the left";
+    for (const double heading : {0.2, -0.3}) {
+      const Seen s = goal_at_heading(heading, lateral);
+      EXPECT_NEAR(s.lateral_velocity, ref.lateral_velocity, 1e-9) << "heading " << heading << ", lateral " << lateral;
+      ASSERT_EQ(s.footsteps, ref.footsteps);
+      for (int i = 0; i < s.footsteps; ++i) {
+        EXPECT_NEAR(s.step_x[i], ref.step_x[i], 1e-9) << "footstep " << i;
+        EXPECT_NEAR(s.step_y[i], ref.step_y[i], 1e-9) << "footstep " << i;
+      }
+      std::printf("lateral %+.1f m, heading %+.1f rad: lateral reference %.4f m/s (at heading 0: %.4f)\n", lateral, heading,
+                  s.lateral_velocity, ref.lateral_velocity);
+    }
+  }
+}
+
 // The guarded reach (docs/control.md "Reach", item 5): in the second half of the way down,
 // the right hand measured more than reach_contact_distance from its commanded place (here:
 // the measured shoulder joint held back, as by a contact) ends the reach where it is

@@ -77,7 +77,7 @@ if(walkreach_vcan_sim AND walkreach_vcan_flood AND TARGET walkreach-controller)
   if(WALKREACH_HOST_TOOLS OR CMAKE_CROSSCOMPILING)
     # The user's story: flash a trained table, a goal by cansend, a re-plan by walkreach goal,
     # a bad goal; the walk judged on the simulation's report (docs/can.md "The walk over CAN").
-    # Native builds only: behind qemu the reach is not yet reliable (docs/can.md "Tests").
+    # Native builds only: behind qemu the walk and the reach are not yet reliable (docs/can.md "Tests").
     if(walkreach_host_cli AND NOT CMAKE_CROSSCOMPILING)
       add_test(NAME vcan_can_story
         COMMAND ${walkreach_vcan_harness} --links 5 --timeout 400 --
