@@ -6,17 +6,16 @@
 # tables of its A/B slots), pause, wait_line, wait_frame, rt, bench_rt, flash_table (TABLE),
 # flash_tables (the model, then the primitives), finish and fail.
 if [ ${#emu[@]} -gt 0 ]; then export WALKREACH_VCAN_EMULATED=1; fi
-# SDO timeouts: the controller's server (--sdo-timeout-ms) and the flash tool's (--timeout,
-# seconds). Behind an emulator the normal-priority flash tool gets the CPU the controller
-# and the virtual robot leave, and one table download stalled for more than 5 s
-# (2026-12-25): there the timeouts are 30 s / 40 s, a bench allowance, not the robot's.
-# Behind an emulator the controller and the virtual robot, both FIFO, take nearly all of the
-# one CPU once the virtual robot answers each SYNC at once (it simulates ahead): a flash
-# tool at normal priority then stalled past even 30 s. There it runs at FIFO 45, between
-# the controller (50) and the virtual robot (40): it waits on the controller's answers most
-# of the time, and the virtual robot, in lockstep, only slows down while the robot stands.
-# The activation's verdict (signature and CRC over the whole image, then the slot written)
-# came 33 s after the primitive table's first SDO frame there: the tool waits 120 s for it.
+# The table downloads behind an emulator (2026-12-25). There the controller and the virtual
+# robot, both FIFO, take nearly all of the one CPU, since the virtual robot answers each
+# SYNC at once (it simulates ahead), and a normal-priority flash tool stalled past the
+# controller's SDO timeout, even at 30 s. So there it runs at FIFO 45, between the
+# controller (50) and the virtual robot (40): it waits on the controller's answers most of
+# the time, and the virtual robot, in lockstep, only slows down while the robot stands. The
+# timeouts are a bench allowance, not the robot's: the controller's SDO server 30 s (5 s
+# natively), and the tool's 40 s (10 s natively). The tool waits 120 s for the activation's
+# verdict (signature and CRC over the whole image, then the slot written), which came 33 s
+# after the primitive table's first SDO frame.
 sdo_timeout_ms=5000 flash_rt=() flash_args=(--timeout 10)
 if [ -n "${WALKREACH_VCAN_EMULATED:-}" ]; then
   sdo_timeout_ms=30000 flash_rt=(chrt -f 45) flash_args=(--timeout 40 --verdict-timeout 120)
