@@ -82,11 +82,13 @@ void Simulation::Impl::collide(dGeomID o1, dGeomID o2) {
   const bool ground = i1->kind == GeomKind::ground || i2->kind == GeomKind::ground;
   const bool robot_ground = ground && (r1 || r2);
   const double mu = robot_ground ? contact.mu : scene_mu;
-  // The friction pyramid's first direction along the x axis of the pair's moving body (the
-  // robot's sole on the ground), not ODE's default from the normal alone, which is world x
-  // for a level ground: a pyramid fixed to the world makes the friction depend on which way
-  // the robot faces (docs/sim.md "Contact").
-  const dReal* body_rotation = dBodyGetRotation(b1 ? b1 : b2);
+  // Robot on the ground: the friction pyramid's first direction along the robot body's x
+  // axis (the sole's), not ODE's default from the normal alone, which is fixed to the world
+  // for a level ground: a world-fixed pyramid makes the friction depend on which way the
+  // robot faces (docs/sim.md "Contact"). Scene contacts (object, drawer, hand) keep ODE's
+  // default: turned with the drawer, the object's friction in it changed how far it slid
+  // in sim_scene_test's pull (11.6 mm against the drawer instead of 3.8).
+  const dReal* body_rotation = robot_ground ? dBodyGetRotation(r1 ? b1 : b2) : nullptr;
   for (int k = 0; k < n; ++k) {
     dContact c{};
     c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
@@ -96,7 +98,7 @@ void Simulation::Impl::collide(dGeomID o1, dGeomID o2) {
     c.geom = cg[k];
     // ODE's rotation is row-major 3x4: the body's x axis in the world is its first column
     const Eigen::Vector3d normal(cg[k].normal[0], cg[k].normal[1], cg[k].normal[2]);
-    for (int axis = 0; axis < 2; ++axis) {
+    for (int axis = 0; body_rotation != nullptr && axis < 2; ++axis) {
       const Eigen::Vector3d a(body_rotation[axis], body_rotation[4 + axis], body_rotation[8 + axis]);
       const Eigen::Vector3d tangent = a - a.dot(normal) * normal;
       if (tangent.norm() < 1e-3) continue;  // that axis along the normal: take the next
