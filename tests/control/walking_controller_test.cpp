@@ -237,13 +237,7 @@ TEST(WalkingController, a_goal_walks_the_same_at_every_odometry_heading) {
     double step_x[planner::kMaxFootsteps] = {}, step_y[planner::kMaxFootsteps] = {};
   };
   const auto goal_at_heading = [&](double heading, double lateral) {
-    f.sensors = hal::SensorFrame{};
-    f.sensors.joint_count = f.robot->n_joints;
-    for (int j = 0; j < f.robot->n_joints; ++j) f.sensors.q[j] = f.walking.half_sitting[7 + j];
-    f.sensors.imu.orientation_wxyz[0] = 1.0;
-    f.sensors.foot_wrench[0].force[2] = f.sensors.foot_wrench[1].force[2] = 280.0;
-    f.data = control::WalkingData{};
-    EXPECT_EQ(control::start(f.walking, f.data, f.sensors), Status::ok);
+    start_standing(f);
     // standing, the IMU now reads the robot turned by `heading` since the start
     const Eigen::Quaterniond turned(Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()));
     f.sensors.imu.orientation_wxyz[0] = turned.w(), f.sensors.imu.orientation_wxyz[3] = turned.z();

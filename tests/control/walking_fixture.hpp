@@ -52,8 +52,8 @@ inline Fixture& fixture() {
   return *f;
 }
 
-// Standing in half-sitting, then the goal (drawer distance, object depth, lateral offset).
-inline void start(Fixture& f, double distance = 2.6, double depth = 0.2, double lateral = 0.0) {
+// The controller started, standing in half-sitting on both feet, no goal yet.
+inline void start_standing(Fixture& f) {
   f.sensors = hal::SensorFrame{};
   f.sensors.joint_count = f.robot->n_joints;
   for (int j = 0; j < f.robot->n_joints; ++j) f.sensors.q[j] = f.walking.half_sitting[7 + j];
@@ -61,6 +61,11 @@ inline void start(Fixture& f, double distance = 2.6, double depth = 0.2, double 
   f.sensors.foot_wrench[0].force[2] = f.sensors.foot_wrench[1].force[2] = 280.0;
   f.data = control::WalkingData{};
   if (control::start(f.walking, f.data, f.sensors) != Status::ok) std::abort();
+}
+
+// Standing in half-sitting, then the goal (drawer distance, object depth, lateral offset).
+inline void start(Fixture& f, double distance = 2.6, double depth = 0.2, double lateral = 0.0) {
+  start_standing(f);
   hal::Goal goal;
   goal.drawer_distance_m = distance, goal.object_depth_m = depth, goal.lateral_offset_m = lateral, goal.sequence = 1;
   if (control::submit_goal(f.walking, f.data, goal) != control::GoalRefusal::none) std::abort();
