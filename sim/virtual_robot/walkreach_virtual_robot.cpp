@@ -137,10 +137,6 @@ struct OdeRobot {
   double period_s = 0.005;
   double targets[kJoints] = {};  // latched at each drive's SYNC, applied at the next period
   std::uint64_t periods = 0;     // control periods simulated
-  // The last period was simulated ahead of its SYNC (docs/can.md "The virtual robot"): its
-  // state goes out, and into the truth log, when that SYNC comes.
-  bool ahead = false;
-  double published_pelvis[3] = {};  // x, y, yaw of the state the drives last sent (TPDOs)
   double min_waist = 1e9, max_tilt = 0.0;
   std::uint64_t step_us_sum = 0, step_us_max = 0;
   bool fell_reported = false;
@@ -247,9 +243,7 @@ void on_node_frame(const CanFrame& f) {
     PendingGoal& p = t.pending[t.next_pending];
     if (canopen::decode_goal(f, p.goal) != canopen::FrameStatus::ok) return;
     t.next_pending = (t.next_pending + 1) % 8;
-    // the pelvis of the state the drives last sent, which the controller's odometry has
-    // (the simulation may be a period ahead of it: simulate_ahead)
-    p.x = g_ode->published_pelvis[0], p.y = g_ode->published_pelvis[1], p.yaw = g_ode->published_pelvis[2];
+    pelvis_pose(sn, p.x, p.y, p.yaw);
     p.used = false;
     return;
   }
@@ -289,7 +283,7 @@ void on_node_frame(const CanFrame& f) {
 // One control period: the latched targets, ramped over the period (CSP interpolation), then
 // steps_per_period physics steps. Simulation enabled while any drive is operation enabled;
 // a drive that is not holds the position it had when it left operation enabled.
-void ode_period(bool published) {
+void ode_period() {
   OdeRobot& r = *g_ode;
   sim::Simulation& s = *r.sim;
   bool any_enabled = false;
@@ -312,8 +306,7 @@ void ode_period(bool published) {
   }
   if (sn.waist_height < r.min_waist) r.min_waist = sn.waist_height;
   if (sn.trunk_tilt > r.max_tilt) r.max_tilt = sn.trunk_tilt;
-  if (published) task_after_period();
-  r.ahead = !published;
+  task_after_period();
   if (sn.fell && !r.fell_reported) {
     r.fell_reported = true;
     std::fprintf(stderr, "walkreach-virtual-robot: the simulated robot fell at %.3f s (waist %.3f m, tilt %.3f rad)\n", sn.time,
@@ -466,13 +459,7 @@ void on_sync(int b, std::uint64_t t) {
     std::uint64_t fewest = bus.syncs - 1, most = bus.syncs;
     for (int k = 0; k < g_bus_count; ++k)
       if (k != b) fewest = std::min(fewest, g_buses[k].syncs), most = std::max(most, g_buses[k].syncs);
-    if (g_ode->ahead) {  // simulated ahead: this SYNC's state is ready, its log row due now
-      g_ode->ahead = false;
-      task_after_period();
-    }
-    while (g_ode->periods + 1 < most && g_ode->periods + 1 <= fewest) ode_period(true);
-    const sim::SimSensors& sn = g_ode->sim->sensors();
-    pelvis_pose(sn, g_ode->published_pelvis[0], g_ode->published_pelvis[1], g_ode->published_pelvis[2]);
+    while (g_ode->periods + 1 < most && g_ode->periods + 1 <= fewest) ode_period();
     send_sensor_frames(b);
   }
   for (VirtualDrive& d : g_drives) {
@@ -528,19 +515,6 @@ void on_sync(int b, std::uint64_t t) {
     d.tau = kStiffness * (d.q_ref - d.q);
     send_tpdo1(d);
   }
-}
-
-// Simulate ahead: once every bus has latched its targets at SYNC n, period n (SYNC n to
-// n+1) is simulated at once, not when SYNC n+1 comes. A real drive answers a SYNC with the
-// position it sampled then; so does this one, from the state computed in the controller's
-// period, and the drives' and sensor nodes' frames leave within microseconds of the SYNC
-// instead of after the 5 physics steps. The physics is the same sequence of periods with
-// the same targets; only when it is computed changes (docs/can.md "The virtual robot").
-void simulate_ahead() {
-  if (g_ode == nullptr || g_ode->ahead) return;
-  std::uint64_t fewest = g_buses[0].syncs;
-  for (int k = 1; k < g_bus_count; ++k) fewest = std::min(fewest, g_buses[k].syncs);
-  if (fewest > 0 && g_ode->periods + 1 <= fewest) ode_period(false);
 }
 
 VirtualDrive* drive_for(int b, std::uint8_t node) {
@@ -836,7 +810,6 @@ int main(int argc, char** argv) {
       d.q = d.q_ref = d.hold_q = ode_robot.targets[j] = sn.q[static_cast<std::size_t>(j)];
       d.tau = sn.tau[static_cast<std::size_t>(j)];
     }
-    pelvis_pose(sn, ode_robot.published_pelvis[0], ode_robot.published_pelvis[1], ode_robot.published_pelvis[2]);
     g_ode = &ode_robot;
     g_task.enabled = args.has("scene-from-goals");
     if (args.has("truth-log")) {
@@ -851,14 +824,8 @@ int main(int argc, char** argv) {
   }
   const hal::CanFilter filters[] = {
       {canopen::kNmtId, 0x7FF}, {canopen::kSyncId, 0x7FF}, {canopen::kRpdo1Base, 0x780}, {canopen::kSdoRxBase, 0x780}};
-  // The drives' queues hold several seconds of the controller's frames: a real drive has
-  // its own CPU, this one shares UML's with the controller and the bench, and behind qemu
-  // it was starved for 2.85 s at a re-plan (an exec of the bench at FIFO 60, then the
-  // controller's 0.7 s planning tick at FIFO 50); the 4 MB queues overflowed by 5,600
-  // frames and the lockstep lost its targets (2026-12-25).
-  constexpr int kDriveQueueBytes = 64 * 1024 * 1024;
   for (int b = 0; b < g_bus_count; ++b) {
-    if (!g_buses[b].socket.open(names[b], filters, 4, kDriveQueueBytes)) {
+    if (!g_buses[b].socket.open(names[b], filters, 4)) {
       std::fprintf(stderr, "walkreach-virtual-robot: cannot open %s: %s\n", names[b], std::strerror(errno));
       return 1;
     }
@@ -955,10 +922,6 @@ int main(int argc, char** argv) {
           if (f.id == canopen::kSyncId && !f.extended && !f.remote) break;  // the next bus's period
         }
       }
-      // the answers to the SYNCs just handled leave now; then the period after them, if every
-      // bus latched its targets (simulate_ahead), while the controller computes its tick
-      flush_all();
-      simulate_ahead();
       // A backlog of SYNCs costs an ODE period each: the heartbeats must not wait for it.
       send_heartbeats(now_us());
       // Nor the node bus: a goal is placed from the true pelvis of the period simulated when

@@ -8,7 +8,7 @@
 if [ ${#emu[@]} -gt 0 ]; then export WALKREACH_VCAN_EMULATED=1; fi
 # The table downloads behind an emulator (2026-12-25). There the controller and the virtual
 # robot, both FIFO, take nearly all of the one CPU, since the virtual robot answers each
-# SYNC at once (it simulates ahead), and a normal-priority flash tool stalled past the
+# SYNC at once (a variant that simulated ahead, since reverted: docs/can.md), and a normal-priority flash tool stalled past the
 # controller's SDO timeout, even at 30 s. So there it runs at FIFO 45, between the
 # controller (50) and the virtual robot (40): it waits on the controller's answers most of
 # the time, and the virtual robot, in lockstep, only slows down while the robot stands. The

@@ -150,8 +150,8 @@ in_flood = lambda t: any(a <= t <= b for a, b in flood_windows)
 gaps = sum(1 for a, b in zip(status, status[1:])
            if (b["counter"] - a["counter"]) % 256 != 1 and not (in_flood(a["t"]) or in_flood(b["t"])))
 if os.environ.get("WALKREACH_VCAN_EMULATED") == "1":
-    # behind qemu the guest's one CPU is saturated once the virtual robot answers each SYNC
-    # at once (docs/can.md "The virtual robot"): one STATUS counter gap came after a flood,
+    # behind qemu the guest's one CPU is saturated (with a virtual robot that answered each
+    # SYNC at once, since reverted: docs/can.md "The virtual robot"), one STATUS counter gap came after a flood,
     # outside its window, with the controller's 0 tx dropped (2026-12-25, clean-clone CI),
     # so the logger's miss is not told from a loss; reported there, the sender judged below
     print("emulated controller: STATUS counter gaps outside the floods %d (reported, not judged)" % gaps)
