@@ -46,6 +46,22 @@ bool equivalent_box(const Body& body, Shape& out) {
   return true;
 }
 
+// The friction pyramid's first direction for a contact of `normal` on a body of rotation R
+// (ODE's row-major 3x4): the body's x axis on the contact plane, or its y axis when x lies
+// along the normal. False if neither does (then ODE's own direction stays).
+bool friction_along_body(const dReal* R, const dReal* normal, dReal fdir[3]) {
+  const Eigen::Vector3d n(normal[0], normal[1], normal[2]);
+  for (int axis = 0; axis < 2; ++axis) {
+    const Eigen::Vector3d a(R[axis], R[4 + axis], R[8 + axis]);  // the body's axis in the world: a column
+    const Eigen::Vector3d tangent = a - a.dot(n) * n;
+    if (tangent.norm() < 1e-3) continue;
+    const Eigen::Vector3d t = tangent.normalized();
+    fdir[0] = t.x(), fdir[1] = t.y(), fdir[2] = t.z();
+    return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 void Simulation::Impl::collide(dGeomID o1, dGeomID o2) {
@@ -96,17 +112,7 @@ void Simulation::Impl::collide(dGeomID o1, dGeomID o2) {
     c.surface.soft_erp = soft_erp;
     c.surface.soft_cfm = soft_cfm;
     c.geom = cg[k];
-    // ODE's rotation is row-major 3x4: the body's x axis in the world is its first column
-    const Eigen::Vector3d normal(cg[k].normal[0], cg[k].normal[1], cg[k].normal[2]);
-    for (int axis = 0; body_rotation != nullptr && axis < 2; ++axis) {
-      const Eigen::Vector3d a(body_rotation[axis], body_rotation[4 + axis], body_rotation[8 + axis]);
-      const Eigen::Vector3d tangent = a - a.dot(normal) * normal;
-      if (tangent.norm() < 1e-3) continue;  // that axis along the normal: take the next
-      const Eigen::Vector3d fdir = tangent.normalized();
-      c.fdir1[0] = fdir.x(), c.fdir1[1] = fdir.y(), c.fdir1[2] = fdir.z();
-      c.surface.mode |= dContactFDir1;
-      break;
-    }
+    if (body_rotation != nullptr && friction_along_body(body_rotation, cg[k].normal, c.fdir1)) c.surface.mode |= dContactFDir1;
     dJointID j = dJointCreateContact(world, contact_group, &c);
     dJointAttach(j, b1, b2);
     if (contact_count < kMaxContactFeedback) {

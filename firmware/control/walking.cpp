@@ -333,6 +333,13 @@ void reach_targets(const WalkingModel& m, WalkingData& d) {
   if (t >= t4) raise(d, WalkEvent::reach_done);
 }
 
+// An odometry-frame offset (dx, dy) in the plan's axes: along the plan's heading, and
+// lateral to it (to the left).
+Eigen::Vector2d in_plan_axes(const WalkingData& d, double dx, double dy) {
+  const double c = std::cos(d.plan_yaw), s = std::sin(d.plan_yaw);
+  return Eigen::Vector2d(c * dx + s * dy, -s * dx + c * dy);
+}
+
 // The planner's footsteps fixed in the WPG (docs/control.md "Footsteps"): the plan's x
 // along the plan's axis from the pelvis at the plan's start, its y beside the pelvis line,
 // plus the goal's lateral offset spread over the footsteps (the last two, side by side,
@@ -344,7 +351,7 @@ bool set_planned_footsteps(WalkingData& d) {
   const planner::Plan& p = d.plan;
   const double c = std::cos(d.plan_yaw), s = std::sin(d.plan_yaw);
   const double ox = d.plan_origin_x, oy = d.plan_origin_y;
-  const double lateral = -s * (d.goal_drawer_x - ox) + c * (d.goal_drawer_y - oy);
+  const double lateral = in_plan_axes(d, d.goal_drawer_x - ox, d.goal_drawer_y - oy).y();
   const int n = p.footstep_count < wpg::kMaxFixedFootsteps ? p.footstep_count : wpg::kMaxFixedFootsteps;
   if (n <= 0) return false;
   fp.count = n;
@@ -539,7 +546,7 @@ GoalRefusal submit_goal(const WalkingModel& m, WalkingData& d, const hal::Goal& 
       // the plan's frame: along the plan's axis from the pelvis at its start
       before_footsteps = d.plan.footstep_count;
       before_last = before_footsteps > 0 ? d.plan.footsteps[before_footsteps - 1].x : 0.0;
-      pg.distance = std::cos(d.plan_yaw) * (dx - d.plan_origin_x) + std::sin(d.plan_yaw) * (dy - d.plan_origin_y);
+      pg.distance = in_plan_axes(d, dx - d.plan_origin_x, dy - d.plan_origin_y).x();
       ps = planner::replan(m.planner, pg, d.synthesis.tick, d.plan);
       plan_changed = d.plan.footstep_count != before_footsteps ||
                      (before_footsteps > 0 && d.plan.footsteps[before_footsteps - 1].x != before_last);
@@ -592,8 +599,7 @@ GoalRefusal submit_goal(const WalkingModel& m, WalkingData& d, const hal::Goal& 
                                            ? d.synthesis.plan.actions[d.synthesis.plan.count - 1].start_tick
                                            : d.synthesis.plan.total_ticks;
       const double remaining = (walk_ticks > d.consumed ? walk_ticks - d.consumed : 1) * kDt;
-      const double lateral = -std::sin(d.plan_yaw) * (dx - o.base_position[0]) + std::cos(d.plan_yaw) * (dy - o.base_position[1]);
-      d.lateral_velocity = lateral / remaining;
+      d.lateral_velocity = in_plan_axes(d, dx - o.base_position[0], dy - o.base_position[1]).y() / remaining;
     }
   }
   d.last_refusal = refusal;

@@ -3,19 +3,16 @@
 # (the work folder's prefix) and keep (a folder to copy the run's record to, or empty).
 # Gives: work, state, the tables (make_tables), the rig (start_rig: candump on the node
 # bus, the virtual robot with the scene from the goals, the controller walking on the
-# tables of its A/B slots), pause, wait_line, wait_frame, rt, bench_rt, flash_table (TABLE),
+# tables of its A/B slots), pause, wait_line, wait_frame, rt, bench_rt, flash (TABLE: its exit code), flash_table (TABLE),
 # flash_tables (the model, then the primitives), finish and fail.
 if [ ${#emu[@]} -gt 0 ]; then export WALKREACH_VCAN_EMULATED=1; fi
-# The table downloads behind an emulator (2026-12-25). There the controller and the virtual
-# robot, both FIFO, take nearly all of the one CPU, since the virtual robot answers each
-# SYNC at once (a variant that simulated ahead, since reverted: docs/can.md), and a normal-priority flash tool stalled past the
-# controller's SDO timeout, even at 30 s. So there it runs at FIFO 45, between the
-# controller (50) and the virtual robot (40): it waits on the controller's answers most of
-# the time, and the virtual robot, in lockstep, only slows down while the robot stands. The
-# timeouts are a bench allowance, not the robot's: the controller's SDO server 30 s (5 s
-# natively), and the tool's 40 s (10 s natively). The tool waits 120 s for the activation's
-# verdict (signature and CRC over the whole image, then the slot written), which came 33 s
-# after the primitive table's first SDO frame.
+# The table downloads behind an emulator: there the flash tool runs at FIFO 45, between the
+# controller (50) and the virtual robot (40), with the controller's SDO timeout at 30 s
+# (5 s natively), the tool's at 40 s (10 s) and its wait for the activation's verdict at
+# 120 s. Measured 2026-12-25 with a virtual robot that answered each SYNC at once (since
+# reverted, docs/can.md "The virtual robot"): the FIFO processes left a normal-priority
+# tool no CPU, a download stalled past 30 s, and the verdict came 33 s after the primitive
+# table's first SDO frame. Kept as a bench allowance, not the robot's.
 sdo_timeout_ms=5000 flash_rt=() flash_args=(--timeout 10)
 if [ -n "${WALKREACH_VCAN_EMULATED:-}" ]; then
   sdo_timeout_ms=30000 flash_rt=(chrt -f 45) flash_args=(--timeout 40 --verdict-timeout 120)
@@ -100,9 +97,11 @@ start_rig() {  # start_rig [VIRTUAL ROBOT OPTIONS...]: until the controller repo
 }
 wait_frame() { wait_line $node_log "$1" "$2"; }  # wait_frame REGEX SECONDS, on the node bus log
 
-flash_table() {  # flash_table FILE: natively at normal priority (a download at FIFO 60 held UML's CPU)
-  "${flash_rt[@]}" "$cli" flash --bus vcan4 --key "$work/test.key" --no-progress "${flash_args[@]}" "$1" > "$work/flash.out" 2>&1 \
-    || fail "flash $1: $(cat "$work/flash.out")"
+flash() {  # flash FILE: walkreach flash on the node bus, natively at normal priority (a download at FIFO 60 held UML's CPU)
+  "${flash_rt[@]}" "$cli" flash --bus vcan4 --key "$work/test.key" --no-progress "${flash_args[@]}" "$1"
+}
+flash_table() {  # flash_table FILE: flashed and activated, or the test fails
+  flash "$1" > "$work/flash.out" 2>&1 || fail "flash $1: $(cat "$work/flash.out")"
   cat "$work/flash.out"
   pause 0.5
 }

@@ -26,7 +26,7 @@ echo "== a goal before any table: refused"
 cansend vcan4 210#280A0000C8000100   # goal 1: 2.600 m, 0 m, 0.200 m
 pause 0.5
 echo "== the primitive table before its model table: refused (model_mismatch)"
-"${flash_rt[@]}" "$cli" flash --bus vcan4 --key "$work/test.key" --no-progress "${flash_args[@]}" "$work/prim.table" > "$work/flash.out" 2>&1
+flash "$work/prim.table" > "$work/flash.out" 2>&1
 rc=$?
 cat "$work/flash.out"
 [ $rc -eq 1 ] && grep -q "refused by the controller: model_mismatch" "$work/flash.out" ||
